@@ -1,0 +1,9 @@
+# fluidcast-bench <name> runs the benchmark program fluidcast-bench-<name> that sits beside it.
+# Each benchmark prints a table, and with --json machine-readable figures.
+add_executable(fluidcast-bench main.cpp)
+target_link_libraries(fluidcast-bench PRIVATE fluidcast::warnings)
+foreach(part sph stream render record)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
+    add_subdirectory(${part})
+  endif()
+endforeach()

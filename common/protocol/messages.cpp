@@ -1,0 +1,259 @@
+#include "protocol/messages.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+namespace fluidcast {
+
+namespace {
+
+using flatbuffers::FlatBufferBuilder;
+
+SharedBuffer finish(FlatBufferBuilder& fbb, wire::Payload type, flatbuffers::Offset<void> payload) {
+  const auto message = wire::CreateMessage(fbb, type, payload);
+  wire::FinishSizePrefixedMessageBuffer(fbb, message);
+  return std::make_shared<const Buffer>(fbb.Release());
+}
+
+wire::Box to_wire(const Box3f& b) {
+  return wire::Box(wire::Vec3(b.min.x, b.min.y, b.min.z), wire::Vec3(b.max.x, b.max.y, b.max.z));
+}
+
+flatbuffers::Offset<wire::SceneInfo> build_scene_info(FlatBufferBuilder& fbb,
+                                                      const SceneInfoData& s) {
+  const auto name = fbb.CreateString(s.scene_name);
+  const wire::Box domain = to_wire(s.domain);
+  wire::SceneInfoBuilder b(fbb);
+  b.add_domain(&domain);
+  b.add_particle_count(s.particle_count);
+  b.add_particle_radius(s.particle_radius);
+  b.add_field_function(s.field_function);
+  b.add_iso_level(s.iso_level);
+  b.add_frame_rate(s.frame_rate);
+  b.add_scene_name(name);
+  b.add_source(s.source);
+  b.add_encoding(s.encoding);
+  b.add_field_radius_scale(s.field_radius_scale);
+  b.add_start_time(s.start_time);
+  b.add_end_time(s.end_time);
+  b.add_control_allowed(s.control_allowed);
+  return b.Finish();
+}
+
+// Writes the particles of one frame straight into the builder (no intermediate copy), calling
+// `at(i)` for particle i's (x, y, z, radius).
+template <class At>
+SharedBuffer build_frame(const FrameHeader& header, std::size_t n, At at,
+                         const FrameEncoding& enc, std::span<const float> speed) {
+  // Reserve the whole message at once: one allocation per frame.
+  const std::size_t per = enc.encoding == wire::Encoding::Q16 ? 8 : 16;
+  FlatBufferBuilder fbb(n * (per + (enc.include_speed ? 4 : 0)) + 256);
+  flatbuffers::Offset<flatbuffers::Vector<float>> speed_vec;
+  if (enc.include_speed && !speed.empty()) speed_vec = fbb.CreateVector(speed.data(), speed.size());
+
+  flatbuffers::Offset<flatbuffers::Vector<const wire::Particle*>> f32;
+  flatbuffers::Offset<flatbuffers::Vector<const wire::ParticleQ16*>> q16;
+  float radius_scale = 0;
+  if (enc.encoding == wire::Encoding::Q16) {
+    for (std::size_t i = 0; i < n; ++i) radius_scale = std::max(radius_scale, at(i)[3]);
+    wire::ParticleQ16* out = nullptr;
+    q16 = fbb.CreateUninitializedVectorOfStructs(n, &out);
+    const Box3f& b = enc.q16_box;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto p = at(i);
+      const auto w = radius_scale > 0 ? quantize_q16(p[3], 0.0f, radius_scale) : std::uint16_t{0};
+      out[i] = wire::ParticleQ16(quantize_q16(p[0], b.min.x, b.max.x),
+                                 quantize_q16(p[1], b.min.y, b.max.y),
+                                 quantize_q16(p[2], b.min.z, b.max.z), w);
+    }
+  } else {
+    wire::Particle* out = nullptr;
+    f32 = fbb.CreateUninitializedVectorOfStructs(n, &out);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto p = at(i);
+      out[i] = wire::Particle(p[0], p[1], p[2], p[3]);
+    }
+  }
+  const wire::Box box = to_wire(enc.q16_box);
+  wire::FrameBuilder b(fbb);
+  b.add_sequence(header.sequence);
+  b.add_sim_time(header.sim_time);
+  b.add_send_time_ns(header.send_time_ns != 0 ? header.send_time_ns : wall_clock_ns());
+  if (enc.encoding == wire::Encoding::Q16) {
+    b.add_particles_q16(q16);
+    b.add_q16_radius_scale(radius_scale);
+    b.add_q16_box(&box);
+  } else {
+    b.add_particles(f32);
+  }
+  if (!speed_vec.IsNull()) b.add_speed(speed_vec);
+  return finish(fbb, wire::Payload::Frame, b.Finish().Union());
+}
+
+}  // namespace
+
+std::int64_t wall_clock_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+SharedBuffer encode_hello(const HelloData& h) {
+  FlatBufferBuilder fbb(256);
+  const auto name = fbb.CreateString(h.client_name);
+  const auto token = h.token.empty() ? flatbuffers::Offset<flatbuffers::String>{}
+                                     : fbb.CreateString(h.token);
+  const auto hello = wire::CreateHello(fbb, h.protocol_version, name, h.want_frames,
+                                       static_cast<wire::Extras>(h.want_extras), token);
+  return finish(fbb, wire::Payload::Hello, hello.Union());
+}
+
+SharedBuffer encode_welcome(std::string_view server_name, const SceneInfoData& scene,
+                            std::uint32_t protocol_version) {
+  FlatBufferBuilder fbb(512);
+  const auto name = fbb.CreateString(server_name.data(), server_name.size());
+  const auto info = build_scene_info(fbb, scene);
+  const auto welcome = wire::CreateWelcome(fbb, protocol_version, name, info);
+  return finish(fbb, wire::Payload::Welcome, welcome.Union());
+}
+
+SharedBuffer encode_scene_info(const SceneInfoData& scene) {
+  FlatBufferBuilder fbb(512);
+  const auto info = build_scene_info(fbb, scene);
+  return finish(fbb, wire::Payload::SceneInfo, info.Union());
+}
+
+SharedBuffer encode_frame(const FrameHeader& header, const ParticleView& v,
+                          const FrameEncoding& encoding) {
+  const bool per_particle_radius = !v.radii.empty();
+  return build_frame(
+      header, v.size(),
+      [&](std::size_t i) {
+        return std::array<float, 4>{v.x[i], v.y[i], v.z[i],
+                                    per_particle_radius ? v.radii[i] : v.radius};
+      },
+      encoding, v.speed);
+}
+
+SharedBuffer encode_frame(const FrameHeader& header, std::span<const wire::Particle> particles,
+                          const FrameEncoding& encoding, std::span<const float> speed) {
+  return build_frame(
+      header, particles.size(),
+      [&](std::size_t i) {
+        const auto& p = particles[i];
+        return std::array<float, 4>{p.x(), p.y(), p.z(), p.radius()};
+      },
+      encoding, speed);
+}
+
+SharedBuffer encode_control(wire::ControlAction action, double seek_time,
+                            std::uint32_t request_id) {
+  FlatBufferBuilder fbb(128);
+  const auto control = wire::CreateControl(fbb, action, seek_time, request_id);
+  return finish(fbb, wire::Payload::Control, control.Union());
+}
+
+SharedBuffer encode_control_ack(std::uint32_t request_id, wire::ControlAction action,
+                                double sim_time, bool paused) {
+  FlatBufferBuilder fbb(128);
+  const auto ack = wire::CreateControlAck(fbb, request_id, action, sim_time, paused);
+  return finish(fbb, wire::Payload::ControlAck, ack.Union());
+}
+
+SharedBuffer encode_error(wire::ErrorCode code, std::string_view message) {
+  FlatBufferBuilder fbb(256);
+  const auto text = fbb.CreateString(message.data(), message.size());
+  const auto error = wire::CreateError(fbb, code, text);
+  return finish(fbb, wire::Payload::Error, error.Union());
+}
+
+SharedBuffer encode_bye(std::string_view reason) {
+  FlatBufferBuilder fbb(128);
+  const auto text = fbb.CreateString(reason.data(), reason.size());
+  const auto bye = wire::CreateBye(fbb, text);
+  return finish(fbb, wire::Payload::Bye, bye.Union());
+}
+
+HelloData to_hello_data(const wire::Hello& h) {
+  HelloData out;
+  out.protocol_version = h.protocol_version();
+  if (h.client_name() != nullptr) out.client_name = h.client_name()->str();
+  out.want_frames = h.want_frames();
+  out.want_extras = static_cast<std::uint32_t>(h.want_extras());
+  if (h.token() != nullptr) out.token = h.token()->str();
+  return out;
+}
+
+Box3f to_box3f(const wire::Box& b) {
+  return Box3f{{b.min().x(), b.min().y(), b.min().z()}, {b.max().x(), b.max().y(), b.max().z()}};
+}
+
+SceneInfoData to_scene_info_data(const wire::SceneInfo& s) {
+  SceneInfoData out;
+  if (s.domain() != nullptr) out.domain = to_box3f(*s.domain());
+  out.particle_count = s.particle_count();
+  out.particle_radius = s.particle_radius();
+  out.field_function = s.field_function();
+  out.iso_level = s.iso_level();
+  out.frame_rate = s.frame_rate();
+  if (s.scene_name() != nullptr) out.scene_name = s.scene_name()->str();
+  out.source = s.source();
+  out.encoding = s.encoding();
+  out.field_radius_scale = s.field_radius_scale();
+  out.start_time = s.start_time();
+  out.end_time = s.end_time();
+  out.control_allowed = s.control_allowed();
+  return out;
+}
+
+std::uint16_t quantize_q16(float value, float lo, float hi) {
+  const float span = hi - lo;
+  if (!(span > 0)) return 0;
+  const float t = std::clamp((value - lo) / span, 0.0f, 1.0f);  // NaN -> lo via clamp below
+  if (!(t == t)) return 0;
+  return static_cast<std::uint16_t>(std::lround(t * 65535.0f));
+}
+
+float dequantize_q16(std::uint16_t q, float lo, float hi) {
+  return lo + (hi - lo) * (static_cast<float>(q) / 65535.0f);
+}
+
+std::size_t particle_count(const wire::Frame& frame) {
+  if (frame.particles() != nullptr) return frame.particles()->size();
+  if (frame.particles_q16() != nullptr) return frame.particles_q16()->size();
+  return 0;
+}
+
+void decode_particles(const wire::Frame& frame, std::vector<wire::Particle>& out) {
+  if (const auto* f32 = frame.particles(); f32 != nullptr) {
+    out.resize(f32->size());
+    if (!out.empty()) std::memcpy(static_cast<void*>(out.data()), f32->data(), out.size() * sizeof(wire::Particle));
+    return;
+  }
+  const auto* q16 = frame.particles_q16();
+  if (q16 == nullptr) {
+    out.clear();
+    return;
+  }
+  const Box3f box = frame.q16_box() != nullptr ? to_box3f(*frame.q16_box()) : Box3f{};
+  const float rs = frame.q16_radius_scale();
+  out.resize(q16->size());
+  for (flatbuffers::uoffset_t i = 0; i < q16->size(); ++i) {
+    const auto* p = q16->Get(i);
+    out[i] = wire::Particle(dequantize_q16(p->x(), box.min.x, box.max.x),
+                            dequantize_q16(p->y(), box.min.y, box.max.y),
+                            dequantize_q16(p->z(), box.min.z, box.max.z),
+                            dequantize_q16(p->w(), 0.0f, rs));
+  }
+}
+
+std::string_view payload_name(wire::Payload type) {
+  const char* name = wire::EnumNamePayload(type);
+  return name != nullptr && *name != '\0' ? std::string_view(name) : std::string_view("unknown");
+}
+
+}  // namespace fluidcast

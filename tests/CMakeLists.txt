@@ -1,0 +1,23 @@
+# Tests mirror the tree; each folder registers its own with CTest. GL tests carry the label `gl`.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# fluidcast_test(<name> SOURCES ... LIBS ... [LABELS ...]): one GoogleTest executable.
+function(fluidcast_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock fluidcast::warnings)
+  target_compile_definitions(${name} PRIVATE
+    FLUIDCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLUIDCAST_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set(_labels unit)
+  if(T_LABELS)
+    set(_labels ${T_LABELS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}")
+endfunction()
+
+foreach(part common sph net render mcap integration)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
+    add_subdirectory(${part})
+  endif()
+endforeach()

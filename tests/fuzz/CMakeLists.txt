@@ -1,0 +1,3 @@
+add_executable(fuzz_message_parser fuzz_message_parser.cpp)
+target_link_libraries(fuzz_message_parser PRIVATE fluidcast::protocol fluidcast::warnings)
+target_link_options(fuzz_message_parser PRIVATE -fsanitize=fuzzer,address,undefined)
