@@ -10,7 +10,14 @@
 namespace fluidcast {
 namespace {
 
+// Keeps every parsed buffer alive for the whole test program, so the returned tables stay valid.
+std::vector<SharedBuffer>& kept() {
+  static std::vector<SharedBuffer> buffers;
+  return buffers;
+}
+
 const wire::Message* parse_one(const SharedBuffer& buffer) {
+  kept().push_back(buffer);
   const VerifyResult r = verify_message(buffer->bytes(), ParserLimits{64u << 20, 16, 1024});
   EXPECT_EQ(r.status, ParseStatus::good) << r.error;
   EXPECT_EQ(r.message_bytes, buffer->size());
