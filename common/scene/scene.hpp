@@ -1,0 +1,161 @@
+#pragma once
+/// A simulation scene as plain structs: what the JSON scene files (docs/scenes.md) describe. The
+/// server's solver is built from one, and the scene info sent to viewers is derived from it.
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "protocol/messages.hpp"
+
+namespace fluidcast::scene {
+
+/// An axis-aligned block of fluid filled on a cubic lattice at the scene's particle spacing.
+struct FluidBlock {
+  Box3f box;
+  /// Initial velocity of every particle of the block, m/s.
+  Vec3f velocity;
+  friend bool operator==(const FluidBlock&, const FluidBlock&) = default;
+};
+
+/// A sphere of fluid filled on a cubic lattice centred on `centre`.
+struct FluidSphere {
+  Vec3f centre;
+  float radius = 0.1f;
+  Vec3f velocity;
+  friend bool operator==(const FluidSphere&, const FluidSphere&) = default;
+};
+
+/// One particle placed by hand (tests and special set-ups).
+struct ExplicitParticle {
+  Vec3f position;
+  Vec3f velocity;
+  friend bool operator==(const ExplicitParticle&, const ExplicitParticle&) = default;
+};
+
+/// Pressure from density.
+enum class EquationOfState {
+  /// Tait: p = B ((rho/rho0)^gamma - 1), B = rho0 c^2 / gamma (Becker & Teschner 2007).
+  Tait,
+  /// Ideal gas: p = K (rho - rho0), K = c^2 unless the scene gives a stiffness.
+  IdealGas,
+};
+
+/// How the domain walls act on the fluid.
+enum class BoundaryModel {
+  /// Particles leaving the box are put back on the wall; the normal velocity is reflected and
+  /// scaled by the restitution, the tangential one by (1 - friction).
+  BouncingBox,
+  /// Walls sampled with static boundary particles after Akinci et al. 2012 (plus the bouncing box
+  /// as a last guard).
+  BoundaryParticles,
+};
+
+/// The fluid's material and the body force.
+struct Physics {
+  float rest_density = 1000.0f;         ///< kg/m^3
+  Vec3f gravity{0.0f, -9.81f, 0.0f};    ///< m/s^2
+  EquationOfState equation_of_state = EquationOfState::Tait;
+  float tait_exponent = 7.0f;
+  /// Numerical speed of sound, m/s; 0 derives 10 x the expected maximum speed (sqrt(2 g H) or the
+  /// largest initial speed).
+  float speed_of_sound = 0.0f;
+  /// Ideal-gas stiffness K in m^2/s^2; 0 uses c^2.
+  float stiffness = 0.0f;
+  /// Monaghan's artificial viscosity alpha (dimensionless); 0 switches the term off.
+  float viscosity = 0.02f;
+  /// XSPH velocity smoothing epsilon (Monaghan 1989); 0 switches it off.
+  float xsph = 0.0f;
+  friend bool operator==(const Physics&, const Physics&) = default;
+};
+
+/// The wall model and its coefficients.
+struct Boundary {
+  BoundaryModel model = BoundaryModel::BouncingBox;
+  float restitution = 0.0f;  ///< in [0, 1]
+  float friction = 0.0f;     ///< in [0, 1]
+  friend bool operator==(const Boundary&, const Boundary&) = default;
+};
+
+/// The adaptive time step: dt = min(cfl h / (c + v_max), force_factor sqrt(h / a_max), max_dt).
+struct TimeStepping {
+  float cfl_number = 0.4f;
+  float force_factor = 0.25f;
+  /// Largest substep, s; 0 means one output interval.
+  float max_time_step = 0.0f;
+  /// Safety clamp on particle speed, m/s; 0 means the speed of sound.
+  float speed_limit = 0.0f;
+  friend bool operator==(const TimeStepping&, const TimeStepping&) = default;
+};
+
+/// How viewers should draw the particles as metaballs.
+struct RenderHints {
+  /// Metaball radius, m; 0 means the particle spacing.
+  float particle_radius = 0.0f;
+  wire::FieldFunction field_function = wire::FieldFunction::Compact;
+  float iso_level = 0.25f;
+  float field_radius_scale = 1.41421356f;
+  friend bool operator==(const RenderHints&, const RenderHints&) = default;
+};
+
+/// Everything the solver and the viewers need to know about one simulation.
+struct Scene {
+  std::string name;
+  Box3f domain;
+  /// Lattice spacing of the fluid particles, m.
+  float particle_spacing = 0.02f;
+  /// Kernel support radius / particle spacing (2 gives about 30 neighbours).
+  float support_factor = 2.0f;
+  std::vector<FluidBlock> blocks;
+  std::vector<FluidSphere> spheres;
+  std::vector<ExplicitParticle> particles;
+  Physics physics;
+  Boundary boundary;
+  TimeStepping time_stepping;
+  /// Output frames per simulated second, Hz.
+  float frame_rate = 60.0f;
+  RenderHints render;
+  /// Largest fluid particle count the scene may create.
+  std::size_t max_particles = 2'000'000;
+  friend bool operator==(const Scene&, const Scene&) = default;
+
+  /// Kernel support radius, m.
+  [[nodiscard]] float support_radius() const { return support_factor * particle_spacing; }
+};
+
+/// A scene file or value that cannot be used; the message names the source and the JSON path.
+class SceneError : public std::runtime_error {
+ public:
+  /// `source`: file or built-in name; `json_path`: JSON pointer ("/physics/rest_density").
+  SceneError(std::string_view source, std::string_view json_path, std::string_view problem);
+};
+
+/// Parses a scene from JSON text; `source_name` is used in error messages. Throws SceneError.
+Scene parse_scene(std::string_view json_text, std::string_view source_name);
+
+/// Loads a scene from a file path, or a built-in scene by name ("dam_break"). Throws SceneError.
+Scene load_scene(const std::string& file_or_builtin_name);
+
+/// The names of the scenes compiled into the binary.
+std::vector<std::string> builtin_scene_names();
+
+/// The built-in default scene.
+inline constexpr const char* kDefaultSceneName = "dam_break";
+
+/// Fluid particle positions and velocities generated from blocks, spheres and explicit
+/// particles, in that order (deterministic). Throws SceneError past `max_particles`.
+struct InitialParticles {
+  std::vector<Vec3f> positions;
+  std::vector<Vec3f> velocities;
+};
+
+/// Fills the scene's blocks and spheres on the lattice and appends its explicit particles.
+InitialParticles generate_particles(const Scene& scene);
+
+/// The scene info a server sends to viewers for this scene.
+SceneInfoData scene_info(const Scene& scene, std::size_t particle_count);
+
+}  // namespace fluidcast::scene

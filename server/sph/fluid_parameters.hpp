@@ -1,0 +1,51 @@
+#pragma once
+/// The numbers the WCSPH step works with, derived once from a scene: particle mass, support
+/// radius, equation of state constants, time-step criteria and wall coefficients.
+
+#include <span>
+
+#include "protocol/messages.hpp"
+#include "scene/scene.hpp"
+
+namespace fluidcast::sph {
+
+/// Plain settings of one simulation (SI units). Built by `from_scene`, or by hand in tests.
+struct FluidParameters {
+  Box3f domain;
+  float particle_spacing = 0.02f;
+  float support_radius = 0.04f;
+  /// Length in the CFL and force criteria and Monaghan's viscosity: support radius / 2.
+  float smoothing_length = 0.02f;
+  float rest_density = 1000.0f;
+  /// m = rho0 / sum_j W(x_ij) over an interior lattice, so a filled lattice has rho = rho0.
+  float particle_mass = 0.008f;
+  Vec3f gravity{0.0f, -9.81f, 0.0f};
+  scene::EquationOfState equation_of_state = scene::EquationOfState::Tait;
+  float tait_exponent = 7.0f;
+  float speed_of_sound = 10.0f;
+  /// Tait B = rho0 c^2 / gamma, or ideal-gas K.
+  float stiffness = 1.0e5f;
+  float viscosity_alpha = 0.0f;
+  float xsph_epsilon = 0.0f;
+  float cfl_number = 0.4f;
+  float force_factor = 0.25f;
+  /// Largest substep (s).
+  float max_time_step = 1.0f / 60.0f;
+  /// Safety clamp on |v| (m/s).
+  float speed_limit = 10.0f;
+  scene::BoundaryModel boundary_model = scene::BoundaryModel::BouncingBox;
+  float restitution = 0.0f;
+  float friction = 0.0f;
+  float frame_rate = 60.0f;
+
+  /// Derives every number from the scene; `initial_positions` and `initial_velocities` give the
+  /// fluid height and initial speeds for the default speed of sound (10 x sqrt(2 g H)).
+  static FluidParameters from_scene(const scene::Scene& scene,
+                                    std::span<const Vec3f> initial_positions,
+                                    std::span<const Vec3f> initial_velocities);
+
+  /// rho0 / sum of poly6 over a cubic lattice of `spacing` around one particle (itself included).
+  static float lattice_particle_mass(float rest_density, float spacing, float support_radius);
+};
+
+}  // namespace fluidcast::sph

@@ -1,0 +1,75 @@
+#pragma once
+/// SPH smoothing kernels of Müller, Charypar & Gross 2003 ("Particle-based fluid simulation for
+/// interactive applications"): poly6 for density, spiky for the pressure gradient, and the
+/// viscosity kernel's Laplacian. All have compact support of radius h and integrate to 1 over it.
+
+#include <numbers>
+
+namespace fluidcast::sph {
+
+/// The kernels for one support radius h, with their normalisation constants precomputed.
+/// Functions take r^2 or r (m) and are zero at and beyond the support.
+class Kernels {
+ public:
+  /// `support_radius` h > 0, in metres.
+  explicit Kernels(float support_radius)
+      : h_(support_radius),
+        h2_(support_radius * support_radius),
+        poly6_norm_(static_cast<float>(315.0 / (64.0 * std::numbers::pi * pow9(support_radius)))),
+        poly6_gradient_norm_(
+            static_cast<float>(-945.0 / (32.0 * std::numbers::pi * pow9(support_radius)))),
+        spiky_norm_(static_cast<float>(15.0 / (std::numbers::pi * pow6(support_radius)))),
+        spiky_gradient_norm_(static_cast<float>(-45.0 / (std::numbers::pi * pow6(support_radius)))),
+        viscosity_laplacian_norm_(
+            static_cast<float>(45.0 / (std::numbers::pi * pow6(support_radius)))) {}
+
+  /// The support radius h.
+  [[nodiscard]] float support_radius() const { return h_; }
+  /// h^2.
+  [[nodiscard]] float support_radius_squared() const { return h2_; }
+
+  /// W_poly6(r) = 315 / (64 pi h^9) (h^2 - r^2)^3 for r < h.
+  [[nodiscard]] float poly6(float r2) const {
+    if (!(r2 < h2_)) return 0.0f;
+    const float d = h2_ - r2;
+    return poly6_norm_ * d * d * d;
+  }
+  /// grad W_poly6 = factor * (x_i - x_j) with factor = -945 / (32 pi h^9) (h^2 - r^2)^2.
+  [[nodiscard]] float poly6_gradient_factor(float r2) const {
+    if (!(r2 < h2_)) return 0.0f;
+    const float d = h2_ - r2;
+    return poly6_gradient_norm_ * d * d;
+  }
+  /// W_spiky(r) = 15 / (pi h^6) (h - r)^3 for r < h.
+  [[nodiscard]] float spiky(float r) const {
+    if (!(r < h_)) return 0.0f;
+    const float d = h_ - r;
+    return spiky_norm_ * d * d * d;
+  }
+  /// grad W_spiky = factor * (x_i - x_j) with factor = -45 / (pi h^6) (h - r)^2 / r; 0 at r = 0
+  /// (the direction is undefined there, so coincident particles exert no pressure on each other).
+  [[nodiscard]] float spiky_gradient_factor(float r) const {
+    if (!(r < h_) || !(r > 0.0f)) return 0.0f;
+    const float d = h_ - r;
+    return spiky_gradient_norm_ * d * d / r;
+  }
+  /// Laplacian of the viscosity kernel: 45 / (pi h^6) (h - r) for r < h.
+  [[nodiscard]] float viscosity_laplacian(float r) const {
+    if (!(r < h_)) return 0.0f;
+    return viscosity_laplacian_norm_ * (h_ - r);
+  }
+
+  /// The raw constants, for hot loops that inline the formulas above.
+  [[nodiscard]] float poly6_norm() const { return poly6_norm_; }
+  [[nodiscard]] float spiky_gradient_norm() const { return spiky_gradient_norm_; }
+
+ private:
+  static double pow6(double h) { return h * h * h * h * h * h; }
+  static double pow9(double h) { return pow6(h) * h * h * h; }
+
+  float h_, h2_;
+  float poly6_norm_, poly6_gradient_norm_, spiky_norm_, spiky_gradient_norm_,
+      viscosity_laplacian_norm_;
+};
+
+}  // namespace fluidcast::sph

@@ -1,0 +1,39 @@
+#include "sph/particle_set.hpp"
+
+#include <cassert>
+
+namespace fluidcast::sph {
+
+void ParticleSet::resize(std::size_t n, bool with_xsph) {
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &density, &pressure, &ax, &ay, &az}) a->resize(n);
+  id.resize(n);
+  for (auto* a : {&xsph_x, &xsph_y, &xsph_z}) a->resize(with_xsph ? n : 0);
+}
+
+void ParticleSet::permute(std::span<const std::uint32_t> order) {
+  assert(order.size() == size());
+  const auto count = static_cast<std::int64_t>(order.size());
+  scratch_.resize(order.size());
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz}) {
+    const float* source = a->data();
+    float* target = scratch_.data();
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < count; ++k) target[k] = source[order[static_cast<std::size_t>(k)]];
+    a->swap(scratch_);
+  }
+  scratch_ids_.resize(order.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < count; ++k)
+    scratch_ids_[static_cast<std::size_t>(k)] = id[order[static_cast<std::size_t>(k)]];
+  id.swap(scratch_ids_);
+}
+
+std::size_t ParticleSet::bytes() const {
+  std::size_t floats = scratch_.capacity();
+  for (const auto* a : {&x, &y, &z, &vx, &vy, &vz, &density, &pressure, &ax, &ay, &az, &xsph_x,
+                        &xsph_y, &xsph_z})
+    floats += a->capacity();
+  return floats * sizeof(float) + (id.capacity() + scratch_ids_.capacity()) * sizeof(std::uint32_t);
+}
+
+}  // namespace fluidcast::sph

@@ -1,0 +1,38 @@
+#pragma once
+/// The fluid particles as a structure of arrays, kept in grid-cell order so that the
+/// neighbour loops stream through memory.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace fluidcast::sph {
+
+/// Per-particle state (positions, velocities, the particle's original index) and the per-step
+/// fields (density, pressure, acceleration, XSPH correction).
+struct ParticleSet {
+  std::vector<float> x, y, z;
+  std::vector<float> vx, vy, vz;
+  /// Original index of each particle (its place in the scene's initial list).
+  std::vector<std::uint32_t> id;
+  std::vector<float> density, pressure;
+  std::vector<float> ax, ay, az;
+  /// XSPH velocity correction (only allocated when XSPH is on).
+  std::vector<float> xsph_x, xsph_y, xsph_z;
+
+  /// Number of particles.
+  [[nodiscard]] std::size_t size() const { return x.size(); }
+  /// Sizes every array for `n` particles (XSPH arrays only when `with_xsph`).
+  void resize(std::size_t n, bool with_xsph);
+  /// Reorders the state (positions, velocities, ids) so that new slot k holds old slot order[k].
+  void permute(std::span<const std::uint32_t> order);
+  /// Bytes held, scratch included.
+  [[nodiscard]] std::size_t bytes() const;
+
+ private:
+  std::vector<float> scratch_;
+  std::vector<std::uint32_t> scratch_ids_;
+};
+
+}  // namespace fluidcast::sph

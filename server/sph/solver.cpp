@@ -1,0 +1,128 @@
+#include "sph/solver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace fluidcast::sph {
+
+namespace {
+
+FluidParameters parameters_for(const scene::Scene& scene, const scene::InitialParticles& initial) {
+  return FluidParameters::from_scene(scene, initial.positions, initial.velocities);
+}
+
+std::unique_ptr<BoundaryParticles> boundary_for(const FluidParameters& p) {
+  if (p.boundary_model != scene::BoundaryModel::BoundaryParticles) return nullptr;
+  const int layers = static_cast<int>(std::ceil(p.support_radius / p.particle_spacing - 1e-4f));
+  return std::make_unique<BoundaryParticles>(p.domain, p.particle_spacing, layers, p.particle_mass,
+                                             p.support_radius);
+}
+
+Box3f grid_bounds(const FluidParameters& p) {
+  const float m = p.support_radius;
+  return {{p.domain.min.x - m, p.domain.min.y - m, p.domain.min.z - m},
+          {p.domain.max.x + m, p.domain.max.y + m, p.domain.max.z + m}};
+}
+
+/// Runs `body` with the solver's thread count, restoring the caller's setting.
+template <class Body>
+void with_threads(int threads, Body&& body) {
+  if (threads <= 0) {
+    body();
+    return;
+  }
+  const int previous = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  body();
+  omp_set_num_threads(previous);
+}
+
+}  // namespace
+
+Solver::Solver(const scene::Scene& scene, int threads)
+    : initial_(scene::generate_particles(scene)),
+      boundary_(boundary_for(parameters_for(scene, initial_))),
+      step_(parameters_for(scene, initial_), boundary_.get()),
+      grid_(grid_bounds(step_.parameters()), step_.parameters().support_radius),
+      threads_(threads) {
+  load_initial_state();
+}
+
+void Solver::load_initial_state() {
+  const std::size_t n = initial_.positions.size();
+  particles_.resize(n, step_.parameters().xsph_epsilon > 0.0f);
+  for (std::size_t i = 0; i < n; ++i) {
+    particles_.x[i] = initial_.positions[i].x;
+    particles_.y[i] = initial_.positions[i].y;
+    particles_.z[i] = initial_.positions[i].z;
+    particles_.vx[i] = initial_.velocities[i].x;
+    particles_.vy[i] = initial_.velocities[i].y;
+    particles_.vz[i] = initial_.velocities[i].z;
+    particles_.id[i] = static_cast<std::uint32_t>(i);
+  }
+  time_ = 0;
+  frame_index_ = 0;
+  evaluated_ = false;
+  stats_ = {};
+  with_threads(threads_, [&] { evaluate(); });
+}
+
+void Solver::reset() { load_initial_state(); }
+
+void Solver::evaluate() {
+  step_.sort_by_cell(particles_, grid_);
+  step_.compute_density(particles_, grid_);
+  step_.compute_forces(particles_, grid_);
+  evaluated_ = true;
+}
+
+void Solver::advance_substep(double max_dt) {
+  with_threads(threads_, [&] {
+    if (!evaluated_) evaluate();
+    const MotionExtremes e = step_.extremes(particles_);
+    const double dt = step_.time_step(e, max_dt);
+    step_.integrate(particles_, static_cast<float>(dt));
+    time_ += dt;
+    evaluate();
+  });
+}
+
+void Solver::advance_frame() {
+  ++frame_index_;
+  const double frame_end = static_cast<double>(frame_index_) / step_.parameters().frame_rate;
+  FrameStats stats;
+  stats.min_dt = 1e30;
+  with_threads(threads_, [&] {
+    while (time_ < frame_end) {
+      const MotionExtremes e = step_.extremes(particles_);
+      const double dt = step_.time_step(e, frame_end - time_);
+      step_.integrate(particles_, static_cast<float>(dt));
+      time_ = (frame_end - time_ <= dt) ? frame_end : time_ + dt;
+      evaluate();
+      ++stats.substeps;
+      stats.min_dt = std::min(stats.min_dt, dt);
+      stats.max_dt = std::max(stats.max_dt, dt);
+    }
+    const MotionExtremes e = step_.extremes(particles_);
+    stats.max_speed = e.max_speed;
+    float max_density = 0.0f;
+    const auto n = static_cast<std::int64_t>(particles_.size());
+#pragma omp parallel for schedule(static) reduction(max : max_density)
+    for (std::int64_t i = 0; i < n; ++i)
+      max_density = std::max(max_density, particles_.density[static_cast<std::size_t>(i)]);
+    stats.max_density_ratio = max_density / step_.parameters().rest_density;
+  });
+  if (stats.substeps == 0) stats.min_dt = 0;
+  stats_ = stats;
+}
+
+void Solver::speeds(std::span<float> out) const {
+  const std::size_t n = std::min(out.size(), particles_.size());
+  for (std::size_t i = 0; i < n; ++i)
+    out[i] = std::sqrt(particles_.vx[i] * particles_.vx[i] + particles_.vy[i] * particles_.vy[i] +
+                       particles_.vz[i] * particles_.vz[i]);
+}
+
+}  // namespace fluidcast::sph

@@ -1,0 +1,93 @@
+#pragma once
+/// The SPH solver the server drives: a scene's fluid stepped with weakly compressible SPH
+/// (Becker & Teschner 2007, see wcsph_step.hpp) in adaptive substeps up to each output time.
+/// Pure library: no I/O, no logging, no globals. Bit-identical results for any thread count.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "scene/scene.hpp"
+#include "sph/boundary_particles.hpp"
+#include "sph/fluid_parameters.hpp"
+#include "sph/neighbour_grid.hpp"
+#include "sph/particle_set.hpp"
+#include "sph/wcsph_step.hpp"
+
+namespace fluidcast::sph {
+
+/// Steps one scene. Particles are kept sorted by grid cell, so their order changes between
+/// frames; `ids()` gives each one's index in the scene's initial list.
+class Solver {
+ public:
+  /// Builds the fluid (and the boundary particles when the scene asks for them).
+  /// `threads` = 0 uses the OpenMP default. Throws scene::SceneError for impossible scenes.
+  explicit Solver(const scene::Scene& scene, int threads = 0);
+
+  /// Advances one output interval 1/frame_rate in as many substeps as stability needs.
+  void advance_frame();
+  /// One adaptive substep of at most `max_dt` seconds (tests count steps with it).
+  void advance_substep(double max_dt);
+  /// Simulated seconds since the start.
+  [[nodiscard]] double time() const { return time_; }
+  /// Number of fluid particles (boundary particles excluded).
+  [[nodiscard]] std::size_t size() const { return particles_.size(); }
+  /// Fluid particle positions (m, domain coordinates), in cell order.
+  [[nodiscard]] std::span<const float> x() const { return particles_.x; }
+  [[nodiscard]] std::span<const float> y() const { return particles_.y; }
+  [[nodiscard]] std::span<const float> z() const { return particles_.z; }
+  /// Velocities (m/s), in the same order.
+  [[nodiscard]] std::span<const float> vx() const { return particles_.vx; }
+  [[nodiscard]] std::span<const float> vy() const { return particles_.vy; }
+  [[nodiscard]] std::span<const float> vz() const { return particles_.vz; }
+  /// Density (kg/m^3) and pressure (Pa) from the last force evaluation.
+  [[nodiscard]] std::span<const float> densities() const { return particles_.density; }
+  [[nodiscard]] std::span<const float> pressures() const { return particles_.pressure; }
+  /// Original index of each particle, in the same order.
+  [[nodiscard]] std::span<const std::uint32_t> ids() const { return particles_.id; }
+  /// |v| per fluid particle into `out` (size() entries).
+  void speeds(std::span<float> out) const;
+  /// Back to the initial state at time 0.
+  void reset();
+
+  /// What the last advance_frame() did.
+  struct FrameStats {
+    int substeps = 0;
+    double min_dt = 0, max_dt = 0;
+    double max_speed = 0;
+    double max_density_ratio = 0;
+  };
+  [[nodiscard]] const FrameStats& last_frame_stats() const { return stats_; }
+
+  /// The derived numbers (mass, speed of sound, ...).
+  [[nodiscard]] const FluidParameters& parameters() const { return step_.parameters(); }
+  /// Number of boundary particles (0 with the bouncing box).
+  [[nodiscard]] std::size_t boundary_size() const { return boundary_ ? boundary_->size() : 0; }
+  /// Bytes held by the fluid state and the grid (boundary particles excluded).
+  [[nodiscard]] std::size_t fluid_bytes() const { return particles_.bytes() + grid_.bytes(); }
+  /// The stages, for the benchmark: sort, density, forces, integrate in that order.
+  [[nodiscard]] WcsphStep& step() { return step_; }
+  [[nodiscard]] ParticleSet& particles() { return particles_; }
+  [[nodiscard]] NeighbourGrid& grid() { return grid_; }
+
+ private:
+  void load_initial_state();
+  /// Sort, density and forces at the current state (accelerations ready for the next dt).
+  void evaluate();
+
+  scene::InitialParticles initial_;
+  std::unique_ptr<BoundaryParticles> boundary_;
+  WcsphStep step_;
+  NeighbourGrid grid_;
+  ParticleSet particles_;
+  int threads_;
+  double time_ = 0;
+  std::uint64_t frame_index_ = 0;
+  bool evaluated_ = false;
+  FrameStats stats_;
+};
+
+}  // namespace fluidcast::sph
