@@ -1,0 +1,159 @@
+#include "net/frame_loop.hpp"
+
+#include <algorithm>
+
+namespace fluidcast::net {
+
+using Clock = std::chrono::steady_clock;
+
+FrameLoop::FrameLoop(FrameSource& source, Broadcaster& broadcaster, FrameLoopOptions options)
+    : source_(source),
+      broadcaster_(broadcaster),
+      options_(options),
+      frame_interval_(1.0 / std::max(1e-3, static_cast<double>(source.scene_info().frame_rate))),
+      paused_(options.start_paused) {
+  counters_.paused = paused_;
+}
+
+FrameLoop::~FrameLoop() { stop(); }
+
+void FrameLoop::start() {
+  if (thread_.joinable()) return;
+  thread_ = std::thread([this] { run(); });
+}
+
+void FrameLoop::stop() {
+  {
+    const std::lock_guard lock(mutex_);
+    stop_requested_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void FrameLoop::control(const ControlRequest& request, ControlDone done) {
+  {
+    const std::lock_guard lock(mutex_);
+    commands_.emplace_back(request, std::move(done));
+  }
+  wake_.notify_all();
+}
+
+ControlHandler FrameLoop::control_handler() {
+  return [this](const ControlRequest& request, ControlDone done) {
+    control(request, std::move(done));
+  };
+}
+
+void FrameLoop::on_finished(std::function<void()> callback) {
+  const std::lock_guard lock(mutex_);
+  on_finished_ = std::move(callback);
+}
+
+FrameLoopCounters FrameLoop::counters() const {
+  const std::lock_guard lock(mutex_);
+  return counters_;
+}
+
+void FrameLoop::produce_frame() {
+  const auto started = Clock::now();
+  const FrameRequest request{next_sequence_++, broadcaster_.any_wants_speed()};
+  const EncodedFrame frame = source_.next_frame(request);
+  broadcaster_.publish(frame);
+  const double busy = std::chrono::duration<double>(Clock::now() - started).count();
+  const std::lock_guard lock(mutex_);
+  ++counters_.frames;
+  counters_.sim_advanced += frame_interval_;
+  counters_.sim_time = frame.sim_time;
+  counters_.encode_seconds += frame.encode_seconds;
+  counters_.busy_seconds += busy;
+}
+
+void FrameLoop::apply(const ControlRequest& request, const ControlDone& done) {
+  ControlResult result;
+  switch (request.action) {
+    case wire::ControlAction::Pause:
+      paused_ = true;
+      break;
+    case wire::ControlAction::Resume:
+      paused_ = false;
+      break;
+    case wire::ControlAction::Step:
+      paused_ = true;
+      produce_frame();
+      break;
+    case wire::ControlAction::Reset:
+      source_.reset();
+      break;
+    case wire::ControlAction::Seek:
+      if (!source_.seek(request.seek_time)) {
+        result.accepted = false;
+        result.error = "this frame source cannot seek";
+      }
+      break;
+    default:
+      result.accepted = false;
+      result.error = "unknown control action";
+      break;
+  }
+  result.sim_time = source_.sim_time();
+  result.paused = paused_;
+  {
+    const std::lock_guard lock(mutex_);
+    counters_.paused = paused_;
+    counters_.sim_time = result.sim_time;
+  }
+  if (done) done(result);
+}
+
+void FrameLoop::run() {
+  const auto interval = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(frame_interval_));
+  auto deadline = Clock::now();
+  for (;;) {
+    std::deque<std::pair<ControlRequest, ControlDone>> commands;
+    {
+      std::unique_lock lock(mutex_);
+      const auto ready = [&] {
+        if (stop_requested_ || !commands_.empty()) return true;
+        if (paused_) return false;
+        return options_.pacing == Pacing::max || Clock::now() >= deadline;
+      };
+      if (paused_ || options_.pacing == Pacing::max)
+        wake_.wait(lock, ready);
+      else
+        wake_.wait_until(lock, deadline, ready);
+      if (stop_requested_) return;
+      commands.swap(commands_);
+    }
+    if (!commands.empty()) {
+      const bool was_paused = paused_;
+      for (const auto& [request, done] : commands) apply(request, done);
+      if (was_paused && !paused_) deadline = Clock::now();
+      continue;
+    }
+    if (paused_ || (options_.pacing == Pacing::realtime && Clock::now() < deadline)) continue;
+
+    const bool duration_over =
+        options_.duration > 0 && source_.sim_time() + 0.5 * frame_interval_ >= options_.duration;
+    if (duration_over || source_.finished()) {
+      if (!options_.loop) {
+        std::function<void()> finished;
+        {
+          const std::lock_guard lock(mutex_);
+          counters_.finished = true;
+          finished = on_finished_;
+        }
+        if (finished) finished();
+        return;
+      }
+      source_.reset();
+    }
+    produce_frame();
+    deadline += interval;
+    // Behind by more than a frame: do not burst to catch up, the real-time factor shows it.
+    if (const auto now = Clock::now(); deadline + interval < now) deadline = now;
+  }
+}
+
+}  // namespace fluidcast::net

@@ -1,0 +1,54 @@
+#pragma once
+/// The interface between whatever produces frames (the live SPH solver, a replay, the synthetic
+/// test source) and the streaming side. The FrameLoop drives a source on the simulation thread.
+
+#include <cstdint>
+
+#include "protocol/buffer.hpp"
+#include "protocol/messages.hpp"
+
+namespace fluidcast::net {
+
+/// What the subscribers asked for, so that a source encodes only the variants someone needs.
+struct FrameRequest {
+  /// Sequence number to stamp on the frame (the FrameLoop counts; it never goes back).
+  std::uint64_t sequence = 0;
+  /// Also encode a variant with per-particle speed (some client sent Extras::Speed).
+  bool with_speed = false;
+};
+
+/// One simulation output, encoded once into shared immutable buffers.
+struct EncodedFrame {
+  std::uint64_t sequence = 0;
+  double sim_time = 0;
+  /// The frame without extras; never null for a produced frame.
+  SharedBuffer plain;
+  /// The frame with Extras::Speed, or null when nobody asked for it.
+  SharedBuffer with_speed;
+  /// Wall time spent encoding (both variants), seconds.
+  double encode_seconds = 0;
+  /// The buffer a subscriber that wants (or not) speed receives.
+  [[nodiscard]] const SharedBuffer& variant(bool want_speed) const {
+    return want_speed && with_speed ? with_speed : plain;
+  }
+};
+
+/// Produces the frames of one scene. Called from the simulation thread only.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  /// The scene as clients see it (sent in Welcome).
+  [[nodiscard]] virtual SceneInfoData scene_info() const = 0;
+  /// Advances by one frame interval (1 / frame_rate simulated seconds) and encodes the result.
+  [[nodiscard]] virtual EncodedFrame next_frame(const FrameRequest& request) = 0;
+  /// Simulated time of the last produced frame (0 before the first).
+  [[nodiscard]] virtual double sim_time() const = 0;
+  /// Back to the initial state; the next frame is the first one again (sequence continues).
+  virtual void reset() = 0;
+  /// Jumps to a simulated time (replays); false when the source cannot seek.
+  virtual bool seek(double /*sim_time*/) { return false; }
+  /// True when the source has nothing more to give (end of a replay).
+  [[nodiscard]] virtual bool finished() const { return false; }
+};
+
+}  // namespace fluidcast::net

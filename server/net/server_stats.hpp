@@ -1,0 +1,57 @@
+#pragma once
+/// The server's periodic stats: rates computed from two snapshots of the FrameLoop and
+/// StreamServer counters, written as one spdlog line and optionally as a JSON line.
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "net/frame_loop.hpp"
+#include "net/stream_server.hpp"
+
+namespace fluidcast::net {
+
+/// Rates over one stats interval.
+struct StatsInterval {
+  double wall_seconds = 0;
+  double sim_time = 0;
+  double steps_per_second = 0;
+  /// Simulated seconds per wall second (1 = keeps real time; below 1 = falling behind).
+  double real_time_factor = 0;
+  double frames_out_per_second = 0;
+  double megabytes_per_second = 0;
+  double encode_ms_per_frame = 0;
+  std::size_t clients = 0;
+  std::uint64_t drops = 0;
+  std::uint64_t drops_total = 0;
+  bool paused = false;
+};
+
+/// Samples the counters and reports each interval.
+class ServerStats {
+ public:
+  /// `json_path` empty: no JSON lines. Throws std::runtime_error naming the file when it cannot
+  /// be opened for appending.
+  ServerStats(const FrameLoop& loop, const StreamServer& server, const std::string& json_path);
+
+  /// Rates since the previous call (or construction).
+  [[nodiscard]] StatsInterval sample();
+  /// Samples, logs one line and appends one JSON line.
+  void report();
+
+  /// "steps/s 60.0, real-time x1.00, frames out/s 120.0, clients 2, 1.9 MB/s, drops 0".
+  [[nodiscard]] static std::string format_line(const StatsInterval& s);
+  [[nodiscard]] static std::string to_json_line(const StatsInterval& s);
+
+ private:
+  const FrameLoop& loop_;
+  const StreamServer& server_;
+  std::unique_ptr<std::ofstream> json_;
+  std::string json_path_;
+  std::chrono::steady_clock::time_point last_time_;
+  FrameLoopCounters last_loop_;
+  StreamServerCounters last_server_;
+};
+
+}  // namespace fluidcast::net
