@@ -1,23 +1,208 @@
-// fluidcast-server: steps an SPH scene and streams its frames to any number of viewers.
+// fluidcast-server: steps a scene and streams its frames to any number of viewers.
+#include <asio/io_context.hpp>
+#include <asio/post.hpp>
+#include <asio/ip/address.hpp>
+#include <asio/signal_set.hpp>
+#include <asio/steady_timer.hpp>
+#include <chrono>
+#include <csignal>
+#include <functional>
+#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
+#include "net/auth_token.hpp"
+#include "net/broadcaster.hpp"
+#include "net/frame_loop.hpp"
+#include "net/server_stats.hpp"
+#include "net/stream_server.hpp"
+#include "net/synthetic_source.hpp"
 #include "protocol/protocol.hpp"
+
+namespace {
+
+using namespace fluidcast;
+
+struct ServerArgs {
+  std::string scene = "synthetic:4096";
+  std::string bind = "127.0.0.1";
+  std::uint16_t port = kDefaultPort;
+  std::string pace = "realtime";
+  double duration = 0;
+  bool loop = false;
+  int threads = 0;
+  std::size_t max_clients = 32;
+  std::size_t queue_depth = 3;
+  bool allow_control = false;
+  std::string token_file;
+  bool insecure = false;
+  std::string encoding = "f32";
+  std::string stats_json;
+  double stats_interval = 5;
+  float frame_rate = 60;
+  int handshake_timeout_ms = 5000;
+  int write_timeout_ms = 5000;
+};
+
+// The frame source for a scene name. Only the synthetic source exists in server/net; the live
+// SPH source and the replay source plug in here.
+std::unique_ptr<net::FrameSource> make_source(const ServerArgs& args) {
+  const std::size_t synthetic = net::SyntheticSource::parse_scene_name(args.scene);
+  if (synthetic == 0)
+    throw std::runtime_error("--scene '" + args.scene +
+                             "': unknown scene (this build knows synthetic:N only)");
+  net::SyntheticOptions options;
+  options.particle_count = synthetic;
+  options.frame_rate = args.frame_rate;
+  options.encoding = args.encoding == "q16" ? wire::Encoding::Q16 : wire::Encoding::F32;
+  return std::make_unique<net::SyntheticSource>(options);
+}
+
+bool is_loopback(const std::string& bind) {
+  std::error_code ec;
+  const auto address = asio::ip::make_address(bind, ec);
+  return !ec && address.is_loopback();
+}
+
+int run(const ServerArgs& args) {
+  if (!(args.frame_rate > 0)) throw std::runtime_error("--frame-rate must be > 0");
+  if (args.max_clients == 0) throw std::runtime_error("--max-clients must be >= 1");
+  if (args.queue_depth == 0) throw std::runtime_error("--queue-depth must be >= 1");
+  std::string token;
+  if (!args.token_file.empty()) token = net::read_token_file(args.token_file);
+  if (token.empty() && !is_loopback(args.bind) && !args.insecure)
+    throw std::runtime_error("--bind " + args.bind +
+                             " is not a loopback address: give --token-file F (or state --insecure)");
+
+  auto source = make_source(args);
+  net::Broadcaster broadcaster(source->scene_info());
+  net::FrameLoopOptions loop_options;
+  loop_options.pacing = args.pace == "max" ? net::Pacing::max : net::Pacing::realtime;
+  loop_options.duration = args.duration;
+  loop_options.loop = args.loop;
+  net::FrameLoop loop(*source, broadcaster, loop_options);
+
+  asio::io_context io(1);
+  net::StreamServerOptions server_options;
+  server_options.bind_address = args.bind;
+  server_options.port = args.port;
+  server_options.max_clients = args.max_clients;
+  server_options.session.queue_depth = args.queue_depth;
+  server_options.session.token = token;
+  server_options.session.handshake_timeout = std::chrono::milliseconds(args.handshake_timeout_ms);
+  server_options.session.write_timeout = std::chrono::milliseconds(args.write_timeout_ms);
+  net::StreamServer server(io, broadcaster, server_options,
+                           args.allow_control ? loop.control_handler() : net::ControlHandler{});
+  server.start();
+  net::ServerStats stats(loop, server, args.stats_json);
+
+  const auto scene = broadcaster.scene_info();
+  const std::string address =
+      args.bind.find(':') != std::string::npos ? "[" + args.bind + "]" : args.bind;
+  fmt::print("fluidcast-server: scene '{}', {} particles, {} frames/s, encoding {}\n",
+             scene.scene_name, scene.particle_count, scene.frame_rate, args.encoding);
+  fmt::print("listening on {}:{}{}\n", address, server.port(),
+             args.allow_control ? " (control allowed)" : "");
+  fmt::print("attach a viewer: fluidcast-viewer --host {} --port {}{}\n", args.bind, server.port(),
+             args.token_file.empty() ? "" : " --token-file " + args.token_file);
+  std::fflush(stdout);
+
+  // Shutdown: stop accepting, Bye to everyone, close within 2 s.
+  asio::steady_timer shutdown_timer(io);
+  bool shutting_down = false;
+  auto begin_shutdown = [&](const std::string& reason) {
+    if (shutting_down) return;
+    shutting_down = true;
+    spdlog::info("shutting down: {}", reason);
+    loop.stop();
+    server.shutdown(reason);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
+    std::function<void()> poll = [&, deadline] {
+      if (server.sessions().empty() || std::chrono::steady_clock::now() >= deadline) {
+        io.stop();
+        return;
+      }
+      shutdown_timer.expires_after(std::chrono::milliseconds(10));
+      shutdown_timer.async_wait([&](const std::error_code&) { poll(); });
+    };
+    poll();
+  };
+  asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const std::error_code& ec, int signal) {
+    if (!ec) begin_shutdown(signal == SIGINT ? "server interrupted (SIGINT)" : "server terminated (SIGTERM)");
+  });
+  loop.on_finished([&] { asio::post(io, [&] { begin_shutdown("the scene is over"); }); });
+
+  asio::steady_timer stats_timer(io);
+  std::function<void()> schedule_stats = [&] {
+    stats_timer.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(args.stats_interval)));
+    stats_timer.async_wait([&](const std::error_code& ec) {
+      if (ec || shutting_down) return;
+      stats.report();
+      schedule_stats();
+    });
+  };
+  schedule_stats();
+
+  loop.start();
+  io.run();
+  loop.stop();
+  stats.report();
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"fluidcast-server: simulates a fluid with SPH and streams the particles over TCP "
                "to fluidcast viewers and headless clients."};
+  ServerArgs args;
   std::string log_level = "info";
-  std::string bind = "127.0.0.1";
-  std::uint16_t port = fluidcast::kDefaultPort;
   fluidcast::app::add_log_level_option(app, log_level);
-  app.add_option("--bind", bind, "Address to listen on (loopback by default)")->capture_default_str();
-  app.add_option("--port", port, "TCP port to listen on")->capture_default_str();
+  app.add_option("--scene", args.scene, "Scene file or built-in name (synthetic:N = test source)")
+      ->capture_default_str();
+  app.add_option("--bind", args.bind, "Address to listen on (loopback by default)")->capture_default_str();
+  app.add_option("--port", args.port, "TCP port to listen on (0 = any free port)")->capture_default_str();
+  app.add_option("--pace", args.pace, "Frame pacing: realtime or max")
+      ->check(CLI::IsMember({"realtime", "max"}))
+      ->capture_default_str();
+  app.add_option("--duration", args.duration, "Simulated seconds to run, 0 = forever")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--loop", args.loop, "Restart the scene when --duration is over");
+  app.add_option("--threads", args.threads, "Solver threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--max-clients", args.max_clients, "Most clients at once")->capture_default_str();
+  app.add_option("--queue-depth", args.queue_depth, "Frames queued per client before the oldest is dropped")
+      ->capture_default_str();
+  app.add_flag("--allow-control", args.allow_control, "Let clients pause, resume, step and reset");
+  app.add_option("--token-file", args.token_file, "File whose first line is the token clients must send");
+  app.add_flag("--insecure", args.insecure, "Allow a non-loopback --bind without a token");
+  app.add_option("--encoding", args.encoding, "Particle encoding: f32 or q16")
+      ->check(CLI::IsMember({"f32", "q16"}))
+      ->capture_default_str();
+  app.add_option("--stats-json", args.stats_json, "Append each stats line as JSON to this file");
+  app.add_option("--stats-interval", args.stats_interval, "Seconds between stats lines")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--frame-rate", args.frame_rate, "Frames per simulated second (synthetic scenes)")
+      ->capture_default_str();
+  app.add_option("--handshake-timeout-ms", args.handshake_timeout_ms, "Time a client has to send Hello")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--write-timeout-ms", args.write_timeout_ms,
+                 "Time one write may take before a client that stopped reading is dropped")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
-  spdlog::error("the simulation server is not built yet");
-  return 2;
+  try {
+    return run(args);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
 }

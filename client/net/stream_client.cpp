@@ -1,0 +1,394 @@
+#include "net/stream_client.hpp"
+
+#include <algorithm>
+#include <asio/connect.hpp>
+#include <asio/executor_work_guard.hpp>
+#include <asio/io_context.hpp>
+#include <asio/ip/tcp.hpp>
+#include <asio/post.hpp>
+#include <asio/steady_timer.hpp>
+#include <asio/write.hpp>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "protocol/message_parser.hpp"
+
+namespace fluidcast::client {
+
+const char* state_name(ClientState state) {
+  switch (state) {
+    case ClientState::idle: return "idle";
+    case ClientState::connecting: return "connecting";
+    case ClientState::streaming: return "streaming";
+    case ClientState::server_gone: return "server gone";
+    case ClientState::rejected: return "rejected";
+    case ClientState::stopped: return "stopped";
+  }
+  return "unknown";
+}
+
+/// The I/O thread and everything it owns; all members below are touched on that thread only.
+class StreamClient::Connection {
+ public:
+  explicit Connection(StreamClient& owner)
+      : owner_(owner),
+        work_(asio::make_work_guard(io_)),
+        resolver_(io_),
+        socket_(io_),
+        timer_(io_),
+        read_buffer_(256 * 1024) {}
+
+  void start() {
+    asio::post(io_, [this] { connect(); });
+    thread_ = std::thread([this] { io_.run(); });
+  }
+
+  void stop() {
+    asio::post(io_, [this] {
+      stopped_ = true;
+      if (welcomed_ && socket_.is_open()) {
+        // Best effort, never blocking: a Bye that does not fit the socket buffer is skipped.
+        std::error_code ignored;
+        socket_.non_blocking(true, ignored);
+        const auto bye = encode_bye("client stopped");
+        socket_.write_some(asio::buffer(bye->bytes().data(), bye->bytes().size()), ignored);
+      }
+      close_socket();
+      timer_.cancel();
+      resolver_.cancel();
+      work_.reset();
+    });
+    if (thread_.joinable()) thread_.join();
+  }
+
+  void send(SharedBuffer message) {
+    asio::post(io_, [this, message = std::move(message)] {
+      if (!welcomed_ || !socket_.is_open()) return;
+      writes_.push_back(message);
+      if (writes_.size() == 1) write_next();
+    });
+  }
+
+ private:
+  std::string where() const { return owner_.options_.host + ":" + std::to_string(owner_.options_.port); }
+
+  void connect() {
+    if (stopped_) return;
+    owner_.set_state(ClientState::connecting);
+    const auto generation = ++generation_;
+    timer_.expires_after(owner_.options_.connect_timeout);
+    timer_.async_wait([this, generation](const std::error_code& ec) {
+      if (ec || generation != generation_) return;
+      lost(welcomed_ ? "timed out" : "no Welcome within the connect timeout");
+    });
+    resolver_.async_resolve(
+        owner_.options_.host, std::to_string(owner_.options_.port),
+        [this, generation](const std::error_code& ec, asio::ip::tcp::resolver::results_type results) {
+          if (generation != generation_ || stopped_) return;
+          if (ec) return lost("cannot resolve " + where() + ": " + ec.message());
+          asio::async_connect(socket_, results,
+                              [this, generation](const std::error_code& cec, const auto&) {
+                                if (generation != generation_ || stopped_) return;
+                                if (cec) return lost("cannot connect to " + where() + ": " + cec.message());
+                                connected();
+                              });
+        });
+  }
+
+  void connected() {
+    std::error_code ignored;
+    socket_.set_option(asio::ip::tcp::no_delay(true), ignored);
+    parser_ = std::make_unique<MessageParser>(ParserLimits{owner_.options_.max_message_bytes, 16, 64});
+    last_sequence_ = 0;
+    HelloData hello;
+    hello.client_name = owner_.options_.client_name;
+    hello.want_extras = owner_.options_.want_extras;
+    hello.token = owner_.options_.token;
+    writes_.clear();
+    writes_.push_back(encode_hello(hello));
+    write_next();
+    read();
+  }
+
+  void write_next() {
+    const auto generation = generation_;
+    const auto bytes = writes_.front()->bytes();
+    asio::async_write(socket_, asio::buffer(bytes.data(), bytes.size()),
+                      [this, generation](const std::error_code& ec, std::size_t) {
+                        if (generation != generation_ || stopped_) return;
+                        if (ec) return lost("write to " + where() + " failed: " + ec.message());
+                        writes_.pop_front();
+                        if (!writes_.empty()) write_next();
+                      });
+  }
+
+  void read() {
+    const auto generation = generation_;
+    socket_.async_read_some(
+        asio::buffer(read_buffer_), [this, generation](const std::error_code& ec, std::size_t n) {
+          if (generation != generation_ || stopped_) return;
+          if (ec) {
+            return lost(ec == asio::error::eof ? "the server closed the connection"
+                                               : "read from " + where() + " failed: " + ec.message());
+          }
+          {
+            const std::lock_guard lock(owner_.mutex_);
+            owner_.stats_.bytes_received += n;
+          }
+          parser_->feed(std::span<const std::uint8_t>(read_buffer_.data(), n));
+          for (;;) {
+            auto next = parser_->next();
+            if (next.status == ParseStatus::need_more) break;
+            if (next.status == ParseStatus::bad)
+              return lost("bad message from " + where() + ": " + next.error);
+            if (!handle(*next.message, next.bytes)) return;
+          }
+          read();
+        });
+  }
+
+  // false when the connection ended.
+  bool handle(const wire::Message& message, std::span<const std::uint8_t> bytes) {
+    switch (message.payload_type()) {
+      case wire::Payload::Welcome: {
+        const auto* welcome = message.payload_as_Welcome();
+        if (welcomed_ || welcome->scene() == nullptr) {
+          lost("unexpected or empty Welcome from " + where());
+          return false;
+        }
+        welcomed_ = true;
+        timer_.cancel();
+        backoff_ = owner_.options_.reconnect.initial_delay;
+        {
+          const std::lock_guard lock(owner_.mutex_);
+          owner_.scene_ = to_scene_info_data(*welcome->scene());
+          ++owner_.stats_.connections;
+        }
+        spdlog::info("connected to {}", where());
+        owner_.set_state(ClientState::streaming);
+        return true;
+      }
+      case wire::Payload::Frame: {
+        if (!welcomed_) {
+          lost("Frame before Welcome from " + where());
+          return false;
+        }
+        const auto* frame = message.payload_as_Frame();
+        ReceivedFrame received;
+        received.receive_time_ns = wall_clock_ns();
+        received.sequence = frame->sequence();
+        received.buffer = std::make_shared<const Buffer>(
+            std::vector<std::uint8_t>(bytes.begin(), bytes.end()));
+        const double latency_ms =
+            static_cast<double>(received.receive_time_ns - frame->send_time_ns()) / 1e6;
+        {
+          const std::lock_guard lock(owner_.mutex_);
+          auto& s = owner_.stats_;
+          ++s.frames_received;
+          if (last_sequence_ != 0 && received.sequence > last_sequence_ + 1)
+            s.sequence_gaps += received.sequence - last_sequence_ - 1;
+          s.last_sequence = received.sequence;
+          s.latency_last_ms = latency_ms;
+          s.latency_max_ms = std::max(s.latency_max_ms, latency_ms);
+          owner_.latency_sum_ms_ += latency_ms;
+          s.latency_mean_ms = owner_.latency_sum_ms_ / static_cast<double>(s.frames_received);
+          const std::size_t cap = std::max<std::size_t>(1, owner_.options_.latency_samples);
+          if (s.recent_latency_ms.size() < cap) {
+            s.recent_latency_ms.push_back(latency_ms);
+          } else {
+            s.recent_latency_ms[owner_.latency_next_] = latency_ms;
+            owner_.latency_next_ = (owner_.latency_next_ + 1) % cap;
+          }
+        }
+        last_sequence_ = std::max(last_sequence_, received.sequence);
+        owner_.mailbox_.publish(std::move(received));
+        return true;
+      }
+      case wire::Payload::ControlAck: {
+        const auto* ack = message.payload_as_ControlAck();
+        {
+          const std::lock_guard lock(owner_.mutex_);
+          owner_.acks_.push_back({ack->request_id(), ack->action(), ack->sim_time(), ack->paused()});
+          if (owner_.acks_.size() > 64) owner_.acks_.pop_front();
+        }
+        owner_.changed_.notify_all();
+        return true;
+      }
+      case wire::Payload::Error: {
+        const auto* error = message.payload_as_Error();
+        ServerError e{error->code(), error->message() ? error->message()->str() : std::string{}};
+        spdlog::warn("server {} says: {}", where(), e.message);
+        {
+          const std::lock_guard lock(owner_.mutex_);
+          owner_.server_error_ = e;
+        }
+        owner_.changed_.notify_all();
+        if (e.code == wire::ErrorCode::Unauthorized || e.code == wire::ErrorCode::VersionMismatch) {
+          rejected_ = true;
+          lost("refused by " + where() + ": " + e.message);
+          return false;
+        }
+        return true;  // the server closes the connection itself when the error is fatal
+      }
+      case wire::Payload::Bye: {
+        const auto* bye = message.payload_as_Bye();
+        const std::string reason = bye->reason() ? bye->reason()->str() : std::string{};
+        {
+          const std::lock_guard lock(owner_.mutex_);
+          owner_.bye_reason_ = reason;
+        }
+        lost("the server said Bye: " + reason);
+        return false;
+      }
+      default:
+        lost("unexpected " + std::string(payload_name(message.payload_type())) + " from " + where());
+        return false;
+    }
+  }
+
+  void lost(const std::string& reason) {
+    if (stopped_) return;
+    ++generation_;
+    close_socket();
+    timer_.cancel();
+    {
+      const std::lock_guard lock(owner_.mutex_);
+      owner_.disconnect_reason_ = reason;
+    }
+    const bool was_streaming = welcomed_;
+    welcomed_ = false;
+    if (was_streaming) spdlog::info("disconnected from {}: {}", where(), reason);
+    if (rejected_) {
+      owner_.set_state(ClientState::rejected);
+      return;
+    }
+    owner_.set_state(ClientState::server_gone);
+    const auto& policy = owner_.options_.reconnect;
+    if (!policy.enabled) return;
+    const auto generation = generation_;
+    timer_.expires_after(backoff_);
+    backoff_ = std::min(policy.max_delay,
+                        std::chrono::milliseconds(static_cast<std::int64_t>(
+                            static_cast<double>(backoff_.count()) * std::max(1.0, policy.factor))));
+    timer_.async_wait([this, generation](const std::error_code& ec) {
+      if (!ec && generation == generation_) connect();
+    });
+  }
+
+  void close_socket() {
+    std::error_code ignored;
+    socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
+    socket_.close(ignored);
+    writes_.clear();
+  }
+
+  StreamClient& owner_;
+  asio::io_context io_;
+  asio::executor_work_guard<asio::io_context::executor_type> work_;
+  asio::ip::tcp::resolver resolver_;
+  asio::ip::tcp::socket socket_;
+  asio::steady_timer timer_;
+  std::vector<std::uint8_t> read_buffer_;
+  std::unique_ptr<MessageParser> parser_;
+  std::deque<SharedBuffer> writes_;
+  std::uint64_t generation_ = 0;
+  std::uint64_t last_sequence_ = 0;
+  std::chrono::milliseconds backoff_{owner_.options_.reconnect.initial_delay};
+  bool welcomed_ = false;
+  bool rejected_ = false;
+  bool stopped_ = false;
+  std::thread thread_;
+};
+
+StreamClient::StreamClient(ClientOptions options) : options_(std::move(options)) {}
+
+StreamClient::~StreamClient() { stop(); }
+
+void StreamClient::start() {
+  if (connection_) return;
+  connection_ = std::make_unique<Connection>(*this);
+  connection_->start();
+}
+
+void StreamClient::stop() {
+  if (!connection_) return;
+  connection_->stop();
+  connection_.reset();
+  set_state(ClientState::stopped);
+}
+
+void StreamClient::set_state(ClientState state) {
+  {
+    const std::lock_guard lock(mutex_);
+    state_ = state;
+  }
+  changed_.notify_all();
+}
+
+ClientState StreamClient::state() const {
+  const std::lock_guard lock(mutex_);
+  return state_;
+}
+
+bool StreamClient::wait_for_state(ClientState state, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(mutex_);
+  return changed_.wait_for(lock, timeout, [&] { return state_ == state; });
+}
+
+std::optional<SceneInfoData> StreamClient::scene_info() const {
+  const std::lock_guard lock(mutex_);
+  return scene_;
+}
+
+std::optional<ReceivedFrame> StreamClient::latest_frame() { return mailbox_.take(); }
+
+ClientStats StreamClient::stats() const {
+  const std::lock_guard lock(mutex_);
+  ClientStats s = stats_;
+  // Oldest first.
+  if (s.recent_latency_ms.size() == std::max<std::size_t>(1, options_.latency_samples))
+    std::rotate(s.recent_latency_ms.begin(),
+                s.recent_latency_ms.begin() + static_cast<std::ptrdiff_t>(latency_next_),
+                s.recent_latency_ms.end());
+  return s;
+}
+
+std::uint32_t StreamClient::send_control(wire::ControlAction action, double seek_time) {
+  std::uint32_t id = 0;
+  {
+    const std::lock_guard lock(mutex_);
+    id = next_request_id_++;
+  }
+  if (connection_) connection_->send(encode_control(action, seek_time, id));
+  return id;
+}
+
+std::optional<ControlAckData> StreamClient::wait_for_control_ack(
+    std::uint32_t request_id, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(mutex_);
+  std::optional<ControlAckData> found;
+  changed_.wait_for(lock, timeout, [&] {
+    for (const auto& ack : acks_)
+      if (ack.request_id == request_id) found = ack;
+    return found.has_value();
+  });
+  return found;
+}
+
+std::optional<ServerError> StreamClient::last_server_error() const {
+  const std::lock_guard lock(mutex_);
+  return server_error_;
+}
+
+std::string StreamClient::last_disconnect_reason() const {
+  const std::lock_guard lock(mutex_);
+  return disconnect_reason_;
+}
+
+std::optional<std::string> StreamClient::bye_reason() const {
+  const std::lock_guard lock(mutex_);
+  return bye_reason_;
+}
+
+}  // namespace fluidcast::client

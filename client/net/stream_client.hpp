@@ -1,0 +1,146 @@
+#pragma once
+/// The client side of a fluidcast stream, shared by the viewer and the headless client:
+/// connects (IPv4 or IPv6, optional token), handshakes, runs its I/O on its own thread, hands
+/// the newest frame to the render loop through a mailbox that never blocks, counts frames,
+/// sequence gaps and latency, and reconnects with backoff when the server goes away.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "net/frame_mailbox.hpp"
+#include "protocol/messages.hpp"
+#include "protocol/protocol.hpp"
+
+namespace fluidcast::client {
+
+/// Where a StreamClient stands, for a viewer to show.
+enum class ClientState {
+  idle,         ///< not started
+  connecting,   ///< resolving, connecting or waiting for Welcome
+  streaming,    ///< Welcome received, frames arrive
+  server_gone,  ///< the connection ended (Bye, error, reset); reconnecting if enabled
+  rejected,     ///< the server refused us for good (bad token, protocol version)
+  stopped       ///< stop() was called
+};
+
+/// A readable name for a state ("streaming", "server gone", ...).
+[[nodiscard]] const char* state_name(ClientState state);
+
+/// When and how often to reconnect.
+struct ReconnectPolicy {
+  bool enabled = true;
+  std::chrono::milliseconds initial_delay{200};
+  std::chrono::milliseconds max_delay{5000};
+  double factor = 2.0;
+};
+
+/// Settings of a StreamClient.
+struct ClientOptions {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = kDefaultPort;
+  std::string token;
+  std::string client_name = "fluidcast-client";
+  /// wire::Extras bit flags.
+  std::uint32_t want_extras = 0;
+  std::size_t max_message_bytes = kMaxServerMessageBytes;
+  ReconnectPolicy reconnect;
+  /// Time for connecting, and again for the Welcome.
+  std::chrono::milliseconds connect_timeout{3000};
+  /// Latency samples kept for stats().recent_latency_ms.
+  std::size_t latency_samples = 1024;
+};
+
+/// A control request's acknowledgement as plain data.
+struct ControlAckData {
+  std::uint32_t request_id = 0;
+  wire::ControlAction action = wire::ControlAction::Pause;
+  double sim_time = 0;
+  bool paused = false;
+};
+
+/// An Error message the server sent.
+struct ServerError {
+  wire::ErrorCode code = wire::ErrorCode::None;
+  std::string message;
+};
+
+/// Counters since start().
+struct ClientStats {
+  std::uint64_t frames_received = 0;
+  /// Frames missing between consecutive received sequence numbers (dropped by the server).
+  std::uint64_t sequence_gaps = 0;
+  std::uint64_t bytes_received = 0;
+  /// Successful handshakes (1 + reconnections).
+  std::uint64_t connections = 0;
+  std::uint64_t last_sequence = 0;
+  /// Receive time minus the frame's send time, milliseconds.
+  double latency_last_ms = 0;
+  double latency_mean_ms = 0;
+  double latency_max_ms = 0;
+  /// The most recent latencies, oldest first.
+  std::vector<double> recent_latency_ms;
+};
+
+/// One stream from one server. All methods are thread-safe.
+class StreamClient {
+ public:
+  explicit StreamClient(ClientOptions options);
+  ~StreamClient();
+  StreamClient(const StreamClient&) = delete;
+  StreamClient& operator=(const StreamClient&) = delete;
+
+  /// Starts the I/O thread and the first connection attempt.
+  void start();
+  /// Says Bye if connected, closes and joins the I/O thread (idempotent).
+  void stop();
+
+  [[nodiscard]] ClientState state() const;
+  /// Waits (up to `timeout`) until the client is in `state`; true if it got there.
+  bool wait_for_state(ClientState state, std::chrono::milliseconds timeout) const;
+  /// The scene of the current (or last) connection, once Welcome arrived.
+  [[nodiscard]] std::optional<SceneInfoData> scene_info() const;
+  /// The newest frame not returned before, or nothing. Never blocks.
+  [[nodiscard]] std::optional<ReceivedFrame> latest_frame();
+  [[nodiscard]] ClientStats stats() const;
+  /// Sends a Control message (when streaming); returns its request id.
+  std::uint32_t send_control(wire::ControlAction action, double seek_time = 0);
+  /// Waits for the ControlAck of `request_id`.
+  [[nodiscard]] std::optional<ControlAckData> wait_for_control_ack(
+      std::uint32_t request_id, std::chrono::milliseconds timeout) const;
+  /// The last Error the server sent, if any.
+  [[nodiscard]] std::optional<ServerError> last_server_error() const;
+  /// Why the last connection ended or failed (empty while none did).
+  [[nodiscard]] std::string last_disconnect_reason() const;
+  /// The server's Bye reason, if it said Bye.
+  [[nodiscard]] std::optional<std::string> bye_reason() const;
+
+ private:
+  class Connection;
+  void set_state(ClientState state);
+
+  ClientOptions options_;
+  FrameMailbox mailbox_;
+  std::unique_ptr<Connection> connection_;
+
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  ClientState state_ = ClientState::idle;
+  std::optional<SceneInfoData> scene_;
+  ClientStats stats_;
+  double latency_sum_ms_ = 0;
+  std::size_t latency_next_ = 0;
+  std::deque<ControlAckData> acks_;
+  std::optional<ServerError> server_error_;
+  std::string disconnect_reason_;
+  std::optional<std::string> bye_reason_;
+  std::uint32_t next_request_id_ = 1;
+};
+
+}  // namespace fluidcast::client
