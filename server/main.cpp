@@ -21,6 +21,8 @@
 #include "net/server_stats.hpp"
 #include "net/stream_server.hpp"
 #include "net/synthetic_source.hpp"
+#include "scene/scene.hpp"
+#include "sources/live_source.hpp"
 #include "protocol/protocol.hpp"
 
 namespace {
@@ -28,7 +30,7 @@ namespace {
 using namespace fluidcast;
 
 struct ServerArgs {
-  std::string scene = "synthetic:4096";
+  std::string scene = scene::kDefaultSceneName;
   std::string bind = "127.0.0.1";
   std::uint16_t port = kDefaultPort;
   std::string pace = "realtime";
@@ -48,18 +50,19 @@ struct ServerArgs {
   int write_timeout_ms = 5000;
 };
 
-// The frame source for a scene name. Only the synthetic source exists in server/net; the live
-// SPH source and the replay source plug in here.
+// The frame source for --scene: a scene file or built-in scene name runs the SPH simulation;
+// "synthetic:N" is the diagnostic source of N particles on analytic paths.
 std::unique_ptr<net::FrameSource> make_source(const ServerArgs& args) {
-  const std::size_t synthetic = net::SyntheticSource::parse_scene_name(args.scene);
-  if (synthetic == 0)
-    throw std::runtime_error("--scene '" + args.scene +
-                             "': unknown scene (this build knows synthetic:N only)");
-  net::SyntheticOptions options;
-  options.particle_count = synthetic;
-  options.frame_rate = args.frame_rate;
-  options.encoding = args.encoding == "q16" ? wire::Encoding::Q16 : wire::Encoding::F32;
-  return std::make_unique<net::SyntheticSource>(options);
+  const auto encoding = args.encoding == "q16" ? wire::Encoding::Q16 : wire::Encoding::F32;
+  if (const std::size_t synthetic = net::SyntheticSource::parse_scene_name(args.scene); synthetic > 0) {
+    net::SyntheticOptions options;
+    options.particle_count = synthetic;
+    options.frame_rate = args.frame_rate;
+    options.encoding = encoding;
+    return std::make_unique<net::SyntheticSource>(options);
+  }
+  return std::make_unique<sources::LiveSource>(scene::load_scene(args.scene),
+                                               sources::LiveSourceOptions{encoding, args.threads});
 }
 
 bool is_loopback(const std::string& bind) {
@@ -107,7 +110,7 @@ int run(const ServerArgs& args) {
              scene.scene_name, scene.particle_count, scene.frame_rate, args.encoding);
   fmt::print("listening on {}:{}{}\n", address, server.port(),
              args.allow_control ? " (control allowed)" : "");
-  fmt::print("attach a viewer: fluidcast-viewer --host {} --port {}{}\n", args.bind, server.port(),
+  fmt::print("attach a viewer: fluidcast-viewer --connect {}:{}{}\n", address, server.port(),
              args.token_file.empty() ? "" : " --token-file " + args.token_file);
   std::fflush(stdout);
 

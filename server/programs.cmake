@@ -1,4 +1,4 @@
 # The server-side programs. Included from server/CMakeLists.txt.
 add_executable(fluidcast-server main.cpp)
-target_link_libraries(fluidcast-server PRIVATE fluidcast::server_net fluidcast::protocol fluidcast::app
+target_link_libraries(fluidcast-server PRIVATE fluidcast::sources fluidcast::server_net fluidcast::protocol fluidcast::app
   fluidcast::warnings spdlog::spdlog CLI11::CLI11)
