@@ -1,0 +1,85 @@
+#include "surface/marching_cubes.hpp"
+
+#include <cmath>
+#include <unordered_map>
+
+#include "surface/marching_cubes_table.hpp"
+
+namespace fluidcast::surface {
+
+int cell_case(const FieldLattice& lattice, int i, int j, int k, float iso_level) {
+  int c = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    if (lattice.at(i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1)) >= iso_level) {
+      c |= 1 << corner;
+    }
+  }
+  return c;
+}
+
+std::vector<std::uint32_t> active_cells(const FieldLattice& lattice, float iso_level) {
+  std::vector<std::uint32_t> cells;
+  const auto p = lattice.points();
+  if (p[0] < 2 || p[1] < 2 || p[2] < 2) return cells;
+  for (int k = 0; k + 1 < p[2]; ++k) {
+    for (int j = 0; j + 1 < p[1]; ++j) {
+      for (int i = 0; i + 1 < p[0]; ++i) {
+        const int c = cell_case(lattice, i, j, k, iso_level);
+        if (c != 0 && c != 255) {
+          cells.push_back(static_cast<std::uint32_t>(i + (p[0] - 1) * (j + (p[1] - 1) * k)));
+        }
+      }
+    }
+  }
+  return cells;
+}
+
+TriangleMesh extract_isosurface(const FieldLattice& lattice, float iso_level) {
+  TriangleMesh mesh;
+  const auto p = lattice.points();
+  if (p[0] < 2 || p[1] < 2 || p[2] < 2) return mesh;
+  // One vertex per crossed lattice edge: key = lower point index * 3 + axis.
+  std::unordered_map<std::uint64_t, std::uint32_t> edge_vertex;
+  const auto vertex_on = [&](int i, int j, int k, int edge) -> std::uint32_t {
+    const auto& ec = kEdgeCorners[static_cast<std::size_t>(edge)];
+    const int a = ec[0], b = ec[1];
+    const int ai = i + (a & 1), aj = j + ((a >> 1) & 1), ak = k + ((a >> 2) & 1);
+    const int bi = i + (b & 1), bj = j + ((b >> 1) & 1), bk = k + ((b >> 2) & 1);
+    const int axis = (b ^ a) == 1 ? 0 : ((b ^ a) == 2 ? 1 : 2);
+    const std::uint64_t key = static_cast<std::uint64_t>(lattice.index(ai, aj, ak)) * 3u + static_cast<std::uint64_t>(axis);
+    const auto it = edge_vertex.find(key);
+    if (it != edge_vertex.end()) return it->second;
+    const float fa = lattice.at(ai, aj, ak);
+    const float fb = lattice.at(bi, bj, bk);
+    const float t = (iso_level - fa) / (fb - fa);
+    const auto pa = lattice.position(ai, aj, ak);
+    const auto pb = lattice.position(bi, bj, bk);
+    const auto ga = lattice.gradient(ai, aj, ak);
+    const auto gb = lattice.gradient(bi, bj, bk);
+    std::array<float, 3> pos{}, n{};
+    for (std::size_t d = 0; d < 3; ++d) {
+      pos[d] = pa[d] + t * (pb[d] - pa[d]);
+      n[d] = -(ga[d] + t * (gb[d] - ga[d]));
+    }
+    const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (len > 0) {
+      for (float& v : n) v /= len;
+    }
+    const auto id = static_cast<std::uint32_t>(mesh.vertices.size());
+    mesh.vertices.push_back(pos);
+    mesh.normals.push_back(n);
+    edge_vertex.emplace(key, id);
+    return id;
+  };
+  for (std::uint32_t cell : active_cells(lattice, iso_level)) {
+    const int cx = p[0] - 1, cy = p[1] - 1;
+    const int i = static_cast<int>(cell % static_cast<std::uint32_t>(cx));
+    const int j = static_cast<int>((cell / static_cast<std::uint32_t>(cx)) % static_cast<std::uint32_t>(cy));
+    const int k = static_cast<int>(cell / static_cast<std::uint32_t>(cx * cy));
+    const auto& row = kMarchingCubesTable.triangle_edges[static_cast<std::size_t>(cell_case(lattice, i, j, k, iso_level))];
+    for (std::size_t e = 0; row[e] >= 0; ++e) mesh.indices.push_back(vertex_on(i, j, k, row[e]));
+  }
+  return mesh;
+}
+
+}  // namespace fluidcast::surface
