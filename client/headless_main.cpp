@@ -1,20 +1,175 @@
-// fluidcast-headless: attaches to a fluidcast server and renders the stream as metaballs.
+// fluidcast-headless: renders received (or synthetic) frames off-screen through EGL and writes
+// PNGs, per-frame stats as JSON lines and, on request, the emitted triangles as PLY.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
+#include "frame_source_options.hpp"
+#include "gl/debug_output.hpp"
+#include "platform/egl_context.hpp"
+#include "render/metaball_renderer.hpp"
+#include "render/offscreen_target.hpp"
+#include "render/png_writer.hpp"
+
+namespace {
+
+using fluidcast::render::MetaballRenderer;
+
+bool write_ply(const std::string& path, const std::vector<MetaballRenderer::CapturedVertex>& vertices) {
+  std::ofstream out(path);
+  if (!out) return false;
+  out << "ply\nformat ascii 1.0\nelement vertex " << vertices.size()
+      << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\n"
+         "property float nz\nelement face "
+      << vertices.size() / 3 << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& v : vertices) {
+    out << v.position[0] << ' ' << v.position[1] << ' ' << v.position[2] << ' ' << v.normal[0] << ' ' << v.normal[1]
+        << ' ' << v.normal[2] << '\n';
+  }
+  for (std::size_t i = 0; i + 2 < vertices.size(); i += 3) out << "3 " << i << ' ' << i + 1 << ' ' << i + 2 << '\n';
+  return static_cast<bool>(out);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"fluidcast-headless: connects to a fluidcast server and draws the particles as "
-               "metaballs (marching cubes in a geometry shader)."};
+  CLI::App app{"fluidcast-headless: renders a fluidcast stream (or synthetic frames) off-screen as "
+               "metaballs (marching cubes in a geometry shader) and writes PNGs and stats."};
   std::string log_level = "info";
-  std::string connect = "127.0.0.1:7878";
+  fluidcast::client::FrameSourceOptions source_options;
+  int frames = 10;
+  std::string png_dir;
+  int every = 1;
+  int width = 640, height = 480;
+  int grid = 80;
+  std::string pipeline_name = "accelerated";
+  std::string field_name;
+  float iso_level = -1;
+  std::string stats_json;
+  std::string mesh_out;
   fluidcast::app::add_log_level_option(app, log_level);
-  app.add_option("--connect", connect, "Server to attach to, HOST:PORT")->capture_default_str();
+  fluidcast::client::add_frame_source_options(app, source_options);
+  app.add_option("--frames", frames, "Frames to render, then exit")->check(CLI::Range(1, 1'000'000));
+  app.add_option("--png-dir", png_dir, "Directory for frame_NNNNNN.png");
+  app.add_option("--every", every, "Write every K-th frame")->check(CLI::Range(1, 1'000'000));
+  app.add_option("--width", width, "Image width")->check(CLI::Range(16, 8192));
+  app.add_option("--height", height, "Image height")->check(CLI::Range(16, 8192));
+  app.add_option("--grid", grid, "Marching-cubes cells along the domain's longest side")->check(CLI::Range(2, 1024));
+  app.add_option("--pipeline", pipeline_name, "accelerated or seed")->check(CLI::IsMember({"accelerated", "seed"}));
+  app.add_option("--field", field_name, "compact, inverse_square or inverse_linear (default: the scene's)")
+      ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
+  app.add_option("--iso", iso_level, "Iso level (default: the scene's)");
+  app.add_option("--stats-json", stats_json, "Per-frame stats as JSON lines");
+  app.add_option("--mesh-out", mesh_out, "Directory for the emitted triangles as mesh_NNNNNN.ply");
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
-  spdlog::error("the renderer is not built yet");
-  return 2;
+
+  std::string error;
+  auto source = fluidcast::client::open_frame_source(source_options, error);
+  if (!source) {
+    spdlog::error("{}", error);
+    return 2;
+  }
+  for (const std::string* dir : {&png_dir, &mesh_out}) {
+    std::error_code ec;
+    if (!dir->empty() && !std::filesystem::create_directories(*dir, ec) && ec) {
+      spdlog::error("{}: cannot create directory ({})", *dir, ec.message());
+      return 2;
+    }
+  }
+  std::FILE* stats_file = nullptr;
+  if (!stats_json.empty()) {
+    stats_file = std::fopen(stats_json.c_str(), "w");
+    if (stats_file == nullptr) {
+      spdlog::error("{}: cannot open for writing", stats_json);
+      return 2;
+    }
+  }
+  auto context = fluidcast::platform::EglContext::create(error);
+  if (!context) {
+    spdlog::error("{}", error);
+    return 3;
+  }
+  if (spdlog::get_level() <= spdlog::level::debug) fluidcast::gl::enable_debug_output();
+  spdlog::info("EGL {} platform, renderer {}", context->platform_name(), context->renderer_name());
+  auto renderer = MetaballRenderer::create(error);
+  if (!renderer) {
+    spdlog::error("{}", error);
+    return 3;
+  }
+  fluidcast::render::OffscreenTarget target(width, height);
+  if (!target.complete()) {
+    spdlog::error("GL: the off-screen framebuffer ({}x{}) is incomplete", width, height);
+    return 3;
+  }
+  fluidcast::render::OrbitCamera camera;
+  bool have_scene = false;
+  fluidcast::SceneInfoData scene;
+  int rendered = 0;
+  while (rendered < frames) {
+    auto input = source->poll();
+    if (!input) {
+      if (!source->alive()) {
+        spdlog::error("frame source ended after {} of {} frames: {}", rendered, frames, source->status());
+        return 4;
+      }
+      continue;
+    }
+    if (input->frame == nullptr) {
+      spdlog::error("frame {} failed verification", rendered);
+      return 4;
+    }
+    if (!have_scene || !(input->scene == scene)) {
+      scene = input->scene;
+      renderer->set_scene(scene);
+      if (!field_name.empty()) {
+        (void)fluidcast::surface::parse_field_kind(field_name.c_str(), renderer->settings().field.kind);
+      }
+      if (iso_level > 0) renderer->settings().iso_level = iso_level;
+      renderer->settings().grid = grid;
+      (void)fluidcast::render::parse_pipeline(pipeline_name, renderer->settings().pipeline);
+      const auto& d = scene.domain;
+      camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
+      have_scene = true;
+    }
+    renderer->update(*input->frame);
+    camera.advance(1.0 / static_cast<double>(scene.frame_rate > 0 ? scene.frame_rate : 30.0f));
+    target.bind();
+    renderer->draw(camera, width, height);
+    const auto& stats = renderer->stats();
+    if (!png_dir.empty() && rendered % every == 0) {
+      const auto pixels = target.read_rgba();
+      char name[64];
+      std::snprintf(name, sizeof name, "frame_%06d.png", rendered);
+      if (!fluidcast::render::write_png((std::filesystem::path(png_dir) / name).string(), width, height, pixels, error)) {
+        spdlog::error("{}", error);
+        return 5;
+      }
+    }
+    if (!mesh_out.empty() && rendered % every == 0) {
+      char name[64];
+      std::snprintf(name, sizeof name, "mesh_%06d.ply", rendered);
+      const std::string path = (std::filesystem::path(mesh_out) / name).string();
+      if (!write_ply(path, renderer->capture_triangles())) {
+        spdlog::error("{}: cannot write PLY", path);
+        return 5;
+      }
+    }
+    if (stats_file != nullptr) {
+      std::fprintf(stats_file,
+                   "{\"frame\":%d,\"sequence\":%llu,\"particles\":%zu,\"active_cells\":%zu,\"triangles\":%zu,"
+                   "\"upload_ms\":%.3f,\"field_ms\":%.3f,\"cells_ms\":%.3f,\"draw_ms\":%.3f}\n",
+                   rendered, static_cast<unsigned long long>(stats.sequence), stats.particles, stats.active_cells,
+                   stats.triangles, stats.upload_ms, stats.field_ms, stats.cells_ms, stats.draw_ms);
+    }
+    ++rendered;
+  }
+  if (stats_file != nullptr) std::fclose(stats_file);
+  spdlog::info("rendered {} frames", rendered);
+  return 0;
 }

@@ -1,5 +1,11 @@
 # The client programs. Included from client/CMakeLists.txt.
+add_library(fluidcast_client_frame_source STATIC frame_source_options.cpp)
+target_include_directories(fluidcast_client_frame_source PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(fluidcast_client_frame_source PUBLIC fluidcast::render CLI11::CLI11 PRIVATE fluidcast::warnings)
+
 add_executable(fluidcast-viewer viewer_main.cpp)
-target_link_libraries(fluidcast-viewer PRIVATE fluidcast::protocol fluidcast::app fluidcast::warnings)
+target_link_libraries(fluidcast-viewer PRIVATE fluidcast_client_frame_source fluidcast::render fluidcast::platform
+  fluidcast::protocol fluidcast::app fluidcast::warnings)
 add_executable(fluidcast-headless headless_main.cpp)
-target_link_libraries(fluidcast-headless PRIVATE fluidcast::protocol fluidcast::app fluidcast::warnings)
+target_link_libraries(fluidcast-headless PRIVATE fluidcast_client_frame_source fluidcast::render fluidcast::platform
+  fluidcast::protocol fluidcast::app fluidcast::warnings)

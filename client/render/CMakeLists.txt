@@ -1,0 +1,20 @@
+# fluidcast::render — metaball texture, field lattice, active cells, marching-cubes geometry
+# shader, Phong shading, camera, box outline; offscreen target and PNG output. No GLFW/EGL here.
+add_library(fluidcast_render STATIC
+  camera.cpp metaball_texture.cpp metaball_renderer.cpp offscreen_target.cpp png_writer.cpp
+  synthetic_frame_source.cpp)
+add_library(fluidcast::render ALIAS fluidcast_render)
+target_include_directories(fluidcast_render PUBLIC "${PROJECT_SOURCE_DIR}/client")
+target_link_libraries(fluidcast_render
+  PUBLIC fluidcast::gl fluidcast::protocol fluidcast::surface glm::glm
+  PRIVATE fluidcast::warnings PNG::PNG spdlog::spdlog OpenMP::OpenMP_CXX)
+foreach(shader field_functions marching_cubes surface_accelerated.vert surface_accelerated.geom
+               surface_seed.vert surface_seed.geom surface.frag box.vert box.frag)
+  string(REPLACE "." "_" _symbol "shader_${shader}")
+  if(shader MATCHES "\\.")
+    set(_file "${PROJECT_SOURCE_DIR}/shaders/${shader}")
+  else()
+    set(_file "${PROJECT_SOURCE_DIR}/shaders/${shader}.glsl")
+  endif()
+  fluidcast_embed(fluidcast_render ${_symbol} "${_file}")
+endforeach()

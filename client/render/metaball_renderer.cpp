@@ -1,0 +1,352 @@
+#include "render/metaball_renderer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string_view>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "surface/marching_cubes_table.hpp"
+
+namespace fluidcast::embedded {
+extern const unsigned char shader_field_functions[];
+extern const unsigned char shader_marching_cubes[];
+extern const unsigned char shader_surface_accelerated_vert[];
+extern const unsigned char shader_surface_accelerated_geom[];
+extern const unsigned char shader_surface_seed_vert[];
+extern const unsigned char shader_surface_seed_geom[];
+extern const unsigned char shader_surface_frag[];
+extern const unsigned char shader_box_vert[];
+extern const unsigned char shader_box_frag[];
+}  // namespace fluidcast::embedded
+
+namespace fluidcast::render {
+
+namespace {
+
+std::string_view text(const unsigned char* bytes) { return reinterpret_cast<const char*>(bytes); }
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+const std::string& version_header() {
+  static const std::string header = "#version 450 core\n#define MAX_VERTICES " +
+                                    std::to_string(3 * surface::kMaxTrianglesPerCube) + "\n";
+  return header;
+}
+
+surface::FieldKind to_field_kind(wire::FieldFunction f) {
+  switch (f) {
+    case wire::FieldFunction::InverseSquare: return surface::FieldKind::inverse_square;
+    case wire::FieldFunction::InverseLinear: return surface::FieldKind::inverse_linear;
+    default: return surface::FieldKind::compact;
+  }
+}
+
+}  // namespace
+
+bool parse_pipeline(const std::string& name, Pipeline& out) {
+  if (name == "accelerated") {
+    out = Pipeline::accelerated;
+  } else if (name == "seed") {
+    out = Pipeline::seed;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
+  using gl::ShaderStage;
+  const std::string_view header = version_header();
+  const std::vector<const char*> varyings{"world_position", "world_normal"};
+  auto accelerated = gl::Program::build(
+      {ShaderStage{GL_VERTEX_SHADER, "surface_accelerated.vert", {header, text(embedded::shader_surface_accelerated_vert)}},
+       ShaderStage{GL_GEOMETRY_SHADER, "marching_cubes.glsl + surface_accelerated.geom",
+                   {header, text(embedded::shader_marching_cubes), text(embedded::shader_surface_accelerated_geom)}},
+       ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, text(embedded::shader_surface_frag)}}},
+      varyings);
+  if (!accelerated.program) {
+    error = accelerated.error;
+    return nullptr;
+  }
+  auto seed = gl::Program::build(
+      {ShaderStage{GL_VERTEX_SHADER, "surface_seed.vert", {header, text(embedded::shader_surface_seed_vert)}},
+       ShaderStage{GL_GEOMETRY_SHADER, "field_functions.glsl + marching_cubes.glsl + surface_seed.geom",
+                   {header, text(embedded::shader_field_functions), text(embedded::shader_marching_cubes),
+                    text(embedded::shader_surface_seed_geom)}},
+       ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, text(embedded::shader_surface_frag)}}},
+      varyings);
+  if (!seed.program) {
+    error = seed.error;
+    return nullptr;
+  }
+  auto box = gl::Program::build(
+      {ShaderStage{GL_VERTEX_SHADER, "box.vert", {header, text(embedded::shader_box_vert)}},
+       ShaderStage{GL_FRAGMENT_SHADER, "box.frag", {header, text(embedded::shader_box_frag)}}});
+  if (!box.program) {
+    error = box.error;
+    return nullptr;
+  }
+  return std::unique_ptr<MetaballRenderer>(
+      new MetaballRenderer(std::move(*accelerated.program), std::move(*seed.program), std::move(*box.program)));
+}
+
+MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box)
+    : accelerated_program_(std::move(accelerated)), seed_program_(std::move(seed)), box_program_(std::move(box)) {
+  const auto texels = surface::marching_cubes_table_texels();
+  glTextureStorage2D(table_texture_.name(), 1, GL_R32I, surface::kTableRowLength, 256);
+  glTextureSubImage2D(table_texture_.name(), 0, 0, 0, surface::kTableRowLength, 256, GL_RED_INTEGER, GL_INT, texels.data());
+  for (GLuint t : {table_texture_.name()}) {
+    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
+  glVertexArrayVertexBuffer(cell_vao_.name(), 0, cell_buffer_.name(), 0, sizeof(std::uint32_t));
+  glVertexArrayAttribIFormat(cell_vao_.name(), 0, 1, GL_UNSIGNED_INT, 0);
+  glVertexArrayAttribBinding(cell_vao_.name(), 0, 0);
+  glEnableVertexArrayAttrib(cell_vao_.name(), 0);
+}
+
+void MetaballRenderer::set_scene(const SceneInfoData& scene) {
+  scene_ = scene;
+  settings_.iso_level = scene.iso_level;
+  settings_.field.kind = to_field_kind(scene.field_function);
+  if (scene.field_radius_scale > 0) settings_.field.radius_scale = scene.field_radius_scale;
+}
+
+void MetaballRenderer::update(const wire::Frame& frame) {
+  const auto start = std::chrono::steady_clock::now();
+  stats_ = FrameStats{};
+  stats_.sequence = frame.sequence();
+  metaball_texture_.upload(frame);
+  decode_particles(frame, particles_);
+  metaballs_.resize(particles_.size());
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    metaballs_[i] = {particles_[i].x(), particles_[i].y(), particles_[i].z(), particles_[i].radius()};
+  }
+  stats_.particles = particles_.size();
+  stats_.upload_ms = ms_since(start);
+  has_frame_ = true;
+  refresh();
+}
+
+void MetaballRenderer::refresh() {
+  if (!has_frame_) return;
+  if (settings_.pipeline == Pipeline::accelerated) {
+    compute_field();
+    upload_field();
+  } else {
+    stats_.field_ms = 0;
+    stats_.cells_ms = 0;
+    stats_.active_cells = 0;
+  }
+}
+
+void MetaballRenderer::compute_field() {
+  auto start = std::chrono::steady_clock::now();
+  const surface::Aabb domain{{scene_.domain.min.x, scene_.domain.min.y, scene_.domain.min.z},
+                             {scene_.domain.max.x, scene_.domain.max.y, scene_.domain.max.z}};
+  lattice_ = surface::FieldLattice::covering(metaballs_, settings_.field, domain, std::max(2, settings_.grid));
+  lattice_.sample(metaballs_, settings_.field);
+  stats_.field_ms = ms_since(start);
+
+  start = std::chrono::steady_clock::now();
+  active_cells_.clear();
+  stats_.triangles = 0;
+  const auto p = lattice_.points();
+  if (!lattice_.empty() && p[0] >= 2 && p[1] >= 2 && p[2] >= 2) {
+    const auto values = lattice_.values();
+    inside_.resize(values.size());
+    const float iso = settings_.iso_level;
+    const auto n = static_cast<std::ptrdiff_t>(values.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) inside_[static_cast<std::size_t>(i)] = values[static_cast<std::size_t>(i)] >= iso ? 1 : 0;
+    const int cx = p[0] - 1, cy = p[1] - 1, cz = p[2] - 1;
+    plane_cells_.resize(static_cast<std::size_t>(cz));
+    const std::size_t sx = 1, sy = static_cast<std::size_t>(p[0]), sz = static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]);
+    std::size_t triangles = 0;
+#pragma omp parallel for schedule(dynamic, 2) reduction(+ : triangles)
+    for (int k = 0; k < cz; ++k) {
+      auto& out = plane_cells_[static_cast<std::size_t>(k)];
+      out.clear();
+      for (int j = 0; j < cy; ++j) {
+        const std::uint8_t* row = inside_.data() + lattice_.index(0, j, k);
+        for (int i = 0; i < cx; ++i) {
+          const std::uint8_t* q = row + i;
+          const int c = q[0] | q[sx] << 1 | q[sy] << 2 | q[sx + sy] << 3 | q[sz] << 4 | q[sz + sx] << 5 |
+                        q[sz + sy] << 6 | q[sz + sy + sx] << 7;
+          if (c != 0 && c != 255) {
+            out.push_back(static_cast<std::uint32_t>(i + cx * (j + cy * k)));
+            triangles += surface::kMarchingCubesTable.triangle_count[static_cast<std::size_t>(c)];
+          }
+        }
+      }
+    }
+    for (int k = 0; k < cz; ++k) {
+      const auto& cells = plane_cells_[static_cast<std::size_t>(k)];
+      active_cells_.insert(active_cells_.end(), cells.begin(), cells.end());
+    }
+    stats_.triangles = triangles;
+  }
+  stats_.active_cells = active_cells_.size();
+  stats_.cells_ms = ms_since(start);
+}
+
+void MetaballRenderer::upload_field() {
+  const auto start = std::chrono::steady_clock::now();
+  const auto p = lattice_.points();
+  if (!lattice_.empty()) {
+    if (p[0] > field_capacity_[0] || p[1] > field_capacity_[1] || p[2] > field_capacity_[2]) {
+      for (std::size_t a = 0; a < 3; ++a) field_capacity_[a] = std::max(field_capacity_[a], p[a]);
+      field_texture_ = gl::Texture(GL_TEXTURE_3D);
+      glTextureStorage3D(field_texture_.name(), 1, GL_R32F, field_capacity_[0], field_capacity_[1], field_capacity_[2]);
+      glTextureParameteri(field_texture_.name(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTextureParameteri(field_texture_.name(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage3D(field_texture_.name(), 0, 0, 0, 0, p[0], p[1], p[2], GL_RED, GL_FLOAT, lattice_.values().data());
+  }
+  glNamedBufferData(cell_buffer_.name(), static_cast<GLsizeiptr>(active_cells_.size() * sizeof(std::uint32_t)),
+                    active_cells_.empty() ? nullptr : active_cells_.data(), GL_STREAM_DRAW);
+  stats_.upload_ms += ms_since(start);
+}
+
+std::array<int, 3> MetaballRenderer::seed_cells() const {
+  const Box3f& d = scene_.domain;
+  const std::array<float, 3> extent{d.max.x - d.min.x, d.max.y - d.min.y, d.max.z - d.min.z};
+  const float longest = std::max({extent[0], extent[1], extent[2]});
+  const float h = longest / static_cast<float>(std::max(2, settings_.grid));
+  std::array<int, 3> cells{};
+  for (std::size_t a = 0; a < 3; ++a) cells[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / h - 1e-4f)));
+  return cells;
+}
+
+void MetaballRenderer::bind_common(const gl::Program& program, const glm::mat4& view_projection) {
+  program.use();
+  glUniformMatrix4fv(program.uniform("view_projection"), 1, GL_FALSE, glm::value_ptr(view_projection));
+  glUniform1f(program.uniform("iso_level"), settings_.iso_level);
+  glBindTextureUnit(0, table_texture_.name());
+  glUniform1i(program.uniform("triangle_table"), 0);
+  if (&program == &accelerated_program_) {
+    glBindTextureUnit(1, field_texture_.name());
+    glUniform1i(program.uniform("field_texture"), 1);
+    const auto p = lattice_.points();
+    const auto o = lattice_.origin();
+    glUniform3i(program.uniform("lattice_points"), p[0], p[1], p[2]);
+    glUniform3f(program.uniform("lattice_origin"), o[0], o[1], o[2]);
+    glUniform1f(program.uniform("lattice_spacing"), lattice_.spacing());
+  } else {
+    const auto cells = seed_cells();
+    const Box3f& d = scene_.domain;
+    const float longest = std::max({d.max.x - d.min.x, d.max.y - d.min.y, d.max.z - d.min.z});
+    glBindTextureUnit(2, metaball_texture_.texture());
+    glUniform1i(program.uniform("metaball_texture"), 2);
+    glUniform1i(program.uniform("metaball_count"), static_cast<GLint>(metaball_texture_.count()));
+    glUniform1i(program.uniform("metaball_width"), metaball_texture_.width());
+    glUniform1i(program.uniform("metaball_q16"), metaball_texture_.q16() ? 1 : 0);
+    const Box3f& qb = metaball_texture_.q16_box();
+    glUniform3f(program.uniform("q16_box_min"), qb.min.x, qb.min.y, qb.min.z);
+    glUniform3f(program.uniform("q16_box_size"), qb.max.x - qb.min.x, qb.max.y - qb.min.y, qb.max.z - qb.min.z);
+    glUniform1f(program.uniform("q16_radius_scale"), metaball_texture_.q16_radius_scale());
+    glUniform3i(program.uniform("grid_cells"), cells[0], cells[1], cells[2]);
+    glUniform3f(program.uniform("grid_origin"), d.min.x, d.min.y, d.min.z);
+    glUniform1f(program.uniform("grid_spacing"), longest / static_cast<float>(std::max(2, settings_.grid)));
+    glUniform1i(program.uniform("field_kind"), static_cast<GLint>(settings_.field.kind));
+    glUniform1f(program.uniform("field_support_scale"), settings_.field.support_radius(1.0f));
+  }
+}
+
+void MetaballRenderer::draw_surface_geometry() {
+  if (settings_.pipeline == Pipeline::accelerated) {
+    if (active_cells_.empty()) return;
+    glBindVertexArray(cell_vao_.name());
+    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(active_cells_.size()));
+  } else {
+    if (metaball_texture_.count() == 0) return;
+    const auto cells = seed_cells();
+    glBindVertexArray(empty_vao_.name());
+    glDrawArrays(GL_POINTS, 0, cells[0] * cells[1] * cells[2]);
+  }
+}
+
+void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
+  const auto start = std::chrono::steady_clock::now();
+  glViewport(0, 0, width, height);
+  glClearColor(settings_.background.r, settings_.background.g, settings_.background.b, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  const glm::mat4 view_projection =
+      camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
+  if (has_frame_) {
+    const gl::Program& program = settings_.pipeline == Pipeline::accelerated ? accelerated_program_ : seed_program_;
+    bind_common(program, view_projection);
+    const glm::vec3 eye = camera.position();
+    const glm::vec3 light = glm::normalize(glm::vec3(0.4f, 1.0f, 0.6f));
+    glUniform3f(program.uniform("camera_position"), eye.x, eye.y, eye.z);
+    glUniform3f(program.uniform("light_direction"), light.x, light.y, light.z);
+    const Material& m = settings_.material;
+    glUniform3f(program.uniform("material_colour"), m.colour.r, m.colour.g, m.colour.b);
+    glUniform1f(program.uniform("material_ambient"), m.ambient);
+    glUniform1f(program.uniform("material_specular"), m.specular);
+    glUniform1f(program.uniform("material_shininess"), m.shininess);
+    glUniform1i(program.uniform("wireframe"), settings_.wireframe ? 1 : 0);
+    glPolygonMode(GL_FRONT_AND_BACK, settings_.wireframe ? GL_LINE : GL_FILL);
+    if (settings_.rasterizer_discard) glEnable(GL_RASTERIZER_DISCARD);
+    const bool count_primitives = settings_.pipeline == Pipeline::seed;
+    if (count_primitives) glBeginQuery(GL_PRIMITIVES_GENERATED, primitives_query_.name());
+    draw_surface_geometry();
+    if (count_primitives) glEndQuery(GL_PRIMITIVES_GENERATED);
+    if (settings_.rasterizer_discard) glDisable(GL_RASTERIZER_DISCARD);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    if (count_primitives) {
+      GLuint64 primitives = 0;
+      glGetQueryObjectui64v(primitives_query_.name(), GL_QUERY_RESULT, &primitives);
+      stats_.triangles = static_cast<std::size_t>(primitives);
+    }
+  }
+  if (settings_.draw_box) {
+    box_program_.use();
+    glUniformMatrix4fv(box_program_.uniform("view_projection"), 1, GL_FALSE, glm::value_ptr(view_projection));
+    const Box3f& d = scene_.domain;
+    glUniform3f(box_program_.uniform("box_min"), d.min.x, d.min.y, d.min.z);
+    glUniform3f(box_program_.uniform("box_max"), d.max.x, d.max.y, d.max.z);
+    glUniform3f(box_program_.uniform("line_colour"), 0.65f, 0.65f, 0.7f);
+    glBindVertexArray(empty_vao_.name());
+    glDrawArrays(GL_LINES, 0, 24);
+  }
+  glBindVertexArray(0);
+  glFinish();
+  stats_.draw_ms = ms_since(start);
+}
+
+std::vector<MetaballRenderer::CapturedVertex> MetaballRenderer::capture_triangles() {
+  std::vector<CapturedVertex> out;
+  if (!has_frame_) return out;
+  const gl::Program& program = settings_.pipeline == Pipeline::accelerated ? accelerated_program_ : seed_program_;
+  bind_common(program, glm::mat4(1.0f));
+  glEnable(GL_RASTERIZER_DISCARD);
+  // Count first (the seed pipeline has no CPU count), then capture into a buffer of that size.
+  glBeginQuery(GL_PRIMITIVES_GENERATED, primitives_query_.name());
+  draw_surface_geometry();
+  glEndQuery(GL_PRIMITIVES_GENERATED);
+  GLuint64 primitives = 0;
+  glGetQueryObjectui64v(primitives_query_.name(), GL_QUERY_RESULT, &primitives);
+  if (primitives > 0) {
+    const auto bytes = static_cast<GLsizeiptr>(primitives * 3 * sizeof(CapturedVertex));
+    glNamedBufferData(feedback_buffer_.name(), bytes, nullptr, GL_STREAM_READ);
+    glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, feedback_buffer_.name());
+    glBeginTransformFeedback(GL_TRIANGLES);
+    draw_surface_geometry();
+    glEndTransformFeedback();
+    glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
+    out.resize(static_cast<std::size_t>(primitives) * 3);
+    glGetNamedBufferSubData(feedback_buffer_.name(), 0, bytes, out.data());
+  }
+  glDisable(GL_RASTERIZER_DISCARD);
+  glBindVertexArray(0);
+  return out;
+}
+
+}  // namespace fluidcast::render

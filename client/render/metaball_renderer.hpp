@@ -1,0 +1,135 @@
+#pragma once
+/// Draws a frame's particles as a metaball surface. Two pipelines:
+///  - accelerated (default): the field is evaluated once per lattice point over the particles'
+///    bounding box (CPU, OpenMP, compact support; surface::FieldLattice), uploaded as an R32F 3D
+///    texture; the active cells (sign change) are listed on the CPU and only they are drawn, as
+///    GL_POINTS, through the marching-cubes geometry shader (gradient normals);
+///  - seed (the report's single pass): one point per cell of the whole grid, the geometry shader
+///    sums the field of every particle (from the metaball texture) at each of the 8 corners.
+/// Both shade with Phong and draw the domain's box outline. Needs a current GL 4.5 context;
+/// knows nothing of windows.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "gl/gl_object.hpp"
+#include "gl/program.hpp"
+#include "protocol/messages.hpp"
+#include "render/camera.hpp"
+#include "render/metaball_texture.hpp"
+#include "surface/field_lattice.hpp"
+
+namespace fluidcast::render {
+
+/// Which way the surface is built.
+enum class Pipeline { accelerated, seed };
+
+/// Parses "accelerated" or "seed"; false when unknown.
+[[nodiscard]] bool parse_pipeline(const std::string& name, Pipeline& out);
+
+/// Surface material for Phong shading.
+struct Material {
+  glm::vec3 colour{0.16f, 0.46f, 0.86f};
+  float ambient = 0.18f;
+  float specular = 0.55f;
+  float shininess = 48.0f;
+};
+
+/// What the user may change while running.
+struct RenderSettings {
+  Pipeline pipeline = Pipeline::accelerated;
+  /// Cells along the domain's longest side.
+  int grid = 80;
+  float iso_level = 0.25f;
+  surface::FieldFunction field;
+  bool wireframe = false;
+  bool draw_box = true;
+  /// Skips rasterisation (benchmarks: the marching-cubes cost alone).
+  bool rasterizer_discard = false;
+  Material material;
+  glm::vec3 background{0.07f, 0.08f, 0.10f};
+};
+
+/// Per-frame figures (milliseconds of wall time on the calling thread; draw includes glFinish).
+struct FrameStats {
+  std::uint64_t sequence = 0;
+  std::size_t particles = 0;
+  std::size_t active_cells = 0;
+  std::size_t triangles = 0;
+  double upload_ms = 0;
+  double field_ms = 0;
+  double cells_ms = 0;
+  double draw_ms = 0;
+};
+
+/// The metaball renderer (see the file comment).
+class MetaballRenderer {
+ public:
+  /// Builds the shader programs; nullptr with `error` (file name and driver log) on failure.
+  [[nodiscard]] static std::unique_ptr<MetaballRenderer> create(std::string& error);
+
+  /// Takes the domain, field function and iso level of a scene (the settings keep them).
+  void set_scene(const SceneInfoData& scene);
+  [[nodiscard]] RenderSettings& settings() { return settings_; }
+  [[nodiscard]] const SceneInfoData& scene() const { return scene_; }
+
+  /// Uploads a frame and (accelerated) evaluates its field and active cells.
+  void update(const wire::Frame& frame);
+  /// Recomputes the field and cells of the last frame (after a settings change).
+  void refresh();
+  /// Clears the bound framebuffer and draws the surface and box for `camera`.
+  void draw(const OrbitCamera& camera, int width, int height);
+  /// The triangles the geometry shader emits for the current frame (transform feedback),
+  /// three vertices (position, normal) per triangle.
+  struct CapturedVertex {
+    std::array<float, 3> position;
+    std::array<float, 3> normal;
+  };
+  [[nodiscard]] std::vector<CapturedVertex> capture_triangles();
+
+  [[nodiscard]] const FrameStats& stats() const { return stats_; }
+  /// The accelerated pipeline's lattice of the current frame.
+  [[nodiscard]] const surface::FieldLattice& lattice() const { return lattice_; }
+  /// The last frame's particles as metaballs (dequantised when q16).
+  [[nodiscard]] const std::vector<surface::Metaball>& metaballs() const { return metaballs_; }
+
+ private:
+  MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box);
+  void compute_field();
+  void upload_field();
+  void bind_common(const gl::Program& program, const glm::mat4& view_projection);
+  void draw_surface_geometry();
+  [[nodiscard]] std::array<int, 3> seed_cells() const;
+
+  gl::Program accelerated_program_;
+  gl::Program seed_program_;
+  gl::Program box_program_;
+  gl::Texture table_texture_{GL_TEXTURE_2D};
+  gl::Texture field_texture_{GL_TEXTURE_3D};
+  std::array<int, 3> field_capacity_{0, 0, 0};
+  gl::Buffer cell_buffer_;
+  gl::VertexArray cell_vao_;
+  gl::VertexArray empty_vao_;
+  gl::Buffer feedback_buffer_;
+  gl::PrimitivesQuery primitives_query_;
+  MetaballTexture metaball_texture_;
+
+  RenderSettings settings_;
+  SceneInfoData scene_;
+  std::vector<wire::Particle> particles_;
+  std::vector<surface::Metaball> metaballs_;
+  surface::FieldLattice lattice_;
+  std::vector<std::uint32_t> active_cells_;
+  std::vector<std::uint8_t> inside_;
+  std::vector<std::vector<std::uint32_t>> plane_cells_;
+  FrameStats stats_;
+  bool has_frame_ = false;
+};
+
+}  // namespace fluidcast::render
