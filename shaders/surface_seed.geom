@@ -26,16 +26,26 @@ void main() {
   ivec3 base = ivec3(c % grid_cells.x, (c / grid_cells.x) % grid_cells.y, c / (grid_cells.x * grid_cells.y));
   float f[8];
   vec3 g[8];
+  vec3 x[8];
+  bool boundary[8];
   for (int i = 0; i < 8; ++i) {
     ivec3 p = base + ivec3(i & 1, (i >> 1) & 1, (i >> 2) & 1);
     f[i] = 0.0;
     g[i] = vec3(0.0);
+    x[i] = grid_origin + vec3(p) * grid_spacing;
     // The outer layer of the grid is outside, so the surface closes at the domain's faces.
-    if (any(equal(p, ivec3(0))) || any(equal(p, grid_cells))) continue;
-    vec3 x = grid_origin + vec3(p) * grid_spacing;
-    for (int m = 0; m < metaball_count; ++m) {
-      vec4 ball = metaball(m);
-      add_field(x - ball.xyz, ball.w, f[i], g[i]);
+    boundary[i] = any(equal(p, ivec3(0))) || any(equal(p, grid_cells));
+  }
+  // Balls in the outer loop: llvmpipe caps the iterations of a shader's loops (65535 in
+  // total), so the corner loop stays inside, where it is unrolled.
+  for (int m = 0; m < metaball_count; ++m) {
+    vec4 ball = metaball(m);
+    for (int i = 0; i < 8; ++i) add_field(x[i] - ball.xyz, ball.w, f[i], g[i]);
+  }
+  for (int i = 0; i < 8; ++i) {
+    if (boundary[i]) {
+      f[i] = 0.0;
+      g[i] = vec3(0.0);
     }
   }
   int cube_case = cell_case(f);

@@ -107,6 +107,8 @@ MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl
   glVertexArrayAttribIFormat(cell_vao_.name(), 0, 1, GL_UNSIGNED_INT, 0);
   glVertexArrayAttribBinding(cell_vao_.name(), 0, 0);
   glEnableVertexArrayAttrib(cell_vao_.name(), 0);
+  glNamedRenderbufferStorage(capture_colour_.name(), GL_RGBA8, 1, 1);
+  glNamedFramebufferRenderbuffer(capture_framebuffer_.name(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, capture_colour_.name());
 }
 
 void MetaballRenderer::set_scene(const SceneInfoData& scene) {
@@ -325,6 +327,9 @@ std::vector<MetaballRenderer::CapturedVertex> MetaballRenderer::capture_triangle
   std::vector<CapturedVertex> out;
   if (!has_frame_) return out;
   const gl::Program& program = settings_.pipeline == Pipeline::accelerated ? accelerated_program_ : seed_program_;
+  GLint previous_framebuffer = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, capture_framebuffer_.name());
   bind_common(program, glm::mat4(1.0f));
   glEnable(GL_RASTERIZER_DISCARD);
   // Count first (the seed pipeline has no CPU count), then capture into a buffer of that size.
@@ -346,6 +351,7 @@ std::vector<MetaballRenderer::CapturedVertex> MetaballRenderer::capture_triangle
   }
   glDisable(GL_RASTERIZER_DISCARD);
   glBindVertexArray(0);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous_framebuffer));
   return out;
 }
 

@@ -117,6 +117,9 @@ class MetaballRenderer {
   gl::VertexArray cell_vao_;
   gl::VertexArray empty_vao_;
   gl::Buffer feedback_buffer_;
+  // A complete 1x1 framebuffer so capture works whatever is bound (surfaceless has none).
+  gl::Framebuffer capture_framebuffer_;
+  gl::Renderbuffer capture_colour_;
   gl::PrimitivesQuery primitives_query_;
   MetaballTexture metaball_texture_;
 

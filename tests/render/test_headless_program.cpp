@@ -1,0 +1,46 @@
+// The headless program as a real process: PNGs and JSON lines for synthetic frames, and clear
+// failures for unusable input.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+int run(const std::string& arguments) {
+  const std::string command = std::string(FLUIDCAST_HEADLESS) + " " + arguments + " > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(HeadlessProgram, WritesPngsStatsAndMeshesForSyntheticFrames) {
+  const auto dir = std::filesystem::path(FLUIDCAST_BINARY_DIR) / "test-output" / "headless";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run("--synthetic 30 --frames 4 --every 2 --width 160 --height 120 --grid 32 --png-dir " + dir.string() +
+                " --stats-json " + (dir / "stats.jsonl").string() + " --mesh-out " + (dir / "mesh").string()),
+            0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "frame_000000.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "frame_000002.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "frame_000001.png"));
+  EXPECT_GT(std::filesystem::file_size(dir / "frame_000000.png"), 1000u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "mesh" / "mesh_000002.ply"));
+  std::ifstream stats(dir / "stats.jsonl");
+  std::string line;
+  int lines = 0;
+  while (std::getline(stats, line)) {
+    EXPECT_NE(line.find("\"triangles\":"), std::string::npos);
+    ++lines;
+  }
+  EXPECT_EQ(lines, 4);
+}
+
+TEST(HeadlessProgram, FailsClearlyWithoutAFrameSourceOrWithBadFlags) {
+  EXPECT_NE(run("--frames 1"), 0);
+  EXPECT_NE(run("--synthetic 10 --grid 0"), 0);
+  EXPECT_NE(run("--synthetic 10 --pipeline fastest"), 0);
+  EXPECT_NE(run("--synthetic 10 --png-dir /proc/forbidden/dir"), 0);
+}
+
+}  // namespace

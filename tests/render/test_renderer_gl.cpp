@@ -1,0 +1,152 @@
+// The renderer on a real GL context: the geometry shader's triangles (transform feedback) equal
+// the CPU reference, the seed pipeline agrees with the accelerated one, images are not blank.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "platform/egl_context.hpp"
+#include "render/metaball_renderer.hpp"
+#include "render/offscreen_target.hpp"
+#include "render/synthetic_frame_source.hpp"
+#include "surface/marching_cubes.hpp"
+
+namespace fluidcast::render {
+namespace {
+
+class RendererGl : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::string error;
+    context_ = platform::EglContext::create(error).release();
+    ASSERT_NE(context_, nullptr) << error;
+    renderer_ = MetaballRenderer::create(error).release();
+    ASSERT_NE(renderer_, nullptr) << error;
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete context_;
+    renderer_ = nullptr;
+    context_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_NE(renderer_, nullptr);
+    renderer_->settings() = RenderSettings{};
+  }
+  static MetaballRenderer& renderer() { return *renderer_; }
+
+  static void load(const FrameInput& input, Pipeline pipeline, int grid) {
+    ASSERT_NE(input.frame, nullptr);
+    renderer().set_scene(input.scene);
+    renderer().settings().pipeline = pipeline;
+    renderer().settings().grid = grid;
+    renderer().update(*input.frame);
+  }
+
+  static platform::EglContext* context_;
+  static MetaballRenderer* renderer_;
+};
+
+platform::EglContext* RendererGl::context_ = nullptr;
+MetaballRenderer* RendererGl::renderer_ = nullptr;
+
+TEST_F(RendererGl, GeometryShaderTrianglesEqualTheCpuReference) {
+  const SyntheticFrameSource source(40);
+  load(source.frame_at(5), Pipeline::accelerated, 48);
+  const auto captured = renderer().capture_triangles();
+  const surface::TriangleMesh reference = surface::extract_isosurface(renderer().lattice(), renderer().settings().iso_level);
+  ASSERT_GT(reference.triangle_count(), 1000u);
+  ASSERT_EQ(captured.size(), reference.indices.size());
+  EXPECT_EQ(renderer().stats().triangles, reference.triangle_count());
+  const float box_size = 1.0f;
+  double worst_position = 0, worst_normal = 0;
+  for (std::size_t i = 0; i < captured.size(); ++i) {
+    const auto& p = reference.vertices[reference.indices[i]];
+    const auto& n = reference.normals[reference.indices[i]];
+    for (std::size_t a = 0; a < 3; ++a) {
+      worst_position = std::max(worst_position, static_cast<double>(std::abs(captured[i].position[a] - p[a])));
+      worst_normal = std::max(worst_normal, static_cast<double>(std::abs(captured[i].normal[a] - n[a])));
+    }
+  }
+  EXPECT_LE(worst_position, 1e-5 * box_size);
+  EXPECT_LE(worst_normal, 1e-3);
+}
+
+TEST_F(RendererGl, SeedAndAcceleratedPipelinesGiveTheSameTriangleCount) {
+  const SyntheticFrameSource source(12, 0.08f);
+  const FrameInput input = source.frame_at(3);
+  load(input, Pipeline::accelerated, 28);
+  const std::size_t accelerated = renderer().capture_triangles().size() / 3;
+  load(input, Pipeline::seed, 28);
+  const std::size_t seed = renderer().capture_triangles().size() / 3;
+  ASSERT_GT(accelerated, 200u);
+  EXPECT_EQ(seed, accelerated);
+}
+
+TEST_F(RendererGl, Q16FramesDrawTheSameSurfaceInBothPipelines) {
+  const SyntheticFrameSource source(12, 0.08f, wire::Encoding::Q16);
+  const FrameInput input = source.frame_at(7);
+  ASSERT_NE(input.frame->particles_q16(), nullptr);
+  ASSERT_GT(input.frame->particles_q16()->size(), 0u);
+  load(input, Pipeline::accelerated, 28);
+  const std::size_t accelerated = renderer().capture_triangles().size() / 3;
+  load(input, Pipeline::seed, 28);
+  const std::size_t seed = renderer().capture_triangles().size() / 3;
+  ASSERT_GT(accelerated, 200u);
+  EXPECT_EQ(seed, accelerated);
+}
+
+TEST_F(RendererGl, MoreParticlesThanTheTextureWidthAreAllSeen) {
+  // 20000 > 16384: the metaball texture wraps into a second row; the seed pipeline must still
+  // sum every particle, so it agrees with the CPU field of the accelerated pipeline.
+  const SyntheticFrameSource source(20000, 0.03f);
+  const FrameInput input = source.frame_at(1);
+  load(input, Pipeline::accelerated, 6);
+  const std::size_t accelerated = renderer().capture_triangles().size() / 3;
+  load(input, Pipeline::seed, 6);
+  const std::size_t seed = renderer().capture_triangles().size() / 3;
+  ASSERT_GT(accelerated, 0u);
+  EXPECT_EQ(seed, accelerated);
+}
+
+double fluid_coverage(const std::vector<std::uint8_t>& rgba) {
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
+    // The material is blue; the background is near black and the box outline grey.
+    if (rgba[i + 2] > 60 && rgba[i + 2] > rgba[i] + 30) ++fluid;
+  }
+  return static_cast<double>(fluid) / static_cast<double>(rgba.size() / 4);
+}
+
+TEST_F(RendererGl, ImagesShowTheFluidAndChangeBetweenFrames) {
+  SyntheticFrameSource source(100);
+  OffscreenTarget target(320, 240);
+  ASSERT_TRUE(target.complete());
+  OrbitCamera camera;
+  camera.frame_box({0, 0, 0}, {1, 1, 1});
+  const FrameInput first = source.frame_at(0);
+  load(first, Pipeline::accelerated, 40);
+  target.bind();
+  renderer().draw(camera, 320, 240);
+  const auto image0 = target.read_rgba();
+  load(source.frame_at(60), Pipeline::accelerated, 40);
+  target.bind();
+  renderer().draw(camera, 320, 240);
+  const auto image1 = target.read_rgba();
+  // 100 balls at 10 % volume fraction seen through a unit box filling ~40 % of the image.
+  const double c0 = fluid_coverage(image0);
+  EXPECT_GT(c0, 0.10);
+  EXPECT_LT(c0, 0.60);
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < image0.size(); ++i) changed += image0[i] != image1[i] ? 1 : 0;
+  EXPECT_GT(changed, image0.size() / 50);
+  // An empty frame shows no fluid at all.
+  const SyntheticFrameSource none(1, 0.0005f);
+  load(none.frame_at(0), Pipeline::accelerated, 40);
+  target.bind();
+  renderer().draw(camera, 320, 240);
+  EXPECT_LT(fluid_coverage(target.read_rgba()), 0.001);
+}
+
+}  // namespace
+}  // namespace fluidcast::render
