@@ -1,5 +1,5 @@
 # server/: the numerical core (sph/), networking (net/), frame sources, the recorder, programs.
-foreach(part sph net)
+foreach(part sph net recording)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()
