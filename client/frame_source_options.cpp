@@ -1,6 +1,8 @@
 #include "frame_source_options.hpp"
 
+#include "app/token_file.hpp"
 #include "render/synthetic_frame_source.hpp"
+#include "stream_frame_source.hpp"
 
 namespace fluidcast::client {
 
@@ -30,11 +32,18 @@ std::unique_ptr<render::FrameSource> open_frame_source(const FrameSourceOptions&
     error = "no frame source: give --connect HOST:PORT or --synthetic N";
     return nullptr;
   }
-  // TODO(integration): wrap fluidcast::client_net's stream client (HOST:PORT, token file) in a
-  // render::FrameSource whose poll() returns the mailbox's latest frame (SceneInfoData + verified
-  // bytes) and whose status() says "waiting for server" while disconnected.
-  error = "--connect " + options.connect + ": the stream client is not wired in yet (use --synthetic N)";
-  return nullptr;
+  ClientOptions client;
+  try {
+    parse_endpoint(options.connect, client.host, client.port);
+    if (!options.token_file.empty()) client.token = app::read_token_file(options.token_file);
+  } catch (const std::exception& e) {
+    error = "--connect " + std::string(e.what());
+    if (!options.token_file.empty() && std::string(e.what()).rfind("token file", 0) == 0) error = e.what();
+    return nullptr;
+  }
+  client.client_name = options.client_name;
+  client.reconnect.enabled = options.reconnect;
+  return std::make_unique<StreamFrameSource>(std::move(client), options.exit_when_gone);
 }
 
 }  // namespace fluidcast::client

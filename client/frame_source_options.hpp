@@ -18,6 +18,11 @@ struct FrameSourceOptions {
   std::uint32_t synthetic_balls = 0;
   float synthetic_radius = 0;
   bool synthetic_q16 = false;
+  /// Stream client: the name sent in Hello, whether to reconnect, whether alive() ends once the
+  /// server says Bye (headless) or keeps waiting for it to come back (viewer).
+  std::string client_name = "fluidcast";
+  bool reconnect = true;
+  bool exit_when_gone = false;
 };
 
 /// Adds --connect, --token-file, --synthetic, --synthetic-radius, --synthetic-q16.

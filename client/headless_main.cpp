@@ -1,6 +1,8 @@
 // fluidcast-headless: renders received (or synthetic) frames off-screen through EGL and writes
 // PNGs, per-frame stats as JSON lines and, on request, the emitted triangles as PLY.
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -52,6 +54,7 @@ int main(int argc, char** argv) {
   float iso_level = -1;
   std::string stats_json;
   std::string mesh_out;
+  double frame_timeout = 15;
   fluidcast::app::add_log_level_option(app, log_level);
   fluidcast::client::add_frame_source_options(app, source_options);
   app.add_option("--frames", frames, "Frames to render, then exit")->check(CLI::Range(1, 1'000'000));
@@ -64,12 +67,16 @@ int main(int argc, char** argv) {
   app.add_option("--field", field_name, "compact, inverse_square or inverse_linear (default: the scene's)")
       ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
   app.add_option("--iso", iso_level, "Iso level (default: the scene's)");
+  app.add_option("--timeout", frame_timeout, "Give up when no frame arrives for this many seconds")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--stats-json", stats_json, "Per-frame stats as JSON lines");
   app.add_option("--mesh-out", mesh_out, "Directory for the emitted triangles as mesh_NNNNNN.ply");
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
 
   std::string error;
+  source_options.client_name = "fluidcast-headless";
+  source_options.exit_when_gone = true;
   auto source = fluidcast::client::open_frame_source(source_options, error);
   if (!source) {
     spdlog::error("{}", error);
@@ -111,6 +118,7 @@ int main(int argc, char** argv) {
   bool have_scene = false;
   fluidcast::SceneInfoData scene;
   int rendered = 0;
+  auto last_frame_at = std::chrono::steady_clock::now();
   while (rendered < frames) {
     auto input = source->poll();
     if (!input) {
@@ -118,8 +126,15 @@ int main(int argc, char** argv) {
         spdlog::error("frame source ended after {} of {} frames: {}", rendered, frames, source->status());
         return 4;
       }
+      if (std::chrono::steady_clock::now() - last_frame_at > std::chrono::duration<double>(frame_timeout)) {
+        spdlog::error("no frame for {} s after {} of {} frames: {}", frame_timeout, rendered, frames,
+                      source->status());
+        return 4;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
       continue;
     }
+    last_frame_at = std::chrono::steady_clock::now();
     if (input->frame == nullptr) {
       spdlog::error("frame {} failed verification", rendered);
       return 4;

@@ -1,0 +1,80 @@
+#include "stream_frame_source.hpp"
+
+#include <charconv>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace fluidcast::client {
+
+void parse_endpoint(const std::string& text, std::string& host, std::uint16_t& port) {
+  std::string port_text;
+  if (!text.empty() && text.front() == '[') {
+    const auto close = text.find(']');
+    if (close == std::string::npos) throw std::invalid_argument("'" + text + "': missing ']'");
+    host = text.substr(1, close - 1);
+    if (close + 1 < text.size()) {
+      if (text[close + 1] != ':') throw std::invalid_argument("'" + text + "': expected ':' after ']'");
+      port_text = text.substr(close + 2);
+    }
+  } else {
+    const auto colon = text.rfind(':');
+    if (colon != std::string::npos && text.find(':') != colon)
+      throw std::invalid_argument("'" + text + "': write IPv6 addresses as [ADDR]:PORT");
+    host = colon == std::string::npos ? text : text.substr(0, colon);
+    if (colon != std::string::npos) port_text = text.substr(colon + 1);
+  }
+  if (host.empty()) throw std::invalid_argument("'" + text + "': no host");
+  port = kDefaultPort;
+  if (!port_text.empty()) {
+    unsigned value = 0;
+    const auto [end, ec] = std::from_chars(port_text.data(), port_text.data() + port_text.size(), value);
+    if (ec != std::errc{} || end != port_text.data() + port_text.size() || value == 0 || value > 65535)
+      throw std::invalid_argument("'" + text + "': port must be 1..65535");
+    port = static_cast<std::uint16_t>(value);
+  }
+}
+
+StreamFrameSource::StreamFrameSource(ClientOptions options, bool exit_when_gone)
+    : endpoint_(fmt::format("{}:{}", options.host, options.port)),
+      exit_when_gone_(exit_when_gone),
+      client_(std::move(options)) {
+  client_.start();
+}
+
+StreamFrameSource::~StreamFrameSource() { client_.stop(); }
+
+std::optional<render::FrameInput> StreamFrameSource::poll() {
+  auto received = client_.latest_frame();
+  if (!received) return std::nullopt;
+  auto scene = client_.scene_info();
+  if (!scene) return std::nullopt;
+  render::FrameInput input;
+  input.scene = std::move(*scene);
+  input.frame = received->frame();
+  input.bytes = std::move(received->buffer);
+  return input;
+}
+
+bool StreamFrameSource::alive() const {
+  const ClientState state = client_.state();
+  if (state == ClientState::rejected || state == ClientState::stopped) return false;
+  if (exit_when_gone_ && state == ClientState::server_gone && client_.bye_reason()) return false;
+  return true;
+}
+
+std::string StreamFrameSource::status() const {
+  const ClientState state = client_.state();
+  switch (state) {
+    case ClientState::streaming: return "streaming from " + endpoint_;
+    case ClientState::connecting: return "connecting to " + endpoint_;
+    case ClientState::server_gone: return "waiting for server " + endpoint_;
+    case ClientState::rejected: {
+      const auto error = client_.last_server_error();
+      return "rejected by " + endpoint_ + (error ? ": " + error->message : "");
+    }
+    default: return state_name(state);
+  }
+}
+
+}  // namespace fluidcast::client
