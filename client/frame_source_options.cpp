@@ -2,6 +2,7 @@
 
 #include "app/token_file.hpp"
 #include "render/synthetic_frame_source.hpp"
+#include "recording_frame_sources.hpp"
 #include "stream_frame_source.hpp"
 
 namespace fluidcast::client {
@@ -16,20 +17,34 @@ void add_frame_source_options(CLI::App& app, FrameSourceOptions& options) {
                  "Ball radius of --synthetic (default: ~10 % volume fraction)")
       ->check(CLI::Range(0.0f, 0.5f));
   app.add_flag("--synthetic-q16", options.synthetic_q16, "Encode --synthetic frames as q16");
+  app.add_option("--replay", options.replay, "No server: render the frames of a recording (MCAP)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--record", options.record, "Record every frame received to this MCAP file");
 }
 
-std::unique_ptr<render::FrameSource> open_frame_source(const FrameSourceOptions& options, std::string& error) {
-  if (options.synthetic_balls > 0) {
-    if (!options.connect.empty()) {
-      error = "--synthetic and --connect exclude each other";
+namespace {
+
+std::unique_ptr<render::FrameSource> open_input(const FrameSourceOptions& options, std::string& error) {
+  const int chosen = (options.synthetic_balls > 0) + !options.connect.empty() + !options.replay.empty();
+  if (chosen > 1) {
+    error = "choose one frame source: --connect, --replay or --synthetic";
+    return nullptr;
+  }
+  if (!options.replay.empty()) {
+    try {
+      return std::make_unique<ReplayFrameSource>(options.replay);
+    } catch (const std::exception& e) {
+      error = e.what();
       return nullptr;
     }
+  }
+  if (options.synthetic_balls > 0) {
     return std::make_unique<render::SyntheticFrameSource>(
         options.synthetic_balls, options.synthetic_radius,
         options.synthetic_q16 ? wire::Encoding::Q16 : wire::Encoding::F32);
   }
   if (options.connect.empty()) {
-    error = "no frame source: give --connect HOST:PORT or --synthetic N";
+    error = "no frame source: give --connect HOST:PORT, --replay FILE or --synthetic N";
     return nullptr;
   }
   ClientOptions client;
@@ -44,6 +59,18 @@ std::unique_ptr<render::FrameSource> open_frame_source(const FrameSourceOptions&
   client.client_name = options.client_name;
   client.reconnect.enabled = options.reconnect;
   return std::make_unique<StreamFrameSource>(std::move(client), options.exit_when_gone);
+}
+
+}  // namespace
+
+std::unique_ptr<render::FrameSource> open_frame_source(const FrameSourceOptions& options, std::string& error) {
+  auto input = open_input(options, error);
+  if (!input || options.record.empty()) return input;
+  if (!options.replay.empty()) {
+    error = "--record with --replay would copy a recording: use fluidcast-rec cut instead";
+    return nullptr;
+  }
+  return std::make_unique<RecordingTap>(std::move(input), options.record);
 }
 
 }  // namespace fluidcast::client

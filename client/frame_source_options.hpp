@@ -18,6 +18,10 @@ struct FrameSourceOptions {
   std::uint32_t synthetic_balls = 0;
   float synthetic_radius = 0;
   bool synthetic_q16 = false;
+  /// Render a recording file instead (no server).
+  std::string replay;
+  /// Record every received frame to this MCAP file (a tap on the stream).
+  std::string record;
   /// Stream client: the name sent in Hello, whether to reconnect, whether alive() ends once the
   /// server says Bye (headless) or keeps waiting for it to come back (viewer).
   std::string client_name = "fluidcast";

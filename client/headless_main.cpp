@@ -1,11 +1,16 @@
 // fluidcast-headless: renders received (or synthetic) frames off-screen through EGL and writes
 // PNGs, per-frame stats as JSON lines and, on request, the emitted triangles as PLY.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <thread>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -37,6 +42,29 @@ bool write_ply(const std::string& path, const std::vector<MetaballRenderer::Capt
   return static_cast<bool>(out);
 }
 
+// Encodes png_dir/frame_*.png into an H.264 MP4 with ffmpeg (run without a shell).
+bool write_video(const std::string& png_dir, const std::string& video, double fps, std::string& error) {
+  const std::string rate = std::to_string(fps);
+  const std::string pattern = (std::filesystem::path(png_dir) / "frame_*.png").string();
+  std::vector<std::string> args{"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate,
+                                "-pattern_type", "glob", "-i", pattern, "-pix_fmt", "yuv420p",
+                                "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", video};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, "ffmpeg", nullptr, nullptr, argv.data(), environ) != 0) {
+    error = "--video: ffmpeg could not be started (is it installed?)";
+    return false;
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    error = "--video " + video + ": ffmpeg failed";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,6 +83,7 @@ int main(int argc, char** argv) {
   std::string stats_json;
   std::string mesh_out;
   double frame_timeout = 15;
+  std::string video;
   fluidcast::app::add_log_level_option(app, log_level);
   fluidcast::client::add_frame_source_options(app, source_options);
   app.add_option("--frames", frames, "Frames to render, then exit")->check(CLI::Range(1, 1'000'000));
@@ -69,10 +98,15 @@ int main(int argc, char** argv) {
   app.add_option("--iso", iso_level, "Iso level (default: the scene's)");
   app.add_option("--timeout", frame_timeout, "Give up when no frame arrives for this many seconds")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--video", video, "Also encode the PNGs into this MP4 (needs ffmpeg and --png-dir)");
   app.add_option("--stats-json", stats_json, "Per-frame stats as JSON lines");
   app.add_option("--mesh-out", mesh_out, "Directory for the emitted triangles as mesh_NNNNNN.ply");
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
+  if (!video.empty() && png_dir.empty()) {
+    spdlog::error("--video {} needs --png-dir (the frames it is made of)", video);
+    return 2;
+  }
 
   std::string error;
   source_options.client_name = "fluidcast-headless";
@@ -123,6 +157,7 @@ int main(int argc, char** argv) {
     auto input = source->poll();
     if (!input) {
       if (!source->alive()) {
+        if (!source_options.replay.empty()) break;  // the whole recording is rendered
         spdlog::error("frame source ended after {} of {} frames: {}", rendered, frames, source->status());
         return 4;
       }
@@ -186,5 +221,14 @@ int main(int argc, char** argv) {
   }
   if (stats_file != nullptr) std::fclose(stats_file);
   spdlog::info("rendered {} frames", rendered);
+  source.reset();  // closes a --record tap (summary and footer) before we report success
+  if (!video.empty()) {
+    const double fps = (scene.frame_rate > 0 ? scene.frame_rate : 30.0) / every;
+    if (!write_video(png_dir, video, fps, error)) {
+      spdlog::error("{}", error);
+      return 5;
+    }
+    spdlog::info("wrote {}", video);
+  }
   return 0;
 }

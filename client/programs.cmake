@@ -1,7 +1,8 @@
 # The client programs. Included from client/CMakeLists.txt.
-add_library(fluidcast_client_frame_source STATIC frame_source_options.cpp stream_frame_source.cpp)
+add_library(fluidcast_client_frame_source STATIC frame_source_options.cpp stream_frame_source.cpp
+  recording_frame_sources.cpp)
 target_include_directories(fluidcast_client_frame_source PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(fluidcast_client_frame_source PUBLIC fluidcast::render fluidcast::client_net CLI11::CLI11 PRIVATE fluidcast::app fmt::fmt fluidcast::warnings)
+target_link_libraries(fluidcast_client_frame_source PUBLIC fluidcast::render fluidcast::client_net fluidcast::mcap CLI11::CLI11 PRIVATE fluidcast::app fmt::fmt fluidcast::warnings)
 
 add_executable(fluidcast-viewer viewer_main.cpp)
 target_link_libraries(fluidcast-viewer PRIVATE fluidcast_client_frame_source fluidcast::render fluidcast::platform

@@ -23,6 +23,8 @@
 #include "net/synthetic_source.hpp"
 #include "scene/scene.hpp"
 #include "sources/live_source.hpp"
+#include "sources/recorder_sink.hpp"
+#include "sources/replay_source.hpp"
 #include "protocol/protocol.hpp"
 
 namespace {
@@ -48,11 +50,19 @@ struct ServerArgs {
   float frame_rate = 60;
   int handshake_timeout_ms = 5000;
   int write_timeout_ms = 5000;
+  std::string record;
+  std::string record_compression = "zstd";
+  std::string replay;
+  double speed = 1.0;
+  double start = 0;
+  bool paused = false;
 };
 
 // The frame source for --scene: a scene file or built-in scene name runs the SPH simulation;
 // "synthetic:N" is the diagnostic source of N particles on analytic paths.
 std::unique_ptr<net::FrameSource> make_source(const ServerArgs& args) {
+  if (!args.replay.empty())
+    return std::make_unique<sources::ReplaySource>(args.replay, sources::ReplayOptions{args.start, args.loop});
   const auto encoding = args.encoding == "q16" ? wire::Encoding::Q16 : wire::Encoding::F32;
   if (const std::size_t synthetic = net::SyntheticSource::parse_scene_name(args.scene); synthetic > 0) {
     net::SyntheticOptions options;
@@ -83,7 +93,19 @@ int run(const ServerArgs& args) {
 
   auto source = make_source(args);
   net::Broadcaster broadcaster(source->scene_info());
+  std::shared_ptr<sources::RecorderSink> recorder;
+  if (!args.record.empty()) {
+    RecorderOptions options;
+    options.compression = args.record_compression == "none"  ? mcap::Compression::none
+                          : args.record_compression == "lz4" ? mcap::Compression::lz4
+                                                             : mcap::Compression::zstd;
+    recorder = std::make_shared<sources::RecorderSink>(args.record, broadcaster.scene_info(), options);
+    broadcaster.add_lossless(recorder);
+    spdlog::info("recording every frame to {} ({})", args.record, args.record_compression);
+  }
   net::FrameLoopOptions loop_options;
+  loop_options.speed = args.speed;
+  loop_options.start_paused = args.paused;
   loop_options.pacing = args.pace == "max" ? net::Pacing::max : net::Pacing::realtime;
   loop_options.duration = args.duration;
   loop_options.loop = args.loop;
@@ -156,6 +178,13 @@ int run(const ServerArgs& args) {
   io.run();
   loop.stop();
   stats.report();
+  if (recorder) {
+    recorder->close();
+    const RecorderStats r = recorder->stats();
+    spdlog::info("recorded {} frames to {} ({:.1f} MB, {} chunks); back-pressure: {} waits, {:.1f} ms in all",
+                 r.frames_written, args.record, static_cast<double>(r.file_bytes) / 1e6, r.chunks,
+                 r.pushes_waited, std::chrono::duration<double, std::milli>(r.total_wait).count());
+  }
   return 0;
 }
 
@@ -176,7 +205,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--duration", args.duration, "Simulated seconds to run, 0 = forever")
       ->check(CLI::NonNegativeNumber);
-  app.add_flag("--loop", args.loop, "Restart the scene when --duration is over");
+  app.add_flag("--loop", args.loop, "Restart the scene when --duration is over, or a replay at its end");
   app.add_option("--threads", args.threads, "Solver threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   app.add_option("--max-clients", args.max_clients, "Most clients at once")->capture_default_str();
   app.add_option("--queue-depth", args.queue_depth, "Frames queued per client before the oldest is dropped")
@@ -200,6 +229,19 @@ int main(int argc, char** argv) {
                  "Time one write may take before a client that stopped reading is dropped")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  auto* record = app.add_option("--record", args.record,
+                                 "Record every frame the simulation emits to this MCAP file (lossless)");
+  app.add_option("--record-compression", args.record_compression, "Recording chunk compression")
+      ->check(CLI::IsMember({"none", "lz4", "zstd"}))
+      ->capture_default_str();
+  auto* replay = app.add_option("--replay", args.replay, "Stream a recording instead of simulating")
+                     ->check(CLI::ExistingFile);
+  replay->excludes(record);
+  app.add_option("--speed", args.speed, "Replay (or simulation) pacing speed-up, e.g. 0.5 or 2")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--start", args.start, "Replays: simulated time to start at, s")->check(CLI::NonNegativeNumber);
+  app.add_flag("--paused", args.paused, "Start paused (a Control step or resume starts it)");
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
   try {

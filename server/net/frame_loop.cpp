@@ -108,7 +108,7 @@ void FrameLoop::apply(const ControlRequest& request, const ControlDone& done) {
 
 void FrameLoop::run() {
   const auto interval = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(frame_interval_));
+      std::chrono::duration<double>(frame_interval_ / (options_.speed > 0 ? options_.speed : 1.0)));
   auto deadline = Clock::now();
   for (;;) {
     std::deque<std::pair<ControlRequest, ControlDone>> commands;

@@ -33,6 +33,8 @@ struct FrameLoopOptions {
   bool loop = false;
   /// Start paused (the first frame comes with a step or resume).
   bool start_paused = false;
+  /// Wall-clock pacing speed-up: 2 plays a frame every half interval (replays' --speed).
+  double speed = 1.0;
 };
 
 /// Cumulative counters of the loop; rates are differences of two snapshots.
