@@ -52,6 +52,7 @@ struct ServerArgs {
   int write_timeout_ms = 5000;
   std::string record;
   std::string record_compression = "zstd";
+  std::uint64_t record_chunk_bytes = 4u << 20;
   std::string replay;
   double speed = 1.0;
   double start = 0;
@@ -99,6 +100,7 @@ int run(const ServerArgs& args) {
     options.compression = args.record_compression == "none"  ? mcap::Compression::none
                           : args.record_compression == "lz4" ? mcap::Compression::lz4
                                                              : mcap::Compression::zstd;
+    options.chunk_target_bytes = args.record_chunk_bytes;
     recorder = std::make_shared<sources::RecorderSink>(args.record, broadcaster.scene_info(), options);
     broadcaster.add_lossless(recorder);
     spdlog::info("recording every frame to {} ({})", args.record, args.record_compression);
@@ -233,6 +235,10 @@ int main(int argc, char** argv) {
                                  "Record every frame the simulation emits to this MCAP file (lossless)");
   app.add_option("--record-compression", args.record_compression, "Recording chunk compression")
       ->check(CLI::IsMember({"none", "lz4", "zstd"}))
+      ->capture_default_str();
+  app.add_option("--record-chunk-bytes", args.record_chunk_bytes,
+                 "Recording chunk size target: a crash loses at most one chunk")
+      ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30))
       ->capture_default_str();
   auto* replay = app.add_option("--replay", args.replay, "Stream a recording instead of simulating")
                      ->check(CLI::ExistingFile);

@@ -1,0 +1,41 @@
+#pragma once
+/// Helpers shared by the end-to-end tests: starting the server, reading PNGs.
+
+#include <cstdint>
+#include <memory>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "child_process.hpp"
+
+namespace fluidcast::testing {
+
+/// Environment for the headless client: EGL without a display; Mesa's lifetime allocations
+/// suppressed for LeakSanitizer.
+inline std::vector<std::string> headless_env() {
+  return {"EGL_PLATFORM=surfaceless",
+          std::string("LSAN_OPTIONS=suppressions=") + FLUIDCAST_LSAN_SUPP + ":fast_unwind_on_malloc=0"};
+}
+
+/// Starts fluidcast-server on a free port and returns it with its port (0 when it failed).
+inline std::unique_ptr<ChildProcess> start_server(std::vector<std::string> args, std::uint16_t& port) {
+  args.insert(args.end(), {"--port", "0", "--stats-interval", "0.5"});
+  auto server = std::make_unique<ChildProcess>(FLUIDCAST_SERVER_EXE, std::move(args));
+  const auto found =
+      server->wait_for_output(std::regex(R"(listening on 127\.0\.0\.1:(\d+))"), std::chrono::seconds(30));
+  port = found ? static_cast<std::uint16_t>(std::stoi(*found)) : 0;
+  return server;
+}
+
+/// An RGBA image read from a PNG file.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;
+};
+/// Reads a PNG (8-bit RGBA or RGB); empty image when it cannot.
+Image read_png(const std::string& path);
+
+}  // namespace fluidcast::testing

@@ -1,0 +1,116 @@
+// A live SPH server and the headless client over loopback TCP: the client renders the stream
+// into PNGs that show fluid where the scene has it, and that change as the fluid moves.
+#include <gtest/gtest.h>
+
+#include <png.h>
+#include <signal.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "e2e_support.hpp"
+
+namespace fluidcast::testing {
+
+Image read_png(const std::string& path) {
+  Image image;
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (png_image_begin_read_from_file(&png, path.c_str()) == 0) return image;
+  png.format = PNG_FORMAT_RGBA;
+  image.rgba.resize(PNG_IMAGE_SIZE(png));
+  if (png_image_finish_read(&png, nullptr, image.rgba.data(), 0, nullptr) == 0) {
+    png_image_free(&png);
+    return {};
+  }
+  image.width = static_cast<int>(png.width);
+  image.height = static_cast<int>(png.height);
+  return image;
+}
+
+namespace {
+
+using namespace std::chrono_literals;
+
+// Fluid pixels: the surface is shaded blue, clearly bluer than the dark background and the
+// grey box outline.
+double fluid_fraction(const Image& image) {
+  std::size_t fluid = 0;
+  const std::size_t n = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int r = image.rgba[4 * i], g = image.rgba[4 * i + 1], b = image.rgba[4 * i + 2];
+    if (b > 90 && b > r + 40 && b > g + 10) ++fluid;
+  }
+  return static_cast<double>(fluid) / static_cast<double>(n);
+}
+
+std::size_t pixels_changed(const Image& a, const Image& b) {
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); i += 4) {
+    int diff = 0;
+    for (int c = 0; c < 3; ++c) diff += std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c]));
+    if (diff > 30) ++changed;
+  }
+  return changed;
+}
+
+TEST(EndToEnd, LiveServerToHeadlessPngs) {
+  const std::string dir = scratch_dir();
+  std::uint16_t port = 0;
+  // The report's demo scene, physics corrected: ~100 metaballs that keep moving.
+  auto server = start_server({"--scene", "seed_box"}, port);
+  ASSERT_NE(port, 0) << server->output();
+
+  const auto result = run_program(
+      FLUIDCAST_HEADLESS_EXE,
+      {"--connect", "127.0.0.1:" + std::to_string(port), "--frames", "24", "--every", "8", "--png-dir",
+       dir + "/png", "--width", "320", "--height", "240", "--grid", "48", "--stats-json", dir + "/stats.jsonl"},
+      120s, headless_env());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+
+  std::vector<Image> images;
+  for (const char* name : {"frame_000000.png", "frame_000008.png", "frame_000016.png"}) {
+    images.push_back(read_png(dir + "/png/" + name));
+    ASSERT_EQ(images.back().width, 320) << name << " missing or unreadable";
+  }
+  // seed_box: ~100 metaballs of radius 0.07 m in a 1 m box seen whole: the fluid covers a
+  // visible but partial area of the image.
+  for (const auto& image : images) {
+    const double fraction = fluid_fraction(image);
+    EXPECT_GT(fraction, 0.01) << "no fluid visible";
+    EXPECT_LT(fraction, 0.6) << "fluid everywhere: a dome over the box, like the original program";
+  }
+  EXPECT_GT(pixels_changed(images[0], images[2]), 500u) << "the picture must change as the fluid moves";
+
+  // Per-frame stats: one JSON line per rendered frame with triangles.
+  std::ifstream stats(dir + "/stats.jsonl");
+  std::string line;
+  int lines = 0;
+  while (std::getline(stats, line)) {
+    ++lines;
+    EXPECT_NE(line.find("\"triangles\":"), std::string::npos);
+  }
+  EXPECT_EQ(lines, 24);
+
+  server->signal(SIGINT);
+  EXPECT_EQ(server->wait_exit(5s), 0) << server->output();
+}
+
+TEST(EndToEnd, HeadlessExitsWithAClearMessageWhenNoServer) {
+  const auto result = run_program(FLUIDCAST_HEADLESS_EXE,
+                                  {"--connect", "127.0.0.1:1", "--frames", "1", "--timeout", "2"}, 60s,
+                                  headless_env());
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_NE(result.output.find("127.0.0.1:1"), std::string::npos) << result.output;
+}
+
+TEST(EndToEnd, ServerRejectsAnUnknownSceneByName) {
+  const auto result = run_program(FLUIDCAST_SERVER_EXE, {"--scene", "no_such_scene", "--port", "0"}, 30s);
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_NE(result.output.find("no_such_scene"), std::string::npos) << result.output;
+}
+
+}  // namespace
+}  // namespace fluidcast::testing
