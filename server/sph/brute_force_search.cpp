@@ -1,5 +1,7 @@
 #include "sph/brute_force_search.hpp"
 
+#include "sph/parallel_thresholds.hpp"
+
 #include <cstddef>
 
 #include "sph/kernels.hpp"
@@ -23,7 +25,7 @@ void BruteForceSearch::poly6_density(float support_radius, float particle_mass,
   const Kernels kernels(support_radius);
   const float h2 = kernels.support_radius_squared();
   const auto count = static_cast<std::int64_t>(x_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(count > kParallelNeighbourLoop)
   for (std::int64_t ii = 0; ii < count; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     float sum = 0.0f;

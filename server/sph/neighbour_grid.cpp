@@ -1,5 +1,7 @@
 #include "sph/neighbour_grid.hpp"
 
+#include "sph/parallel_thresholds.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -32,7 +34,7 @@ void NeighbourGrid::build(std::span<const float> x, std::span<const float> y,
   cell_of_particle_.resize(n);
   order_.resize(n);
   const auto count = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(count > kParallelStreamingLoop)
   for (std::int64_t i = 0; i < count; ++i)
     cell_of_particle_[static_cast<std::size_t>(i)] =
         cell_of(x[static_cast<std::size_t>(i)], y[static_cast<std::size_t>(i)],

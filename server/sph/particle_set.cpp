@@ -1,5 +1,7 @@
 #include "sph/particle_set.hpp"
 
+#include "sph/parallel_thresholds.hpp"
+
 #include <cassert>
 
 namespace fluidcast::sph {
@@ -17,12 +19,12 @@ void ParticleSet::permute(std::span<const std::uint32_t> order) {
   for (auto* a : {&x, &y, &z, &vx, &vy, &vz}) {
     const float* source = a->data();
     float* target = scratch_.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(count > kParallelStreamingLoop)
     for (std::int64_t k = 0; k < count; ++k) target[k] = source[order[static_cast<std::size_t>(k)]];
     a->swap(scratch_);
   }
   scratch_ids_.resize(order.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(count > kParallelStreamingLoop)
   for (std::int64_t k = 0; k < count; ++k)
     scratch_ids_[static_cast<std::size_t>(k)] = id[order[static_cast<std::size_t>(k)]];
   id.swap(scratch_ids_);

@@ -1,5 +1,7 @@
 #include "sph/solver.hpp"
 
+#include "sph/parallel_thresholds.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -109,7 +111,7 @@ void Solver::advance_frame() {
     stats.max_speed = e.max_speed;
     float max_density = 0.0f;
     const auto n = static_cast<std::int64_t>(particles_.size());
-#pragma omp parallel for schedule(static) reduction(max : max_density)
+#pragma omp parallel for schedule(static) reduction(max : max_density) if(n > kParallelStreamingLoop)
     for (std::int64_t i = 0; i < n; ++i)
       max_density = std::max(max_density, particles_.density[static_cast<std::size_t>(i)]);
     stats.max_density_ratio = max_density / step_.parameters().rest_density;

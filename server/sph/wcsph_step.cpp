@@ -1,5 +1,7 @@
 #include "sph/wcsph_step.hpp"
 
+#include "sph/parallel_thresholds.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -32,7 +34,7 @@ void WcsphStep::compute_density(ParticleSet& particles, const NeighbourGrid& gri
   const float* py = particles.y.data();
   const float* pz = particles.z.data();
   const Index n = static_cast<Index>(particles.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n > kParallelNeighbourLoop)
   for (Index ii = 0; ii < n; ++ii) {
     const std::size_t i = at(ii);
     const float xi = px[i], yi = py[i], zi = pz[i];
@@ -101,7 +103,7 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
   const float* p = particles.pressure.data();
   // p / rho^2 per particle, computed in the loop below from the same inputs on every thread.
   const Index n = static_cast<Index>(particles.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n > kParallelNeighbourLoop)
   for (Index ii = 0; ii < n; ++ii) {
     const std::size_t i = at(ii);
     const float xi = px[i], yi = py[i], zi = pz[i];
@@ -177,7 +179,7 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
 MotionExtremes WcsphStep::extremes(const ParticleSet& particles) const {
   float max_v2 = 0.0f, max_a2 = 0.0f;
   const Index n = static_cast<Index>(particles.size());
-#pragma omp parallel for schedule(static) reduction(max : max_v2, max_a2)
+#pragma omp parallel for schedule(static) reduction(max : max_v2, max_a2) if(n > kParallelStreamingLoop)
   for (Index ii = 0; ii < n; ++ii) {
     const std::size_t i = at(ii);
     const float v2 = particles.vx[i] * particles.vx[i] + particles.vy[i] * particles.vy[i] +
@@ -214,7 +216,7 @@ void WcsphStep::integrate(ParticleSet& particles, float dt) const {
   const float keep_tangential = 1.0f - parameters_.friction;
   const Box3f box = parameters_.domain;
   const Index n = static_cast<Index>(particles.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n > kParallelStreamingLoop)
   for (Index ii = 0; ii < n; ++ii) {
     const std::size_t i = at(ii);
     float v[3] = {particles.vx[i] + dt * particles.ax[i], particles.vy[i] + dt * particles.ay[i],

@@ -1,0 +1,44 @@
+#pragma once
+// Small scenes built in code for the solver tests, and the invariants every run must keep.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "scene/scene.hpp"
+#include "sph/solver.hpp"
+
+namespace fluidcast::sph::testing {
+
+/// A closed box with gravity, bouncing walls and no fluid yet.
+inline scene::Scene box_scene(const Box3f& domain, float spacing) {
+  scene::Scene s;
+  s.name = "test";
+  s.domain = domain;
+  s.particle_spacing = spacing;
+  return s;
+}
+
+/// Asserts the invariants of the hard cases: finite state, every particle inside the domain,
+/// |v| <= max_speed, rho / rho0 <= max_density_ratio.
+inline void expect_sane(const Solver& solver, const Box3f& domain, double max_speed,
+                        double max_density_ratio, const std::string& what) {
+  const double rho0 = solver.parameters().rest_density;
+  for (std::size_t i = 0; i < solver.size(); ++i) {
+    const float x = solver.x()[i], y = solver.y()[i], z = solver.z()[i];
+    ASSERT_TRUE(std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) << what << " particle " << i;
+    ASSERT_TRUE(x >= domain.min.x && x <= domain.max.x && y >= domain.min.y && y <= domain.max.y &&
+                z >= domain.min.z && z <= domain.max.z)
+        << what << " particle " << i << " at (" << x << ", " << y << ", " << z << ")";
+    const double speed = std::sqrt(double(solver.vx()[i]) * solver.vx()[i] +
+                                   double(solver.vy()[i]) * solver.vy()[i] +
+                                   double(solver.vz()[i]) * solver.vz()[i]);
+    ASSERT_TRUE(std::isfinite(speed)) << what << " particle " << i;
+    ASSERT_LE(speed, max_speed) << what << " particle " << i;
+    ASSERT_TRUE(std::isfinite(solver.densities()[i]) && std::isfinite(solver.pressures()[i]))
+        << what << " particle " << i;
+    ASSERT_LE(solver.densities()[i] / rho0, max_density_ratio) << what << " particle " << i;
+  }
+}
+
+}  // namespace fluidcast::sph::testing
