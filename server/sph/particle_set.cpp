@@ -7,7 +7,7 @@
 namespace fluidcast::sph {
 
 void ParticleSet::resize(std::size_t n, bool with_xsph) {
-  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &density, &pressure, &ax, &ay, &az}) a->resize(n);
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &density, &pressure, &pressure_term, &ax, &ay, &az}) a->resize(n);
   id.resize(n);
   for (auto* a : {&xsph_x, &xsph_y, &xsph_z}) a->resize(with_xsph ? n : 0);
 }
@@ -32,7 +32,7 @@ void ParticleSet::permute(std::span<const std::uint32_t> order) {
 
 std::size_t ParticleSet::bytes() const {
   std::size_t floats = scratch_.capacity();
-  for (const auto* a : {&x, &y, &z, &vx, &vy, &vz, &density, &pressure, &ax, &ay, &az, &xsph_x,
+  for (const auto* a : {&x, &y, &z, &vx, &vy, &vz, &density, &pressure, &pressure_term, &ax, &ay, &az, &xsph_x,
                         &xsph_y, &xsph_z})
     floats += a->capacity();
   return floats * sizeof(float) + (id.capacity() + scratch_ids_.capacity()) * sizeof(std::uint32_t);

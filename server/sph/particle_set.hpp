@@ -17,6 +17,8 @@ struct ParticleSet {
   /// Original index of each particle (its place in the scene's initial list).
   std::vector<std::uint32_t> id;
   std::vector<float> density, pressure;
+  /// p / rho^2, the particle's share of the symmetric pressure force.
+  std::vector<float> pressure_term;
   std::vector<float> ax, ay, az;
   /// XSPH velocity correction (only allocated when XSPH is on).
   std::vector<float> xsph_x, xsph_y, xsph_z;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace fluidcast::sph {
 
@@ -21,6 +22,62 @@ void WcsphStep::sort_by_cell(ParticleSet& particles, NeighbourGrid& grid) const 
   particles.permute(grid.order());
 }
 
+namespace {
+
+/// Accumulators with a fixed lane for every neighbour position (k mod kLanes), summed in a fixed
+/// order at the end: the compiler may vectorise the lanes, and the result depends only on the
+/// neighbour order, never on addresses, alignment or the thread count.
+constexpr std::size_t kLanes = 8;
+
+/// Per-thread scratch: candidate distances and compacted neighbour indices.
+struct NeighbourScratch {
+  std::vector<float> r2;
+  std::vector<std::uint32_t> index;
+};
+
+/// Squared distances from (xi, yi, zi) to every candidate in the grid ranges around it, padded
+/// to a multiple of kLanes with `pad`; returns the count before padding.
+template <class Grid>
+std::size_t candidate_distances(const Grid& grid, const float* px, const float* py,
+                                const float* pz, float xi, float yi, float zi, float pad,
+                                NeighbourScratch& scratch) {
+  std::size_t count = 0;
+  grid.for_each_candidate_range(xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
+    const std::size_t needed = count + (end - begin) + kLanes;
+    if (scratch.r2.size() < needed) {
+      scratch.r2.resize(2 * needed);
+      scratch.index.resize(2 * needed);
+    }
+    float* out = scratch.r2.data() + count;
+    const std::uint32_t length = end - begin;
+    for (std::uint32_t k = 0; k < length; ++k) {
+      const float dx = xi - px[begin + k], dy = yi - py[begin + k], dz = zi - pz[begin + k];
+      out[k] = dx * dx + dy * dy + dz * dz;
+    }
+    count += length;
+  });
+  if (scratch.r2.size() < count + kLanes) scratch.r2.resize(count + kLanes);
+  for (std::size_t k = count; k % kLanes != 0; ++k) scratch.r2[k] = pad;
+  return count;
+}
+
+/// sum over candidates of (h^2 - r^2)^3 for r^2 < h^2 (the poly6 sum without its constant).
+float poly6_sum(const float* r2, std::size_t count, float h2) {
+  float lanes[kLanes] = {};
+  const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
+  for (std::size_t k = 0; k < padded; k += kLanes) {
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const float d = r2[k + l] < h2 ? h2 - r2[k + l] : 0.0f;
+      lanes[l] += d * d * d;
+    }
+  }
+  float sum = 0.0f;
+  for (const float lane : lanes) sum += lane;
+  return sum;
+}
+
+}  // namespace
+
 void WcsphStep::compute_density(ParticleSet& particles, const NeighbourGrid& grid) const {
   const float h2 = kernels_.support_radius_squared();
   const float fluid_factor = parameters_.particle_mass * kernels_.poly6_norm();
@@ -34,50 +91,107 @@ void WcsphStep::compute_density(ParticleSet& particles, const NeighbourGrid& gri
   const float* py = particles.y.data();
   const float* pz = particles.z.data();
   const Index n = static_cast<Index>(particles.size());
-#pragma omp parallel for schedule(static) if(n > kParallelNeighbourLoop)
-  for (Index ii = 0; ii < n; ++ii) {
-    const std::size_t i = at(ii);
-    const float xi = px[i], yi = py[i], zi = pz[i];
-    float sum = 0.0f;
-    grid.for_each_candidate_range(xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
-      for (std::uint32_t j = begin; j < end; ++j) {
-        const float dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        const float d = r2 < h2 ? h2 - r2 : 0.0f;
-        sum += d * d * d;
+  particles.pressure_term.resize(particles.size());
+#pragma omp parallel if(n > kParallelNeighbourLoop)
+  {
+    NeighbourScratch scratch;
+#pragma omp for schedule(static)
+    for (Index ii = 0; ii < n; ++ii) {
+      const std::size_t i = at(ii);
+      const float xi = px[i], yi = py[i], zi = pz[i];
+      std::size_t count = candidate_distances(grid, px, py, pz, xi, yi, zi, h2, scratch);
+      float density = fluid_factor * poly6_sum(scratch.r2.data(), count, h2);
+      if (boundary_ != nullptr) {
+        count = candidate_distances(boundary_->grid(), boundary_->x().data(), boundary_->y().data(),
+                                    boundary_->z().data(), xi, yi, zi, h2, scratch);
+        density += boundary_factor * poly6_sum(scratch.r2.data(), count, h2);
       }
-    });
-    float density = fluid_factor * sum;
-    if (boundary_ != nullptr) {
-      const float* bx = boundary_->x().data();
-      const float* by = boundary_->y().data();
-      const float* bz = boundary_->z().data();
-      float boundary_sum = 0.0f;
-      boundary_->grid().for_each_candidate_range(
-          xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
-            for (std::uint32_t j = begin; j < end; ++j) {
-              const float dx = xi - bx[j], dy = yi - by[j], dz = zi - bz[j];
-              const float r2 = dx * dx + dy * dy + dz * dz;
-              const float d = r2 < h2 ? h2 - r2 : 0.0f;
-              boundary_sum += d * d * d;
-            }
-          });
-      density += boundary_factor * boundary_sum;
+      particles.density[i] = density;
+      float pressure;
+      if (tait) {
+        const float ratio = density / rho0;
+        const float power = gamma_is_7 ? ratio * ratio * ratio * ratio * ratio * ratio * ratio
+                                       : std::pow(ratio, gamma);
+        pressure = stiffness * (power - 1.0f);
+      } else {
+        pressure = stiffness * (density - rho0);
+      }
+      // Clamped: a free surface has too few neighbours, and negative pressure would clump it.
+      pressure = pressure > 0.0f ? pressure : 0.0f;
+      particles.pressure[i] = pressure;
+      particles.pressure_term[i] = density > 0.0f ? pressure / (density * density) : 0.0f;
     }
-    particles.density[i] = density;
-    float pressure;
-    if (tait) {
-      const float ratio = density / rho0;
-      const float power = gamma_is_7 ? ratio * ratio * ratio * ratio * ratio * ratio * ratio
-                                     : std::pow(ratio, gamma);
-      pressure = stiffness * (power - 1.0f);
-    } else {
-      pressure = stiffness * (density - rho0);
-    }
-    // Clamped: a free surface has too few neighbours, and negative pressure would clump it.
-    particles.pressure[i] = pressure > 0.0f ? pressure : 0.0f;
   }
 }
+
+namespace {
+
+/// Everything the fluid-fluid force loop reads, gathered once per call.
+struct ForceInputs {
+  const float *px, *py, *pz, *vx, *vy, *vz, *rho, *pressure_term;
+  float h, h2, gradient_norm, mass, eta2, viscosity_coefficient, xsph_factor;
+};
+
+struct ForceSums {
+  float ax = 0, ay = 0, az = 0, cx = 0, cy = 0, cz = 0;
+};
+
+/// Pressure, viscosity and XSPH sums over the compacted neighbours of particle i (padded with i
+/// itself, which contributes nothing since r = 0).
+template <bool kViscous, bool kXsph>
+ForceSums fluid_forces(const ForceInputs& in, std::size_t i, const std::uint32_t* neighbours,
+                       std::size_t count) {
+  float ax[kLanes] = {}, ay[kLanes] = {}, az[kLanes] = {};
+  float cx[kLanes] = {}, cy[kLanes] = {}, cz[kLanes] = {};
+  const float xi = in.px[i], yi = in.py[i], zi = in.pz[i];
+  const float vxi = in.vx[i], vyi = in.vy[i], vzi = in.vz[i];
+  const float rhoi = in.rho[i];
+  const float pti = in.pressure_term[i];
+  const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
+  for (std::size_t k = 0; k < padded; k += kLanes) {
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const std::uint32_t j = neighbours[k + l];
+      const float dx = xi - in.px[j], dy = yi - in.py[j], dz = zi - in.pz[j];
+      const float r2 = dx * dx + dy * dy + dz * dz;
+      const bool inside = r2 > 0.0f && r2 < in.h2;
+      const float r = std::sqrt(r2);
+      const float q = inside ? in.h - r : 0.0f;
+      const float inv_r = inside ? 1.0f / r : 0.0f;
+      float s = pti + in.pressure_term[j];
+      const float dvx = vxi - in.vx[j], dvy = vyi - in.vy[j], dvz = vzi - in.vz[j];
+      const float rho_sum = rhoi + in.rho[j];
+      if constexpr (kViscous) {
+        const float v_dot_x = dvx * dx + dvy * dy + dvz * dz;
+        const float approaching = v_dot_x < 0.0f ? v_dot_x : 0.0f;
+        // Monaghan: Pi_ij = -alpha c h (v_ij . x_ij) / ((r^2 + eta^2) (rho_i + rho_j) / 2).
+        s -= in.viscosity_coefficient * 2.0f * approaching / ((r2 + in.eta2) * rho_sum);
+      }
+      const float f = in.mass * s * in.gradient_norm * q * q * inv_r;
+      ax[l] -= f * dx;
+      ay[l] -= f * dy;
+      az[l] -= f * dz;
+      if constexpr (kXsph) {
+        const float d = inside ? in.h2 - r2 : 0.0f;
+        const float w = in.xsph_factor * d * d * d * 2.0f / rho_sum;
+        cx[l] -= w * dvx;
+        cy[l] -= w * dvy;
+        cz[l] -= w * dvz;
+      }
+    }
+  }
+  ForceSums sums;
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    sums.ax += ax[l];
+    sums.ay += ay[l];
+    sums.az += az[l];
+    sums.cx += cx[l];
+    sums.cy += cy[l];
+    sums.cz += cz[l];
+  }
+  return sums;
+}
+
+}  // namespace
 
 void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid) const {
   const float h = kernels_.support_radius();
@@ -87,91 +201,79 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
   const float psi = boundary_ != nullptr ? boundary_->psi() : 0.0f;
   const float smoothing = parameters_.smoothing_length;
   const float eta2 = 0.01f * smoothing * smoothing;
-  // Monaghan's Pi_ij = -alpha c h (v_ij . x_ij) / ((r^2 + eta^2) rho_avg) for approaching pairs.
   const float viscosity_coefficient = parameters_.viscosity_alpha * parameters_.speed_of_sound * smoothing;
   const bool viscous = viscosity_coefficient > 0.0f;
   const bool xsph = parameters_.xsph_epsilon > 0.0f;
-  const float xsph_factor = parameters_.xsph_epsilon * mass * kernels_.poly6_norm();
+  const ForceInputs in{particles.x.data(),  particles.y.data(),  particles.z.data(),
+                       particles.vx.data(), particles.vy.data(), particles.vz.data(),
+                       particles.density.data(), particles.pressure_term.data(),
+                       h, h2, gradient_norm, mass, eta2, viscosity_coefficient,
+                       parameters_.xsph_epsilon * mass * kernels_.poly6_norm()};
+  const auto sums_for = viscous ? (xsph ? &fluid_forces<true, true> : &fluid_forces<true, false>)
+                                : (xsph ? &fluid_forces<false, true> : &fluid_forces<false, false>);
   const Vec3f g = parameters_.gravity;
-  const float* px = particles.x.data();
-  const float* py = particles.y.data();
-  const float* pz = particles.z.data();
-  const float* vx = particles.vx.data();
-  const float* vy = particles.vy.data();
-  const float* vz = particles.vz.data();
-  const float* rho = particles.density.data();
-  const float* p = particles.pressure.data();
-  // p / rho^2 per particle, computed in the loop below from the same inputs on every thread.
   const Index n = static_cast<Index>(particles.size());
-#pragma omp parallel for schedule(static) if(n > kParallelNeighbourLoop)
-  for (Index ii = 0; ii < n; ++ii) {
-    const std::size_t i = at(ii);
-    const float xi = px[i], yi = py[i], zi = pz[i];
-    const float vxi = vx[i], vyi = vy[i], vzi = vz[i];
-    const float rhoi = rho[i];
-    const float pressure_term_i = p[i] / (rhoi * rhoi);
-    float ax = 0.0f, ay = 0.0f, az = 0.0f;
-    float cx = 0.0f, cy = 0.0f, cz = 0.0f;
-    grid.for_each_candidate_range(xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
-      for (std::uint32_t j = begin; j < end; ++j) {
-        const float dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        if (!(r2 < h2) || !(r2 > 0.0f)) continue;
-        const float r = std::sqrt(r2);
-        const float rhoj = rho[j];
-        float s = pressure_term_i + p[j] / (rhoj * rhoj);
-        const float dvx = vxi - vx[j], dvy = vyi - vy[j], dvz = vzi - vz[j];
-        if (viscous) {
-          const float v_dot_x = dvx * dx + dvy * dy + dvz * dz;
-          if (v_dot_x < 0.0f) s -= viscosity_coefficient * v_dot_x / ((r2 + eta2) * 0.5f * (rhoi + rhoj));
+#pragma omp parallel if(n > kParallelNeighbourLoop)
+  {
+    NeighbourScratch scratch;
+#pragma omp for schedule(static)
+    for (Index ii = 0; ii < n; ++ii) {
+      const std::size_t i = at(ii);
+      const float xi = in.px[i], yi = in.py[i], zi = in.pz[i];
+      // Compact the candidates to the neighbours inside the support (fixed order).
+      std::size_t count = 0;
+      grid.for_each_candidate_range(xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
+        if (scratch.index.size() < count + (end - begin) + kLanes) {
+          scratch.index.resize(2 * (count + (end - begin) + kLanes));
+          scratch.r2.resize(scratch.index.size());
         }
-        const float q = h - r;
-        const float f = mass * s * gradient_norm * q * q / r;  // grad W = f_spiky (x_i - x_j)
-        ax -= f * dx;
-        ay -= f * dy;
-        az -= f * dz;
-        if (xsph) {
-          const float d = h2 - r2;
-          const float w = xsph_factor * d * d * d / (0.5f * (rhoi + rhoj));
-          cx -= w * dvx;
-          cy -= w * dvy;
-          cz -= w * dvz;
+        for (std::uint32_t j = begin; j < end; ++j) {
+          const float dx = xi - in.px[j], dy = yi - in.py[j], dz = zi - in.pz[j];
+          const float r2 = dx * dx + dy * dy + dz * dz;
+          scratch.index[count] = j;
+          count += (r2 < h2 && r2 > 0.0f) ? 1 : 0;
         }
-      }
-    });
-    if (boundary_ != nullptr) {
-      const float* bx = boundary_->x().data();
-      const float* by = boundary_->y().data();
-      const float* bz = boundary_->z().data();
-      const float s_pressure = 2.0f * pressure_term_i;
-      boundary_->grid().for_each_candidate_range(
-          xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
-            for (std::uint32_t j = begin; j < end; ++j) {
-              const float dx = xi - bx[j], dy = yi - by[j], dz = zi - bz[j];
-              const float r2 = dx * dx + dy * dy + dz * dz;
-              if (!(r2 < h2) || !(r2 > 0.0f)) continue;
-              const float r = std::sqrt(r2);
-              float s = s_pressure;
-              if (viscous) {
-                // The wall is at rest: v_ib = v_i; its density is taken as the fluid's.
-                const float v_dot_x = vxi * dx + vyi * dy + vzi * dz;
-                if (v_dot_x < 0.0f) s -= viscosity_coefficient * v_dot_x / ((r2 + eta2) * rhoi);
+      });
+      if (scratch.index.size() < count + kLanes) scratch.index.resize(count + kLanes);
+      for (std::size_t k = count; k % kLanes != 0; ++k) scratch.index[k] = static_cast<std::uint32_t>(i);
+      const ForceSums sums = sums_for(in, i, scratch.index.data(), count);
+      float ax = sums.ax, ay = sums.ay, az = sums.az;
+      if (boundary_ != nullptr) {
+        const float* bx = boundary_->x().data();
+        const float* by = boundary_->y().data();
+        const float* bz = boundary_->z().data();
+        const float vxi = in.vx[i], vyi = in.vy[i], vzi = in.vz[i];
+        const float rhoi = in.rho[i];
+        const float s_pressure = 2.0f * in.pressure_term[i];
+        boundary_->grid().for_each_candidate_range(
+            xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
+              for (std::uint32_t j = begin; j < end; ++j) {
+                const float dx = xi - bx[j], dy = yi - by[j], dz = zi - bz[j];
+                const float r2 = dx * dx + dy * dy + dz * dz;
+                if (!(r2 < h2) || !(r2 > 0.0f)) continue;
+                const float r = std::sqrt(r2);
+                float s = s_pressure;
+                if (viscous) {
+                  // The wall is at rest: v_ib = v_i; its density is taken as the fluid's.
+                  const float v_dot_x = vxi * dx + vyi * dy + vzi * dz;
+                  if (v_dot_x < 0.0f) s -= viscosity_coefficient * v_dot_x / ((r2 + eta2) * rhoi);
+                }
+                const float q = h - r;
+                const float f = psi * s * gradient_norm * q * q / r;
+                ax -= f * dx;
+                ay -= f * dy;
+                az -= f * dz;
               }
-              const float q = h - r;
-              const float f = psi * s * gradient_norm * q * q / r;
-              ax -= f * dx;
-              ay -= f * dy;
-              az -= f * dz;
-            }
-          });
-    }
-    particles.ax[i] = ax + g.x;
-    particles.ay[i] = ay + g.y;
-    particles.az[i] = az + g.z;
-    if (xsph) {
-      particles.xsph_x[i] = cx;
-      particles.xsph_y[i] = cy;
-      particles.xsph_z[i] = cz;
+            });
+      }
+      particles.ax[i] = ax + g.x;
+      particles.ay[i] = ay + g.y;
+      particles.az[i] = az + g.z;
+      if (xsph) {
+        particles.xsph_x[i] = sums.cx;
+        particles.xsph_y[i] = sums.cy;
+        particles.xsph_z[i] = sums.cz;
+      }
     }
   }
 }
