@@ -1,1 +1,158 @@
+// Physical accuracy (label `accuracy`, run in release): the hydrostatic column at rest and the
+// dam break against Martin & Moyce 1952 (reference data in shared/reference/).
+#include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sph/solver.hpp"
+#include "sph_test_scenes.hpp"
+
+namespace fluidcast::sph {
+namespace {
+
+// Hydrostatic column: 0.1 x 0.2 x 0.1 m at dx = 0.0125, boundary particles, settled for 0.5 s.
+TEST(Accuracy, HydrostaticColumnAtRest) {
+  const float dx = 0.0125f, width = 0.1f, height = 0.2f;
+  auto scene = testing::box_scene({{0, 0, 0}, {width, 0.3f, width}}, dx);
+  scene.blocks.push_back({{{0, 0, 0}, {width, height, width}}, {}});
+  scene.boundary.model = scene::BoundaryModel::BoundaryParticles;
+  scene.physics.viscosity = 0.1f;
+  Solver solver(scene);
+  const double rho0 = solver.parameters().rest_density;
+  const double g = 9.81;
+  std::vector<double> kinetic;
+  for (int frame = 0; frame < 30; ++frame) {
+    solver.advance_frame();
+    double ke = 0;
+    for (std::size_t i = 0; i < solver.size(); ++i)
+      ke += 0.5 * solver.parameters().particle_mass *
+            (double(solver.vx()[i]) * solver.vx()[i] + double(solver.vy()[i]) * solver.vy()[i] +
+             double(solver.vz()[i]) * solver.vz()[i]);
+    kinetic.push_back(ke);
+  }
+  // Column height: the top particle centre plus half a spacing.
+  double top = 0;
+  for (const float y : solver.y()) top = std::max<double>(top, y);
+  const double column = top + 0.5 * dx;
+  EXPECT_NEAR(column / height, 1.0, 0.02) << "column height " << column;
+
+  // Density and pressure away from the free surface (one support radius) and the side walls.
+  const double h = solver.parameters().support_radius;
+  double density_error = 0, syy = 0, sy = 0, sp = 0, syp = 0;
+  int count = 0;
+  for (std::size_t i = 0; i < solver.size(); ++i) {
+    const double x = solver.x()[i], y = solver.y()[i], z = solver.z()[i];
+    if (y > column - h) continue;
+    density_error += std::abs(solver.densities()[i] / rho0 - 1.0);
+    if (x < h || x > width - h || z < h || z > width - h || y < h) continue;
+    const double p = solver.pressures()[i];
+    sy += y;
+    syy += y * y;
+    sp += p;
+    syp += y * p;
+    ++count;
+  }
+  int below_surface = 0;
+  for (const float y : solver.y()) below_surface += y <= column - h ? 1 : 0;
+  ASSERT_GT(count, 20);
+  EXPECT_LE(density_error / below_surface, 0.01);
+  // Least-squares slope of p(y): -rho0 g within 5 %.
+  const double slope = (count * syp - sy * sp) / (count * syy - sy * sy);
+  EXPECT_NEAR(-slope / (rho0 * g), 1.0, 0.05) << "dp/dy = " << slope;
+  // Kinetic energy settles: small against the potential energy scale and decaying.
+  const double mass_total = solver.parameters().particle_mass * static_cast<double>(solver.size());
+  EXPECT_LT(kinetic.back(), 1e-4 * mass_total * g * height);
+  EXPECT_LT(kinetic.back(), kinetic[10]);
+}
+
+struct ReferencePoint {
+  double T, Z;
+};
+
+std::vector<ReferencePoint> read_reference(const std::string& path) {
+  std::ifstream file(path);
+  EXPECT_TRUE(file.good()) << "cannot open " << path;
+  std::vector<ReferencePoint> points;
+  std::string line;
+  std::getline(file, line);  // header
+  while (std::getline(file, line)) {
+    std::istringstream fields(line);
+    ReferencePoint p{};
+    char comma = 0;
+    if (fields >> p.T >> comma >> p.Z) points.push_back(p);
+  }
+  return points;
+}
+
+std::string reference_path() {
+  for (const auto* candidate : {FLUIDCAST_SOURCE_DIR "/../shared/reference/dam_break_martin_moyce_1952.csv",
+                                FLUIDCAST_SOURCE_DIR "/shared/reference/dam_break_martin_moyce_1952.csv",
+                                "/work/shared/reference/dam_break_martin_moyce_1952.csv"}) {
+    if (std::filesystem::exists(candidate)) return candidate;
+  }
+  return FLUIDCAST_SOURCE_DIR "/../shared/reference/dam_break_martin_moyce_1952.csv";
+}
+
+// The built-in dam_break scene (column a x 2a) made thin in z (4 layers, quasi-2D) to keep the
+// test short. Front Z = x_front / a against T = t sqrt(2 g / a); simulated time shifted by the
+// commonly used gate-release delay dT = 0.175 (the experiment's gate takes time to open).
+TEST(Accuracy, DamBreakFrontMatchesMartinMoyce) {
+  const auto reference = read_reference(reference_path());
+  ASSERT_GE(reference.size(), 5u);
+  auto scene = scene::load_scene("dam_break");
+  const float dx = 0.0125f;  // a / 16
+  scene.particle_spacing = dx;
+  const float depth = 3 * dx;
+  scene.domain.max.z = depth;
+  scene.blocks.at(0).box.max.z = depth;
+  const double a = scene.blocks[0].box.max.x - scene.blocks[0].box.min.x;
+  ASSERT_NEAR(scene.blocks[0].box.max.y - scene.blocks[0].box.min.y, 2 * a, 1e-6);
+  const double g = 9.81;
+  const double time_scale = std::sqrt(2 * g / a);  // T = t * time_scale
+  const double shift = 0.175;
+  scene.frame_rate = static_cast<float>(time_scale / 0.05);  // a sample every dT = 0.05
+  Solver solver(scene);
+
+  struct Sample {
+    double T, Z;
+  };
+  std::vector<Sample> samples{{0.0, 1.0}};
+  while (samples.back().T < 3.2) {
+    solver.advance_frame();
+    float front = 0;
+    for (const float x : solver.x()) front = std::max(front, x);
+    samples.push_back({solver.time() * time_scale, (front + 0.5 * dx) / a});
+    std::printf("T = %.3f Z = %.3f\n", samples.back().T, samples.back().Z);
+  }
+  const auto z_at = [&](double T) {
+    for (std::size_t k = 1; k < samples.size(); ++k) {
+      if (samples[k].T >= T) {
+        const double w = (T - samples[k - 1].T) / (samples[k].T - samples[k - 1].T);
+        return samples[k - 1].Z + w * (samples[k].Z - samples[k - 1].Z);
+      }
+    }
+    return samples.back().Z;
+  };
+  // Ritter's shallow-water bound on the unshifted simulation.
+  for (const auto& s : samples) EXPECT_LE(s.Z, 1.0 + std::sqrt(2.0) * s.T + 1e-9) << "T = " << s.T;
+  double error = 0;
+  int compared = 0;
+  for (const auto& r : reference) {
+    if (r.T < 0.8 || r.T > 3.0) continue;
+    const double z = z_at(r.T - shift);
+    error += std::abs(z - r.Z) / r.Z;
+    ++compared;
+    std::printf("T = %.3f  Z(M&M) = %.3f  Z(SPH, T - %.3f) = %.3f\n", r.T, r.Z, shift, z);
+  }
+  ASSERT_GE(compared, 3);
+  EXPECT_LE(error / compared, 0.10);
+  std::printf("mean relative front error %.3f over %d points\n", error / compared, compared);
+}
+
+}  // namespace
+}  // namespace fluidcast::sph
