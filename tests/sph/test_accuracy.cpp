@@ -2,7 +2,9 @@
 // dam break against Martin & Moyce 1952 (reference data in shared/reference/).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -21,7 +23,9 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
   auto scene = testing::box_scene({{0, 0, 0}, {width, 0.3f, width}}, dx);
   scene.blocks.push_back({{{0, 0, 0}, {width, height, width}}, {}});
   scene.boundary.model = scene::BoundaryModel::BoundaryParticles;
-  scene.physics.viscosity = 0.1f;
+  // Strong artificial viscosity damps the acoustic oscillation of the column, which starts
+  // without its hydrostatic compression, within the half second simulated here.
+  scene.physics.viscosity = 0.5f;
   Solver solver(scene);
   const double rho0 = solver.parameters().rest_density;
   const double g = 9.81;
@@ -64,10 +68,12 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
   // Least-squares slope of p(y): -rho0 g within 5 %.
   const double slope = (count * syp - sy * sp) / (count * syy - sy * sy);
   EXPECT_NEAR(-slope / (rho0 * g), 1.0, 0.05) << "dp/dy = " << slope;
-  // Kinetic energy settles: small against the potential energy scale and decaying.
+  // Kinetic energy settles: far below its peak during the initial compression, and small against
+  // the potential energy scale (r.m.s. speed below 1 cm/s).
+  const double peak = *std::max_element(kinetic.begin(), kinetic.end());
+  EXPECT_LT(kinetic.back(), 0.05 * peak);
   const double mass_total = solver.parameters().particle_mass * static_cast<double>(solver.size());
-  EXPECT_LT(kinetic.back(), 1e-4 * mass_total * g * height);
-  EXPECT_LT(kinetic.back(), kinetic[10]);
+  EXPECT_LT(std::sqrt(2 * kinetic.back() / mass_total), 0.01);
 }
 
 struct ReferencePoint {
@@ -116,6 +122,7 @@ TEST(Accuracy, DamBreakFrontMatchesMartinMoyce) {
   const double time_scale = std::sqrt(2 * g / a);  // T = t * time_scale
   const double shift = 0.175;
   scene.frame_rate = static_cast<float>(time_scale / 0.05);  // a sample every dT = 0.05
+  if (const char* alpha = std::getenv("FLUIDCAST_DAM_ALPHA")) scene.physics.viscosity = std::stof(alpha);
   Solver solver(scene);
 
   struct Sample {
@@ -124,10 +131,13 @@ TEST(Accuracy, DamBreakFrontMatchesMartinMoyce) {
   std::vector<Sample> samples{{0.0, 1.0}};
   while (samples.back().T < 3.2) {
     solver.advance_frame();
-    float front = 0;
-    for (const float x : solver.x()) front = std::max(front, x);
+    std::vector<float> xs(solver.x().begin(), solver.x().end());
+    std::sort(xs.begin(), xs.end());
+    const float front = xs.back();
     samples.push_back({solver.time() * time_scale, (front + 0.5 * dx) / a});
-    std::printf("T = %.3f Z = %.3f\n", samples.back().T, samples.back().Z);
+    if (std::getenv("FLUIDCAST_DAM_DEBUG") != nullptr)
+      std::printf("T = %.3f Z = %.3f  p99.5 %.3f p99 %.3f\n", samples.back().T, samples.back().Z,
+                  (xs[xs.size() * 995 / 1000] + 0.5 * dx) / a, (xs[xs.size() * 99 / 100] + 0.5 * dx) / a);
   }
   const auto z_at = [&](double T) {
     for (std::size_t k = 1; k < samples.size(); ++k) {
