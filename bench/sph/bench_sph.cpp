@@ -2,6 +2,7 @@
 // on a block of N particles at rest under gravity (spacing dx, support 2 dx, ~30 neighbours) for
 // several N and thread counts, and the brute-force density pass against the grid's.
 #include <omp.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -23,6 +24,14 @@ using fluidcast::sph::Solver;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// CPU seconds used by the calling thread: with one thread the work itself, whatever else the
+/// (shared) machine is doing.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 double median(std::vector<double> v) {
@@ -48,6 +57,8 @@ struct Result {
   std::size_t particles = 0;
   int threads = 1;
   double ms_per_step = 0, us_per_particle_step = 0;
+  /// Main-thread CPU time per particle-step (equals the work when threads = 1).
+  double cpu_us_per_particle_step = 0;
   double sort_share = 0, density_share = 0, forces_share = 0, integrate_share = 0;
   double neighbours = 0, bytes_per_particle = 0;
 };
@@ -58,8 +69,9 @@ Result run_grid(std::size_t n, int threads, int steps) {
   auto& step = solver.step();
   auto& particles = solver.particles();
   auto& grid = solver.grid();
-  std::vector<double> total, sort, density, forces, integrate;
+  std::vector<double> total, sort, density, forces, integrate, cpu;
   for (int s = 0; s < steps + 2; ++s) {
+    const double c0 = thread_cpu_seconds();
     const auto t0 = Clock::now();
     const auto e = step.extremes(particles);
     step.integrate(particles, static_cast<float>(step.time_step(e, 1.0)));
@@ -70,7 +82,9 @@ Result run_grid(std::size_t n, int threads, int steps) {
     const auto t3 = Clock::now();
     step.compute_forces(particles, grid);
     const auto t4 = Clock::now();
+    const double c1 = thread_cpu_seconds();
     if (s < 2) continue;  // warm-up
+    cpu.push_back(c1 - c0);
     using D = std::chrono::duration<double>;
     integrate.push_back(D(t1 - t0).count());
     sort.push_back(D(t2 - t1).count());
@@ -84,6 +98,7 @@ Result run_grid(std::size_t n, int threads, int steps) {
   const double t = median(total);
   r.ms_per_step = 1e3 * t;
   r.us_per_particle_step = 1e6 * t / static_cast<double>(r.particles);
+  r.cpu_us_per_particle_step = 1e6 * median(cpu) / static_cast<double>(r.particles);
   r.sort_share = median(sort) / t;
   r.density_share = median(density) / t;
   r.forces_share = median(forces) / t;
@@ -149,8 +164,8 @@ int main(int argc, char** argv) {
   out["grid"] = nlohmann::json::array();
   out["brute_force"] = nlohmann::json::array();
   if (!json_output)
-    std::printf("%9s %3s %10s %12s %6s %6s %7s %7s %6s %7s %7s\n", "N", "thr", "ms/step",
-                "us/particle", "nbrs", "B/part", "search", "density", "forces", "integr", "speedup");
+    std::printf("%9s %3s %10s %12s %9s %6s %6s %7s %7s %6s %7s %7s\n", "N", "thr", "ms/step",
+                "us/particle", "cpu us/p", "nbrs", "B/part", "search", "density", "forces", "integr", "speedup");
   for (const std::size_t n : sizes) {
     const int s = steps > 0 ? steps : static_cast<int>(std::clamp<std::size_t>(2'000'000 / n, 3, 50));
     double one_thread = 0;
@@ -162,6 +177,7 @@ int main(int argc, char** argv) {
         out["grid"].push_back({{"particles", r.particles}, {"threads", r.threads},
                                {"ms_per_step", r.ms_per_step},
                                {"us_per_particle_step", r.us_per_particle_step},
+                               {"cpu_us_per_particle_step", r.cpu_us_per_particle_step},
                                {"neighbours_per_particle", r.neighbours},
                                {"bytes_per_particle", r.bytes_per_particle},
                                {"share_search", r.sort_share}, {"share_density", r.density_share},
@@ -169,8 +185,9 @@ int main(int argc, char** argv) {
                                {"share_integration", r.integrate_share},
                                {"speedup_vs_1_thread", speedup}, {"steps", s}});
       } else {
-        std::printf("%9zu %3d %10.3f %12.3f %6.1f %6.0f %6.0f%% %6.0f%% %5.0f%% %6.0f%% %6.2fx\n",
-                    r.particles, r.threads, r.ms_per_step, r.us_per_particle_step, r.neighbours,
+        std::printf("%9zu %3d %10.3f %12.3f %9.3f %6.1f %6.0f %6.0f%% %6.0f%% %5.0f%% %6.0f%% %6.2fx\n",
+                    r.particles, r.threads, r.ms_per_step, r.us_per_particle_step,
+                    r.cpu_us_per_particle_step, r.neighbours,
                     r.bytes_per_particle, 100 * r.sort_share, 100 * r.density_share,
                     100 * r.forces_share, 100 * r.integrate_share, speedup);
         std::fflush(stdout);

@@ -23,6 +23,26 @@ float FluidParameters::lattice_particle_mass(float rest_density, float spacing,
   return static_cast<float>(rest_density / sum);
 }
 
+float FluidParameters::lattice_gradient_correction(float spacing, float support_radius) {
+  const Kernels kernels(support_radius);
+  const int n = static_cast<int>(std::ceil(support_radius / spacing));
+  double weight_sum = 0.0, kappa = 0.0;
+  for (int k = -n; k <= n; ++k)
+    for (int j = -n; j <= n; ++j)
+      for (int i = -n; i <= n; ++i) {
+        const float dx = static_cast<float>(i) * spacing;
+        const float dy = static_cast<float>(j) * spacing;
+        const float dz = static_cast<float>(k) * spacing;
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        weight_sum += kernels.poly6(r2);
+        // x . grad W = factor * r^2
+        kappa -= static_cast<double>(kernels.spiky_gradient_factor(std::sqrt(r2))) * r2;
+      }
+  // V_j = 1 / sum W (the lattice volume that gives rho0), kappa = (1/3) sum V x . grad W.
+  kappa /= 3.0 * weight_sum;
+  return kappa > 0 ? static_cast<float>(1.0 / kappa) : 1.0f;
+}
+
 FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
                                             std::span<const Vec3f> initial_positions,
                                             std::span<const Vec3f> initial_velocities) {
@@ -33,6 +53,7 @@ FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
   p.smoothing_length = 0.5f * p.support_radius;
   p.rest_density = scene.physics.rest_density;
   p.particle_mass = lattice_particle_mass(p.rest_density, p.particle_spacing, p.support_radius);
+  p.pressure_gradient_correction = lattice_gradient_correction(p.particle_spacing, p.support_radius);
   p.gravity = scene.physics.gravity;
   p.equation_of_state = scene.physics.equation_of_state;
   p.tait_exponent = scene.physics.tait_exponent;

@@ -19,6 +19,11 @@ struct FluidParameters {
   float rest_density = 1000.0f;
   /// m = rho0 / sum_j W(x_ij) over an interior lattice, so a filled lattice has rho = rho0.
   float particle_mass = 0.008f;
+  /// 1 / kappa with kappa = -(1/3) sum_j V_j x_ij . grad W_ij over the interior lattice: the
+  /// spiky gradient rescaled so that the pressure force is exact for a linear pressure field on
+  /// the initial lattice (a constant form of the Bonet & Lok 1999 gradient correction; 1.056
+  /// at h = 2 dx). A constant factor keeps the force antisymmetric, so momentum is conserved.
+  float pressure_gradient_correction = 1.0f;
   Vec3f gravity{0.0f, -9.81f, 0.0f};
   scene::EquationOfState equation_of_state = scene::EquationOfState::Tait;
   float tait_exponent = 7.0f;
@@ -46,6 +51,9 @@ struct FluidParameters {
 
   /// rho0 / sum of poly6 over a cubic lattice of `spacing` around one particle (itself included).
   static float lattice_particle_mass(float rest_density, float spacing, float support_radius);
+
+  /// 1 / kappa on a cubic lattice of `spacing` (see pressure_gradient_correction).
+  static float lattice_gradient_correction(float spacing, float support_radius);
 };
 
 }  // namespace fluidcast::sph

@@ -196,7 +196,7 @@ ForceSums fluid_forces(const ForceInputs& in, std::size_t i, const std::uint32_t
 void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid) const {
   const float h = kernels_.support_radius();
   const float h2 = kernels_.support_radius_squared();
-  const float gradient_norm = kernels_.spiky_gradient_norm();
+  const float gradient_norm = kernels_.spiky_gradient_norm() * parameters_.pressure_gradient_correction;
   const float mass = parameters_.particle_mass;
   const float psi = boundary_ != nullptr ? boundary_->psi() : 0.0f;
   const float smoothing = parameters_.smoothing_length;
