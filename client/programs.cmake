@@ -4,8 +4,8 @@ target_include_directories(fluidcast_client_frame_source PUBLIC "${CMAKE_CURRENT
 target_link_libraries(fluidcast_client_frame_source PUBLIC fluidcast::render CLI11::CLI11 PRIVATE fluidcast::warnings)
 
 add_executable(fluidcast-viewer viewer_main.cpp)
-target_link_libraries(fluidcast-viewer PRIVATE fluidcast_client_frame_source fluidcast::render fluidcast::platform
-  fluidcast::protocol fluidcast::app fluidcast::warnings)
+target_link_libraries(fluidcast-viewer PRIVATE fluidcast_client_frame_source fluidcast::render fluidcast::platform glfw
+  fluidcast::protocol fluidcast::app fmt::fmt fluidcast::warnings)
 add_executable(fluidcast-headless headless_main.cpp)
 target_link_libraries(fluidcast-headless PRIVATE fluidcast_client_frame_source fluidcast::render fluidcast::platform
-  fluidcast::protocol fluidcast::app fluidcast::warnings)
+  fluidcast::protocol fluidcast::app fmt::fmt fluidcast::warnings)

@@ -1,20 +1,188 @@
-// fluidcast-viewer: attaches to a fluidcast server and renders the stream as metaballs.
+// fluidcast-viewer: a window with the live metaball surface of a fluidcast stream (or of
+// synthetic frames). Keys: space pause, +/- iso level, [ ] grid, W wireframe, O orbit, R reset
+// camera, S screenshot, H help, Esc quit. Mouse: drag to orbit, scroll to zoom.
+#include <chrono>
+#include <cstdio>
 #include <string>
 
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
+#include "frame_source_options.hpp"
+#include "gl/debug_output.hpp"
+#include "platform/glfw_window.hpp"
+#include "render/metaball_renderer.hpp"
+#include "render/png_writer.hpp"
+
+namespace {
+
+constexpr const char* kHelp =
+    "keys: space pause | +/- iso level | [ ] grid | W wireframe | O orbit | R reset camera | "
+    "S screenshot | H help | Esc quit; mouse: drag orbit, scroll zoom";
+
+bool save_screenshot(const std::string& path, int width, int height) {
+  std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_BACK);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
+  std::vector<std::uint8_t> top_down(bottom_up.size());
+  const std::size_t row = static_cast<std::size_t>(width) * 4;
+  for (int y = 0; y < height; ++y) {
+    std::copy_n(bottom_up.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(height - 1 - y) * row), row,
+                top_down.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y) * row));
+  }
+  std::string error;
+  if (!fluidcast::render::write_png(path, width, height, top_down, error)) {
+    spdlog::error("{}", error);
+    return false;
+  }
+  spdlog::info("screenshot written to {}", path);
+  return true;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"fluidcast-viewer: connects to a fluidcast server and draws the particles as "
-               "metaballs (marching cubes in a geometry shader)."};
+  CLI::App app{"fluidcast-viewer: draws a fluidcast stream (or synthetic frames) as metaballs "
+               "(marching cubes in a geometry shader) in a window."};
   std::string log_level = "info";
-  std::string connect = "127.0.0.1:7878";
+  fluidcast::client::FrameSourceOptions source_options;
+  int grid = 80;
+  std::string pipeline_name = "accelerated";
+  std::string field_name;
+  int frames = 0;
+  std::string screenshot = "fluidcast-screenshot.png";
+  int width = 960, height = 720;
   fluidcast::app::add_log_level_option(app, log_level);
-  app.add_option("--connect", connect, "Server to attach to, HOST:PORT")->capture_default_str();
+  fluidcast::client::add_frame_source_options(app, source_options);
+  app.add_option("--grid", grid, "Marching-cubes cells along the domain's longest side")->check(CLI::Range(2, 1024));
+  app.add_option("--pipeline", pipeline_name, "accelerated or seed")->check(CLI::IsMember({"accelerated", "seed"}));
+  app.add_option("--field", field_name, "compact, inverse_square or inverse_linear (default: the scene's)")
+      ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
+  app.add_option("--frames", frames, "Exit after N rendered frames (0: run until closed)")->check(CLI::Range(0, 100'000'000));
+  app.add_option("--screenshot", screenshot, "PNG written with --frames at exit, and by the S key");
+  app.add_option("--width", width, "Window width")->check(CLI::Range(64, 8192));
+  app.add_option("--height", height, "Window height")->check(CLI::Range(64, 8192));
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
-  spdlog::error("the renderer is not built yet");
-  return 2;
+
+  std::string error;
+  auto source = fluidcast::client::open_frame_source(source_options, error);
+  if (!source) {
+    spdlog::error("{}", error);
+    return 2;
+  }
+  auto window = fluidcast::platform::GlfwWindow::create(width, height, "fluidcast", error);
+  if (!window) {
+    spdlog::error("{}", error);
+    return 3;
+  }
+  if (spdlog::get_level() <= spdlog::level::debug) fluidcast::gl::enable_debug_output();
+  spdlog::info("renderer {}; {}", window->renderer_name(), kHelp);
+  auto renderer = fluidcast::render::MetaballRenderer::create(error);
+  if (!renderer) {
+    spdlog::error("{}", error);
+    return 3;
+  }
+  fluidcast::render::OrbitCamera camera;
+  fluidcast::SceneInfoData scene;
+  bool have_scene = false;
+  bool paused = false;
+  bool take_screenshot = false;
+  bool refresh = false;
+  int screenshot_count = 0;
+
+  fluidcast::platform::WindowCallbacks callbacks;
+  callbacks.on_key = [&](int key, int /*mods*/) {
+    auto& settings = renderer->settings();
+    switch (key) {
+      case GLFW_KEY_ESCAPE: window->request_close(); break;
+      case GLFW_KEY_SPACE:
+        paused = !paused;
+        // TODO(integration) covers sending Pause/Resume when scene.control_allowed.
+        break;
+      case GLFW_KEY_EQUAL:
+      case GLFW_KEY_KP_ADD: settings.iso_level *= 1.1f; refresh = true; break;
+      case GLFW_KEY_MINUS:
+      case GLFW_KEY_KP_SUBTRACT: settings.iso_level /= 1.1f; refresh = true; break;
+      case GLFW_KEY_LEFT_BRACKET: settings.grid = std::max(8, settings.grid - 8); refresh = true; break;
+      case GLFW_KEY_RIGHT_BRACKET: settings.grid = std::min(512, settings.grid + 8); refresh = true; break;
+      case GLFW_KEY_W: settings.wireframe = !settings.wireframe; break;
+      case GLFW_KEY_O: camera.orbiting = !camera.orbiting; break;
+      case GLFW_KEY_R: camera.reset(); break;
+      case GLFW_KEY_S: take_screenshot = true; break;
+      case GLFW_KEY_H: spdlog::info("{}", kHelp); break;
+      default: break;
+    }
+  };
+  callbacks.on_drag = [&](double dx, double dy) { camera.drag(dx, dy); };
+  callbacks.on_scroll = [&](double steps) { camera.zoom(steps); };
+  window->set_callbacks(callbacks);
+
+  using clock = std::chrono::steady_clock;
+  auto last = clock::now();
+  auto title_time = last;
+  int rendered = 0, frames_since_title = 0;
+  std::int64_t latency_ns = 0;
+  while (!window->should_close()) {
+    window->poll_events();
+    if (!paused) {
+      if (auto input = source->poll(); input && input->frame != nullptr) {
+        if (!have_scene || !(input->scene == scene)) {
+          scene = input->scene;
+          renderer->set_scene(scene);
+          if (!field_name.empty()) {
+            (void)fluidcast::surface::parse_field_kind(field_name.c_str(), renderer->settings().field.kind);
+          }
+          renderer->settings().grid = grid;
+          (void)fluidcast::render::parse_pipeline(pipeline_name, renderer->settings().pipeline);
+          const auto& d = scene.domain;
+          camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
+          have_scene = true;
+        }
+        renderer->update(*input->frame);
+        if (input->frame->send_time_ns() > 0) latency_ns = fluidcast::wall_clock_ns() - input->frame->send_time_ns();
+      }
+    }
+    if (refresh) {
+      renderer->refresh();
+      refresh = false;
+    }
+    const auto now = clock::now();
+    camera.advance(std::chrono::duration<double>(now - last).count());
+    last = now;
+    int fb_width = 0, fb_height = 0;
+    window->framebuffer_size(fb_width, fb_height);  // follows resizes
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    renderer->draw(camera, std::max(1, fb_width), std::max(1, fb_height));
+    ++rendered;
+    ++frames_since_title;
+    const bool last_frame = frames > 0 && rendered >= frames;
+    if (take_screenshot || last_frame) {
+      std::string path = screenshot;
+      if (take_screenshot && !last_frame && screenshot_count > 0) path = fmt::format("{}.{}.png", screenshot, screenshot_count);
+      if (!save_screenshot(path, fb_width, fb_height) && last_frame) return 5;
+      ++screenshot_count;
+      take_screenshot = false;
+    }
+    window->swap_buffers();
+    const double since_title = std::chrono::duration<double>(now - title_time).count();
+    if (since_title > 0.5) {
+      const auto& s = renderer->stats();
+      window->set_title(fmt::format("fluidcast | {:.1f} fps | frame {} | latency {:.1f} ms | {} particles | {} triangles | "
+                                    "iso {:.3f} grid {} | {}{}",
+                                    frames_since_title / since_title, s.sequence, static_cast<double>(latency_ns) * 1e-6,
+                                    s.particles, s.triangles, renderer->settings().iso_level, renderer->settings().grid,
+                                    source->status(), paused ? " | paused" : ""));
+      title_time = now;
+      frames_since_title = 0;
+    }
+    if (last_frame) break;
+  }
+  spdlog::info("viewer rendered {} frames", rendered);
+  return 0;
 }

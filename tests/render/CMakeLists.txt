@@ -11,3 +11,19 @@ file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/render_env.cmake"
   "foreach(_t IN LISTS test_render_gl_TESTS)\n"
   "  set_tests_properties(\${_t} PROPERTIES ENVIRONMENT \"EGL_PLATFORM=surfaceless;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp\")\n"
   "endforeach()\n")
+
+# The viewer in a virtual X server: renders 10 synthetic frames, writes a screenshot, exits 0.
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  set(_shot "${CMAKE_CURRENT_BINARY_DIR}/viewer-screenshot.png")
+  file(REMOVE "${_shot}")
+  add_test(NAME viewer_xvfb_screenshot
+    COMMAND "${CMAKE_COMMAND}" -E env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
+            "${XVFB_RUN}" -a -s "-screen 0 1024x768x24"
+            $<TARGET_FILE:fluidcast-viewer> --synthetic 40 --frames 10 --grid 40 --width 320 --height 240
+            --screenshot "${_shot}")
+  add_test(NAME viewer_xvfb_screenshot_written
+    COMMAND "${CMAKE_COMMAND}" -DFILE=${_shot} -P "${CMAKE_CURRENT_SOURCE_DIR}/check_png.cmake")
+  set_tests_properties(viewer_xvfb_screenshot PROPERTIES LABELS gl TIMEOUT 120 FIXTURES_SETUP viewer_shot)
+  set_tests_properties(viewer_xvfb_screenshot_written PROPERTIES LABELS gl FIXTURES_REQUIRED viewer_shot)
+endif()
