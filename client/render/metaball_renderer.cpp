@@ -152,6 +152,38 @@ void MetaballRenderer::compute_field() {
                              {scene_.domain.max.x, scene_.domain.max.y, scene_.domain.max.z}};
   lattice_ = surface::FieldLattice::covering(metaballs_, settings_.field, domain, std::max(2, settings_.grid));
   lattice_.sample(metaballs_, settings_.field);
+  // Value and gradient per lattice point (RGBA32F): the geometry shader then reads 8 texels per
+  // cell instead of 8 + 48 for central differences of its own.
+  {
+    const auto pts = lattice_.points();
+    field_texels_.resize(lattice_.values().size() * 4);
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < pts[2]; ++k) {
+      const bool k_face = k == 0 || k == pts[2] - 1;
+      const float* v = lattice_.values().data();
+      const std::size_t sy = static_cast<std::size_t>(pts[0]);
+      const std::size_t sz = sy * static_cast<std::size_t>(pts[1]);
+      for (int j = 0; j < pts[1]; ++j) {
+        const bool j_face = j == 0 || j == pts[1] - 1;
+        for (int i = 0; i < pts[0]; ++i) {
+          const std::size_t at = lattice_.index(i, j, k);
+          float* texel = field_texels_.data() + 4 * at;
+          texel[0] = v[at];
+          if (k_face || j_face || i == 0 || i == pts[0] - 1) {
+            const auto g = lattice_.gradient(i, j, k);  // one-sided on the faces
+            texel[1] = g[0];
+            texel[2] = g[1];
+            texel[3] = g[2];
+          } else {  // the same central differences as FieldLattice::gradient
+            texel[1] = (v[at + 1] - v[at - 1]) / (2.0f * lattice_.spacing());
+            texel[2] = (v[at + sy] - v[at - sy]) / (2.0f * lattice_.spacing());
+            texel[3] = (v[at + sz] - v[at - sz]) / (2.0f * lattice_.spacing());
+          }
+        }
+      }
+
+    }
+  }
   stats_.field_ms = ms_since(start);
 
   start = std::chrono::steady_clock::now();
@@ -203,12 +235,12 @@ void MetaballRenderer::upload_field() {
     if (p[0] > field_capacity_[0] || p[1] > field_capacity_[1] || p[2] > field_capacity_[2]) {
       for (std::size_t a = 0; a < 3; ++a) field_capacity_[a] = std::max(field_capacity_[a], p[a]);
       field_texture_ = gl::Texture(GL_TEXTURE_3D);
-      glTextureStorage3D(field_texture_.name(), 1, GL_R32F, field_capacity_[0], field_capacity_[1], field_capacity_[2]);
+      glTextureStorage3D(field_texture_.name(), 1, GL_RGBA32F, field_capacity_[0], field_capacity_[1], field_capacity_[2]);
       glTextureParameteri(field_texture_.name(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
       glTextureParameteri(field_texture_.name(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     }
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTextureSubImage3D(field_texture_.name(), 0, 0, 0, 0, p[0], p[1], p[2], GL_RED, GL_FLOAT, lattice_.values().data());
+    glTextureSubImage3D(field_texture_.name(), 0, 0, 0, 0, p[0], p[1], p[2], GL_RGBA, GL_FLOAT, field_texels_.data());
   }
   glNamedBufferData(cell_buffer_.name(), static_cast<GLsizeiptr>(active_cells_.size() * sizeof(std::uint32_t)),
                     active_cells_.empty() ? nullptr : active_cells_.data(), GL_STREAM_DRAW);

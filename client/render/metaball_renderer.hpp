@@ -1,8 +1,8 @@
 #pragma once
 /// Draws a frame's particles as a metaball surface. Two pipelines:
 ///  - accelerated (default): the field is evaluated once per lattice point over the particles'
-///    bounding box (CPU, OpenMP, compact support; surface::FieldLattice), uploaded as an R32F 3D
-///    texture; the active cells (sign change) are listed on the CPU and only they are drawn, as
+///    bounding box (CPU, OpenMP, compact support; surface::FieldLattice) with its gradient, uploaded as an
+///    RGBA32F 3D texture; the active cells (sign change) are listed on the CPU and only they are drawn, as
 ///    GL_POINTS, through the marching-cubes geometry shader (gradient normals);
 ///  - seed (the report's single pass): one point per cell of the whole grid, the geometry shader
 ///    sums the field of every particle (from the metaball texture) at each of the 8 corners.
@@ -129,6 +129,7 @@ class MetaballRenderer {
   std::vector<surface::Metaball> metaballs_;
   surface::FieldLattice lattice_;
   std::vector<std::uint32_t> active_cells_;
+  std::vector<float> field_texels_;
   std::vector<std::uint8_t> inside_;
   std::vector<std::vector<std::uint32_t>> plane_cells_;
   FrameStats stats_;

@@ -16,7 +16,7 @@ file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/render_env.cmake"
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
   set(_shot "${CMAKE_CURRENT_BINARY_DIR}/viewer-screenshot.png")
-  file(REMOVE "${_shot}")
+  add_test(NAME viewer_xvfb_clean COMMAND "${CMAKE_COMMAND}" -E rm -f "${_shot}")
   add_test(NAME viewer_xvfb_screenshot
     COMMAND "${CMAKE_COMMAND}" -E env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
             "${XVFB_RUN}" -a -s "-screen 0 1024x768x24"
@@ -24,6 +24,8 @@ if(XVFB_RUN)
             --screenshot "${_shot}")
   add_test(NAME viewer_xvfb_screenshot_written
     COMMAND "${CMAKE_COMMAND}" -DFILE=${_shot} -P "${CMAKE_CURRENT_SOURCE_DIR}/check_png.cmake")
-  set_tests_properties(viewer_xvfb_screenshot PROPERTIES LABELS gl TIMEOUT 120 FIXTURES_SETUP viewer_shot)
+  set_tests_properties(viewer_xvfb_clean PROPERTIES LABELS gl FIXTURES_SETUP viewer_clean)
+  set_tests_properties(viewer_xvfb_screenshot PROPERTIES LABELS gl TIMEOUT 120 FIXTURES_SETUP viewer_shot
+                       FIXTURES_REQUIRED viewer_clean)
   set_tests_properties(viewer_xvfb_screenshot_written PROPERTIES LABELS gl FIXTURES_REQUIRED viewer_shot)
 endif()

@@ -1,0 +1,159 @@
+// fluidcast-bench-render: ms per frame of the accelerated and seed pipelines for synthetic
+// frames, split into upload, field, active cells, marching cubes (geometry shader with the
+// rasterizer off) and shading (the rest of the full draw); medians over --frames frames.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "app/logging.hpp"
+#include "platform/egl_context.hpp"
+#include "render/metaball_renderer.hpp"
+#include "render/offscreen_target.hpp"
+#include "render/synthetic_frame_source.hpp"
+
+namespace {
+
+using namespace fluidcast;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Row {
+  std::string pipeline;
+  std::uint32_t balls = 0;
+  int grid = 0;
+  double upload = 0, field = 0, cells = 0, marching_cubes = 0, shading = 0, total = 0;
+  std::size_t triangles = 0;
+  bool skipped = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fluidcast-bench-render: metaball rendering ms per frame, accelerated vs seed."};
+  std::string log_level = "warn";
+  std::vector<std::uint32_t> balls{100, 1000, 10000, 100000};
+  std::vector<int> grids{32, 64, 80, 128};
+  std::vector<std::string> pipelines{"accelerated", "seed"};
+  int frames = 5;
+  int width = 640, height = 480;
+  double max_seed_evaluations = 1.5e9;
+  bool json = false;
+  fluidcast::app::add_log_level_option(app, log_level);
+  app.add_option("--balls", balls, "Ball counts");
+  app.add_option("--grids", grids, "Grid resolutions (cells along the box)");
+  app.add_option("--pipelines", pipelines, "Pipelines")->check(CLI::IsMember({"accelerated", "seed"}));
+  app.add_option("--frames", frames, "Measured frames per case (after one warm-up)")->check(CLI::Range(1, 1000));
+  app.add_option("--width", width, "Image width");
+  app.add_option("--height", height, "Image height");
+  app.add_option("--max-seed-evaluations", max_seed_evaluations,
+                 "Skip seed cases above this many ball-corner evaluations per frame (8 G^3 N)");
+  app.add_flag("--json", json, "Print JSON instead of a table");
+  CLI11_PARSE(app, argc, argv);
+  fluidcast::app::apply_log_level(log_level);
+
+  std::string error;
+  auto context = platform::EglContext::create(error);
+  if (!context) {
+    spdlog::error("{}", error);
+    return 3;
+  }
+  auto renderer = render::MetaballRenderer::create(error);
+  if (!renderer) {
+    spdlog::error("{}", error);
+    return 3;
+  }
+  render::OffscreenTarget target(width, height);
+  render::OrbitCamera camera;
+  camera.frame_box({0, 0, 0}, {1, 1, 1});
+  std::vector<Row> rows;
+  for (const std::string& pipeline_name : pipelines) {
+    for (std::uint32_t n : balls) {
+      for (int grid : grids) {
+        Row row{pipeline_name, n, grid};
+        render::Pipeline pipeline{};
+        (void)render::parse_pipeline(pipeline_name, pipeline);
+        const double evaluations = 8.0 * grid * grid * grid * static_cast<double>(n);
+        // llvmpipe caps shader loops at 65535 iterations: the seed pass is wrong beyond that.
+        if (pipeline == render::Pipeline::seed &&
+            (evaluations > max_seed_evaluations || (context->renderer_name().find("llvmpipe") != std::string::npos && n > 65535))) {
+          row.skipped = true;
+          rows.push_back(row);
+          continue;
+        }
+        render::SyntheticFrameSource source(n);
+        std::vector<double> upload, field, cells, mc, shading, total;
+        for (int f = 0; f <= frames; ++f) {
+          const auto input = source.frame_at(static_cast<std::uint64_t>(f));
+          renderer->set_scene(input.scene);
+          renderer->settings().pipeline = pipeline;
+          renderer->settings().grid = grid;
+          renderer->update(*input.frame);
+          target.bind();
+          renderer->settings().rasterizer_discard = true;
+          renderer->draw(camera, width, height);
+          const double mc_ms = renderer->stats().draw_ms;
+          renderer->settings().rasterizer_discard = false;
+          renderer->draw(camera, width, height);
+          const auto& s = renderer->stats();
+          if (f == 0) continue;  // warm-up
+          upload.push_back(s.upload_ms);
+          field.push_back(s.field_ms);
+          cells.push_back(s.cells_ms);
+          mc.push_back(mc_ms);
+          shading.push_back(std::max(0.0, s.draw_ms - mc_ms));
+          total.push_back(s.upload_ms + s.field_ms + s.cells_ms + s.draw_ms);
+          row.triangles = s.triangles;
+        }
+        row.upload = median(upload);
+        row.field = median(field);
+        row.cells = median(cells);
+        row.marching_cubes = median(mc);
+        row.shading = median(shading);
+        row.total = median(total);
+        rows.push_back(row);
+        if (!json) {
+          std::fprintf(stderr, "  %s %u balls grid %d: %.1f ms\n", pipeline_name.c_str(), n, grid, row.total);
+        }
+      }
+    }
+  }
+  if (json) {
+    nlohmann::json out;
+    out["renderer"] = context->renderer_name();
+    out["width"] = width;
+    out["height"] = height;
+    out["frames"] = frames;
+    for (const Row& r : rows) {
+      out["cases"].push_back({{"pipeline", r.pipeline}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
+                              {"upload_ms", r.upload}, {"field_ms", r.field}, {"cells_ms", r.cells},
+                              {"marching_cubes_ms", r.marching_cubes}, {"shading_ms", r.shading},
+                              {"total_ms", r.total}, {"fps", r.total > 0 ? 1000.0 / r.total : 0.0},
+                              {"triangles", r.triangles}});
+    }
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
+  std::printf("renderer: %s, %dx%d, median of %d frames (ms)\n", context->renderer_name().c_str(), width, height, frames);
+  std::printf("| pipeline | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Row& r : rows) {
+    if (r.skipped) {
+      std::printf("| %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) |||||||| \n", r.pipeline.c_str(), r.balls, r.grid);
+      continue;
+    }
+    std::printf("| %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu |\n", r.pipeline.c_str(), r.balls,
+                r.grid, r.upload, r.field, r.cells, r.marching_cubes, r.shading, r.total,
+                r.total > 0 ? 1000.0 / r.total : 0.0, r.triangles);
+  }
+  return 0;
+}
