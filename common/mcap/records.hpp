@@ -36,12 +36,12 @@ enum class Opcode : std::uint8_t {
   message_index = 0x07,
   chunk_index = 0x08,
   attachment = 0x09,
-  metadata = 0x0A,
-  data_end = 0x0B,
-  attachment_index = 0x0C,
+  attachment_index = 0x0A,
+  statistics = 0x0B,
+  metadata = 0x0C,
   metadata_index = 0x0D,
-  statistics = 0x0E,
-  summary_offset = 0x0F,
+  summary_offset = 0x0E,
+  data_end = 0x0F,
 };
 
 /// Record name for messages ("Chunk", "Message Index", or "opcode 0x42").

@@ -2,8 +2,8 @@
 add_executable(fluidcast-test-recorder recorder_main.cpp)
 target_link_libraries(fluidcast-test-recorder PRIVATE fluidcast::recording CLI11::CLI11 fmt::fmt fluidcast::warnings)
 
-fluidcast_test(test_frame_recorder SOURCES test_frame_recorder.cpp LIBS fluidcast::recording LABELS unit mcap)
-fluidcast_test(test_rec_cli SOURCES test_rec_cli.cpp LIBS fluidcast::mcap LABELS integration mcap)
+fluidcast_test(test_frame_recorder SOURCES test_frame_recorder.cpp LIBS fluidcast::recording LABELS mcap)
+fluidcast_test(test_rec_cli SOURCES test_rec_cli.cpp LIBS fluidcast::mcap LABELS mcap)
 add_dependencies(test_rec_cli fluidcast-rec fluidcast-test-recorder)
 
 # The independent reader (@mcap/core from npm, see tests/js) reads a recording this project wrote.
@@ -14,5 +14,5 @@ if(NODE_EXECUTABLE)
   add_test(NAME mcap_independent_reader
     COMMAND "${CMAKE_COMMAND}" -DRECORDER=$<TARGET_FILE:fluidcast-test-recorder> -DNODE=${NODE_EXECUTABLE}
             -DJS_DIR=${_js} -DOUT_DIR=${_out} -P "${CMAKE_CURRENT_SOURCE_DIR}/run_independent_reader.cmake")
-  set_tests_properties(mcap_independent_reader PROPERTIES LABELS "integration;mcap;js" TIMEOUT 120)
+  set_tests_properties(mcap_independent_reader PROPERTIES LABELS mcap TIMEOUT 120)
 endif()
