@@ -43,14 +43,23 @@ RecordingReader::RecordingReader(const std::filesystem::path& path, ReaderLimits
 
   const auto& chunks = reader_.chunk_indexes();
   for (std::size_t c = 0; c < chunks.size(); ++c) {
+    bool indexed = false;
     if (reader_.has_summary()) {
       if (chunks[c].message_index_offsets.count(frames_channel_) == 0) continue;
-      for (const auto& index : reader_.read_message_indexes(chunks[c])) {
-        if (index.channel_id != frames_channel_) continue;
-        for (const auto& [time, offset] : index.entries) frames_.push_back(FrameEntry{time, c, offset});
+      try {
+        std::vector<FrameEntry> entries;
+        for (const auto& index : reader_.read_message_indexes(chunks[c])) {
+          if (index.channel_id != frames_channel_) continue;
+          for (const auto& [time, offset] : index.entries) entries.push_back(FrameEntry{time, c, offset});
+        }
+        frames_.insert(frames_.end(), entries.begin(), entries.end());
+        indexed = true;
+      } catch (const McapError& e) {
+        warnings_.push_back(fmt::format("damaged message index, reading the chunk instead: {}", e.what()));
       }
-    } else {
-      // No summary: trust only what a complete, CRC-checked chunk holds.
+    }
+    if (!indexed) {
+      // No summary (or a damaged index): trust only what a complete, CRC-checked chunk holds.
       try {
         const LoadedChunk& chunk = load_chunk(c);
         for (const auto& m : chunk.messages)

@@ -185,6 +185,23 @@ TEST(DamagedFile, DecompressionBombsAreRefusedWithBoundedMemory) {
   }
 }
 
+TEST(DamagedFile, DamagedMessageIndexFallsBackToReadingTheChunk) {
+  const auto good = good_recording(Compression::zstd);
+  McapReader index(good);
+  const ChunkIndex chunk = index.chunk_indexes()[1];
+  const std::uint64_t at = chunk.message_index_offsets.at(index.channel_by_topic("/frames")->id);
+  auto bytes = read_bytes(good);
+  bytes[at] = 0x42;  // no longer a Message Index record
+  const auto bad = scratch("message_index.mcap");
+  write_bytes(bad, bytes);
+  RecordingReader reader(bad);
+  ASSERT_EQ(reader.frame_count(), 20u);
+  bool warned = false;
+  for (const auto& w : reader.warnings()) warned = warned || contains(w, "offset " + std::to_string(at));
+  EXPECT_TRUE(warned);
+  for (std::size_t i = 0; i < reader.frame_count(); ++i) EXPECT_NEAR(reader.read_frame(i).sim_time, 0.1 * static_cast<double>(i), 1e-9);
+}
+
 TEST(DamagedFile, RandomByteFlipsNeverCrashOrHang) {
   const auto good = good_recording(Compression::zstd, 12);
   const auto original = read_bytes(good);
