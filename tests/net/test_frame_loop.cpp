@@ -1,0 +1,82 @@
+// The frame loop: sequences increase, control is applied between frames, duration ends it.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <future>
+#include <mutex>
+#include <thread>
+
+#include "net/frame_loop.hpp"
+#include "net/synthetic_source.hpp"
+
+namespace fluidcast::net {
+namespace {
+
+class CountingSink final : public FrameSink {
+ public:
+  void on_frame(const EncodedFrame& frame) override {
+    const std::lock_guard lock(mutex);
+    sequences.push_back(frame.sequence);
+    times.push_back(frame.sim_time);
+  }
+  [[nodiscard]] bool wants_speed() const override { return false; }
+  std::mutex mutex;
+  std::vector<std::uint64_t> sequences;
+  std::vector<double> times;
+};
+
+ControlResult apply(FrameLoop& loop, wire::ControlAction action) {
+  std::promise<ControlResult> result;
+  loop.control({action, 0, 0}, [&](const ControlResult& r) { result.set_value(r); });
+  return result.get_future().get();
+}
+
+TEST(FrameLoop, MaxPaceDurationEndsWithIncreasingSequences) {
+  SyntheticSource source({16, 100.0f, 0.02f, wire::Encoding::F32});
+  Broadcaster broadcaster(source.scene_info());
+  auto sink = std::make_shared<CountingSink>();
+  broadcaster.add_lossless(sink);
+  FrameLoop loop(source, broadcaster, {Pacing::max, 0.5, false, false});
+  std::promise<void> finished;
+  loop.on_finished([&] { finished.set_value(); });
+  loop.start();
+  ASSERT_EQ(finished.get_future().wait_for(std::chrono::seconds(10)), std::future_status::ready);
+  loop.stop();
+  ASSERT_EQ(sink->sequences.size(), 50u);
+  for (std::size_t i = 0; i < sink->sequences.size(); ++i) EXPECT_EQ(sink->sequences[i], i + 1);
+  EXPECT_TRUE(loop.counters().finished);
+  EXPECT_NEAR(loop.counters().sim_advanced, 0.5, 1e-9);
+}
+
+TEST(FrameLoop, PauseStepResumeReset) {
+  SyntheticSource source({16, 100.0f, 0.02f, wire::Encoding::F32});
+  Broadcaster broadcaster(source.scene_info());
+  auto sink = std::make_shared<CountingSink>();
+  broadcaster.add_lossless(sink);
+  FrameLoop loop(source, broadcaster, {Pacing::realtime, 0, false, true});
+  loop.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(loop.counters().frames, 0u);  // started paused
+  const auto step = apply(loop, wire::ControlAction::Step);
+  EXPECT_TRUE(step.paused);
+  EXPECT_DOUBLE_EQ(step.sim_time, 0.01);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(loop.counters().frames, 1u);  // exactly one frame per step
+  const auto resumed = apply(loop, wire::ControlAction::Resume);
+  EXPECT_FALSE(resumed.paused);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto paused = apply(loop, wire::ControlAction::Pause);
+  EXPECT_TRUE(paused.paused);
+  EXPECT_GT(paused.sim_time, 0.01);
+  const auto frames_at_pause = loop.counters().frames;
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(loop.counters().frames, frames_at_pause);
+  const auto reset = apply(loop, wire::ControlAction::Reset);
+  EXPECT_DOUBLE_EQ(reset.sim_time, 0.0);
+  const auto seek = apply(loop, wire::ControlAction::Seek);
+  EXPECT_TRUE(seek.accepted);
+  loop.stop();
+}
+
+}  // namespace
+}  // namespace fluidcast::net

@@ -1,0 +1,149 @@
+// The real fluidcast-server program: it prints its address, streams to a client, says Bye on
+// SIGTERM and exits 0 within 2 s; bad flags get a clear error and a non-zero exit.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "net/stream_client.hpp"
+
+namespace fluidcast::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using client::ClientState;
+
+/// A child process with its stdout and stderr on one pipe.
+class ServerProcess {
+ public:
+  explicit ServerProcess(std::vector<std::string> args) {
+    int fds[2];
+    if (::pipe(fds) != 0) throw std::runtime_error("pipe() failed");
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(fds[1], 1);
+      ::dup2(fds[1], 2);
+      ::close(fds[0]);
+      ::close(fds[1]);
+      std::vector<char*> argv;
+      std::string exe = FLUIDCAST_SERVER_EXE;
+      argv.push_back(exe.data());
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(exe.c_str(), argv.data());
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    out_ = fds[0];
+  }
+  ~ServerProcess() {
+    if (pid_ > 0 && !exited_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    ::close(out_);
+  }
+  // Reads output until `pattern` matches (returns the first group) or the timeout passes.
+  std::optional<std::string> wait_for_output(const std::regex& pattern, std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      std::smatch m;
+      if (std::regex_search(output_, m, pattern)) return m.size() > 1 ? m[1].str() : m[0].str();
+      pollfd p{out_, POLLIN, 0};
+      if (::poll(&p, 1, 50) > 0) {
+        char buffer[4096];
+        const auto n = ::read(out_, buffer, sizeof buffer);
+        if (n <= 0) break;
+        output_.append(buffer, static_cast<std::size_t>(n));
+      }
+    }
+    std::smatch m;
+    if (std::regex_search(output_, m, pattern)) return m.size() > 1 ? m[1].str() : m[0].str();
+    return std::nullopt;
+  }
+  void signal(int sig) { ::kill(pid_, sig); }
+  // The exit code, or nothing if it did not exit within the timeout.
+  std::optional<int> wait_exit(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        exited_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    return std::nullopt;
+  }
+  [[nodiscard]] const std::string& output() const { return output_; }
+
+ private:
+  pid_t pid_ = -1;
+  int out_ = -1;
+  bool exited_ = false;
+  std::string output_;
+};
+
+TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
+  ServerProcess server({"--scene", "synthetic:500", "--port", "0", "--stats-interval", "0.5"});
+  const auto port = server.wait_for_output(std::regex(R"(listening on 127\.0\.0\.1:(\d+))"), 10s);
+  ASSERT_TRUE(port.has_value()) << server.output();
+  EXPECT_NE(server.output().find("500 particles"), std::string::npos) << server.output();
+  EXPECT_NE(server.output().find("fluidcast-viewer --host 127.0.0.1 --port " + *port), std::string::npos);
+
+  client::ClientOptions o;
+  o.port = static_cast<std::uint16_t>(std::stoi(*port));
+  o.reconnect.enabled = false;
+  client::StreamClient client(o);
+  client.start();
+  ASSERT_TRUE(client.wait_for_state(ClientState::streaming, 5s)) << client.last_disconnect_reason();
+  EXPECT_EQ(client.scene_info()->scene_name, "synthetic:500");
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (client.stats().frames_received < 10 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
+  EXPECT_GE(client.stats().frames_received, 10u);
+  EXPECT_TRUE(server.wait_for_output(std::regex("clients 1"), 5s).has_value()) << server.output();
+
+  server.signal(SIGTERM);
+  const auto code = server.wait_exit(2s);
+  ASSERT_TRUE(code.has_value()) << "still running 2 s after SIGTERM";
+  EXPECT_EQ(*code, 0);
+  EXPECT_TRUE(client.wait_for_state(ClientState::server_gone, 2s));
+  ASSERT_TRUE(client.bye_reason().has_value());
+  EXPECT_NE(client.bye_reason()->find("SIGTERM"), std::string::npos);
+}
+
+TEST(ServerProcess, NonLoopbackBindWithoutTokenIsRefused) {
+  ServerProcess server({"--bind", "0.0.0.0", "--port", "0"});
+  const auto code = server.wait_exit(5s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_NE(*code, 0);
+  server.wait_for_output(std::regex("token"), 1s);
+  EXPECT_NE(server.output().find("--token-file"), std::string::npos) << server.output();
+}
+
+TEST(ServerProcess, BadSceneAndMissingTokenFileAreNamed) {
+  {
+    ServerProcess server({"--scene", "synthetic:abc", "--port", "0"});
+    ASSERT_EQ(server.wait_exit(5s), std::optional<int>(2));
+    server.wait_for_output(std::regex("synthetic:abc"), 1s);
+    EXPECT_NE(server.output().find("synthetic:abc"), std::string::npos) << server.output();
+  }
+  {
+    ServerProcess server({"--token-file", "/nonexistent/token", "--port", "0"});
+    ASSERT_EQ(server.wait_exit(5s), std::optional<int>(2));
+    server.wait_for_output(std::regex("/nonexistent/token"), 1s);
+    EXPECT_NE(server.output().find("/nonexistent/token"), std::string::npos) << server.output();
+  }
+}
+
+}  // namespace
+}  // namespace fluidcast::testing
