@@ -114,22 +114,23 @@ int run(const ServerArgs& args) {
   // Shutdown: stop accepting, Bye to everyone, close within 2 s.
   asio::steady_timer shutdown_timer(io);
   bool shutting_down = false;
+  auto shutdown_deadline = std::chrono::steady_clock::now();
+  std::function<void()> poll_sessions = [&] {
+    if (server.sessions().empty() || std::chrono::steady_clock::now() >= shutdown_deadline) {
+      io.stop();
+      return;
+    }
+    shutdown_timer.expires_after(std::chrono::milliseconds(10));
+    shutdown_timer.async_wait([&](const std::error_code&) { poll_sessions(); });
+  };
   auto begin_shutdown = [&](const std::string& reason) {
     if (shutting_down) return;
     shutting_down = true;
     spdlog::info("shutting down: {}", reason);
     loop.stop();
     server.shutdown(reason);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
-    std::function<void()> poll = [&, deadline] {
-      if (server.sessions().empty() || std::chrono::steady_clock::now() >= deadline) {
-        io.stop();
-        return;
-      }
-      shutdown_timer.expires_after(std::chrono::milliseconds(10));
-      shutdown_timer.async_wait([&](const std::error_code&) { poll(); });
-    };
-    poll();
+    shutdown_deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
+    poll_sessions();
   };
   asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const std::error_code& ec, int signal) {
