@@ -48,9 +48,10 @@ StatsInterval ServerStats::sample() {
 
 std::string ServerStats::format_line(const StatsInterval& s) {
   return fmt::format(
-      "sim t={:.2f}s{}, steps/s {:.1f}, real-time x{:.2f}, encode {:.2f} ms/frame, frames out/s "
+      "sim t={:.2f}s{}, steps/s {:.1f}, real-time x{:.2f}{}, encode {:.2f} ms/frame, frames out/s "
       "{:.1f}, clients {}, {:.2f} MB/s, drops {} (total {})",
       s.sim_time, s.paused ? " (paused)" : "", s.steps_per_second, s.real_time_factor,
+      !s.paused && s.real_time_factor < 0.95 ? " (cannot keep real time)" : "",
       s.encode_ms_per_frame, s.frames_out_per_second, s.clients, s.megabytes_per_second, s.drops,
       s.drops_total);
 }

@@ -9,18 +9,15 @@ namespace fluidcast::net {
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
 
-// Per-particle angular frequencies and phases: distinct, deterministic, bounded.
-struct Path {
-  double wx, wy, wz, px, py, pz;
-};
+}  // namespace
 
-Path path_of(std::size_t index) {
+// Per-particle angular frequencies and phases: distinct, deterministic, bounded.
+SyntheticSource::Path SyntheticSource::path_of(std::size_t index) {
   const double i = static_cast<double>(index);
   return {0.5 + 0.013 * std::fmod(i, 37.0), 0.7 + 0.011 * std::fmod(i, 41.0),
           0.3 + 0.017 * std::fmod(i, 29.0), kTwoPi * std::fmod(i * 0.618034, 1.0),
           kTwoPi * std::fmod(i * 0.414214, 1.0), kTwoPi * std::fmod(i * 0.732051, 1.0)};
 }
-}  // namespace
 
 SyntheticSource::SyntheticSource(SyntheticOptions options) : options_(options) {
   if (options_.particle_count == 0) throw std::invalid_argument("synthetic scene needs >= 1 particle");
@@ -29,6 +26,8 @@ SyntheticSource::SyntheticSource(SyntheticOptions options) : options_(options) {
   y_.resize(options_.particle_count);
   z_.resize(options_.particle_count);
   speed_.resize(options_.particle_count);
+  paths_.reserve(options_.particle_count);
+  for (std::size_t i = 0; i < options_.particle_count; ++i) paths_.push_back(path_of(i));
 }
 
 SceneInfoData SyntheticSource::scene_info() const {
@@ -42,8 +41,9 @@ SceneInfoData SyntheticSource::scene_info() const {
   return info;
 }
 
-Vec3f SyntheticSource::position(std::size_t index, double t) {
-  const Path p = path_of(index);
+Vec3f SyntheticSource::position(std::size_t index, double t) { return position_on(path_of(index), t); }
+
+Vec3f SyntheticSource::position_on(const Path& p, double t) {
   // Amplitude 0.4 around the centre keeps every particle inside [0.1, 0.9]^3.
   return {static_cast<float>(0.5 + 0.4 * std::sin(p.wx * t + p.px)),
           static_cast<float>(0.5 + 0.4 * std::sin(p.wy * t + p.py)),
@@ -60,7 +60,7 @@ float SyntheticSource::speed(std::size_t index, double t) {
 
 void SyntheticSource::fill(double t) {
   for (std::size_t i = 0; i < x_.size(); ++i) {
-    const Vec3f p = position(i, t);
+    const Vec3f p = position_on(paths_[i], t);
     x_[i] = p.x;
     y_[i] = p.y;
     z_[i] = p.z;

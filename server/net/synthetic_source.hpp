@@ -40,11 +40,18 @@ class SyntheticSource final : public FrameSource {
   [[nodiscard]] static std::size_t parse_scene_name(const std::string& scene);
 
  private:
+  /// Angular frequencies and phases of one particle's path.
+  struct Path {
+    double wx, wy, wz, px, py, pz;
+  };
+  [[nodiscard]] static Path path_of(std::size_t index);
+  [[nodiscard]] static Vec3f position_on(const Path& path, double t);
   void fill(double t);
 
   SyntheticOptions options_;
   std::uint64_t frames_since_reset_ = 0;
   double sim_time_ = 0;
+  std::vector<Path> paths_;
   std::vector<float> x_, y_, z_, speed_;
 };
 

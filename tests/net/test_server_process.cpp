@@ -8,10 +8,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <fstream>
 #include <regex>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "net/stream_client.hpp"
 
@@ -93,7 +97,10 @@ class ServerProcess {
 };
 
 TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
-  ServerProcess server({"--scene", "synthetic:500", "--port", "0", "--stats-interval", "0.5"});
+  const std::string stats_path = std::string(FLUIDCAST_BINARY_DIR) + "/test_server_process_stats.jsonl";
+  std::remove(stats_path.c_str());
+  ServerProcess server({"--scene", "synthetic:500", "--port", "0", "--stats-interval", "0.5",
+                        "--stats-json", stats_path});
   const auto port = server.wait_for_output(std::regex(R"(listening on 127\.0\.0\.1:(\d+))"), 10s);
   ASSERT_TRUE(port.has_value()) << server.output();
   EXPECT_NE(server.output().find("500 particles"), std::string::npos) << server.output();
@@ -119,6 +126,21 @@ TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
   EXPECT_TRUE(client.wait_for_state(ClientState::server_gone, 2s));
   ASSERT_TRUE(client.bye_reason().has_value());
   EXPECT_NE(client.bye_reason()->find("SIGTERM"), std::string::npos);
+
+  // --stats-json: one JSON object per line, the same figures as the stats line.
+  std::ifstream stats(stats_path);
+  std::string line;
+  int lines = 0;
+  std::size_t most_clients = 0;
+  while (std::getline(stats, line)) {
+    const auto j = nlohmann::json::parse(line);
+    ++lines;
+    most_clients = std::max(most_clients, j.at("clients").get<std::size_t>());
+    EXPECT_GE(j.at("real_time_factor").get<double>(), 0.0);
+    EXPECT_TRUE(j.contains("megabytes_per_second") && j.contains("drops") && j.contains("steps_per_second"));
+  }
+  EXPECT_GE(lines, 1);
+  EXPECT_EQ(most_clients, 1u);
 }
 
 TEST(ServerProcess, NonLoopbackBindWithoutTokenIsRefused) {

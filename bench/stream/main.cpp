@@ -1,0 +1,236 @@
+// fluidcast-bench-stream: what streaming costs. Encoding time and bytes per frame (f32, q16)
+// with the q16 position error; then an in-process server with N loopback clients: frames/s
+// delivered, MB/s, latency median and p99, drops, and the simulation rate against no clients.
+#include <algorithm>
+#include <asio/executor_work_guard.hpp>
+#include <asio/io_context.hpp>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "net/broadcaster.hpp"
+#include "net/frame_loop.hpp"
+#include "net/stream_client.hpp"
+#include "net/stream_server.hpp"
+#include "net/synthetic_source.hpp"
+#include "protocol/message_parser.hpp"
+
+namespace {
+
+using namespace fluidcast;
+using namespace std::chrono_literals;
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  return v[i];
+}
+
+struct EncodeResult {
+  std::string encoding;
+  double encode_ms_median = 0;
+  std::size_t bytes_per_frame = 0;
+  double max_position_error = 0;
+};
+
+EncodeResult measure_encoding(std::size_t particles, wire::Encoding encoding, int frames) {
+  net::SyntheticSource source({particles, 30.0f, 0.01f, encoding});
+  std::vector<double> ms;
+  EncodeResult r;
+  r.encoding = encoding == wire::Encoding::Q16 ? "q16" : "f32";
+  std::vector<wire::Particle> decoded;
+  for (int i = 0; i < frames; ++i) {
+    const auto f = source.next_frame({static_cast<std::uint64_t>(i + 1), false});
+    ms.push_back(f.encode_seconds * 1e3);
+    r.bytes_per_frame = f.plain->size();
+    if (i == 0) {
+      decode_particles(*message_root(f.plain->bytes())->payload_as_Frame(), decoded);
+      for (std::size_t p = 0; p < decoded.size(); ++p) {
+        const Vec3f exact = net::SyntheticSource::position(p, f.sim_time);
+        r.max_position_error = std::max({r.max_position_error, std::abs(double(decoded[p].x()) - exact.x),
+                                         std::abs(double(decoded[p].y()) - exact.y),
+                                         std::abs(double(decoded[p].z()) - exact.z)});
+      }
+    }
+  }
+  r.encode_ms_median = quantile(ms, 0.5);
+  return r;
+}
+
+struct StreamResult {
+  std::string encoding;
+  std::string pace;
+  std::size_t clients = 0;
+  double seconds = 0;
+  double steps_per_second = 0;
+  double real_time_factor = 0;
+  double delivered_fps_per_client = 0;
+  double delivered_fraction = 0;
+  double megabytes_per_second = 0;
+  double latency_median_ms = 0;
+  double latency_p99_ms = 0;
+  std::uint64_t drops = 0;
+};
+
+StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encoding encoding,
+                            net::Pacing pacing, std::size_t clients, double seconds) {
+  net::SyntheticSource source({particles, frame_rate, 0.01f, encoding});
+  net::Broadcaster broadcaster(source.scene_info());
+  net::FrameLoop loop(source, broadcaster, {pacing, 0, false, false});
+  asio::io_context io(1);
+  net::StreamServerOptions options;
+  options.port = 0;
+  options.max_clients = 64;
+  net::StreamServer server(io, broadcaster, options, {});
+  server.start();
+  std::thread io_thread([&] {
+    auto work = asio::make_work_guard(io);
+    io.run();
+  });
+  std::vector<std::unique_ptr<client::StreamClient>> streams;
+  for (std::size_t i = 0; i < clients; ++i) {
+    client::ClientOptions o;
+    o.port = server.port();
+    o.client_name = fmt::format("bench-{}", i);
+    o.latency_samples = 100000;
+    streams.push_back(std::make_unique<client::StreamClient>(o));
+    streams.back()->start();
+  }
+  for (auto& s : streams) s->wait_for_state(client::ClientState::streaming, 10s);
+  loop.start();
+  std::this_thread::sleep_for(300ms);  // warm-up: late-joiner frame, socket buffers
+  const auto loop0 = loop.counters();
+  const auto server0 = server.counters();
+  std::vector<client::ClientStats> before;
+  for (auto& s : streams) before.push_back(s->stats());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto loop1 = loop.counters();
+  const auto server1 = server.counters();
+
+  StreamResult r;
+  r.encoding = encoding == wire::Encoding::Q16 ? "q16" : "f32";
+  r.pace = pacing == net::Pacing::max ? "max" : "realtime";
+  r.clients = clients;
+  r.seconds = wall;
+  r.steps_per_second = static_cast<double>(loop1.frames - loop0.frames) / wall;
+  r.real_time_factor = (loop1.sim_advanced - loop0.sim_advanced) / wall;
+  r.megabytes_per_second = static_cast<double>(server1.bytes_sent - server0.bytes_sent) / wall / 1e6;
+  r.drops = server1.frames_dropped - server0.frames_dropped;
+  std::vector<double> latencies;
+  double delivered = 0;
+  for (std::size_t i = 0; i < streams.size(); ++i) {
+    const auto s = streams[i]->stats();
+    delivered += static_cast<double>(s.frames_received - before[i].frames_received);
+    const auto fresh = s.frames_received - before[i].frames_received;
+    const auto n = std::min<std::size_t>(s.recent_latency_ms.size(), fresh);
+    latencies.insert(latencies.end(), s.recent_latency_ms.end() - static_cast<std::ptrdiff_t>(n),
+                     s.recent_latency_ms.end());
+  }
+  if (clients > 0) {
+    r.delivered_fps_per_client = delivered / static_cast<double>(clients) / wall;
+    r.delivered_fraction = r.steps_per_second > 0 ? r.delivered_fps_per_client / r.steps_per_second : 0;
+  }
+  r.latency_median_ms = quantile(latencies, 0.5);
+  r.latency_p99_ms = quantile(latencies, 0.99);
+  for (auto& s : streams) s->stop();
+  loop.stop();
+  io.stop();
+  io_thread.join();
+  return r;
+}
+
+std::vector<std::size_t> parse_list(const std::string& text) {
+  std::vector<std::size_t> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(static_cast<std::size_t>(std::stoul(item)));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fluidcast-bench-stream: encoding cost and loopback streaming to N clients"};
+  std::size_t particles = 100000;
+  double seconds = 3;
+  float frame_rate = 30;
+  std::string client_list = "1,4,8,16";
+  bool json = false;
+  bool skip_max = false;
+  app.add_option("--particles", particles, "Particles per frame")->capture_default_str();
+  app.add_option("--seconds", seconds, "Measured seconds per scenario")->capture_default_str();
+  app.add_option("--frame-rate", frame_rate, "Frames per second (real-time pacing)")->capture_default_str();
+  app.add_option("--clients", client_list, "Comma-separated client counts")->capture_default_str();
+  app.add_flag("--json", json, "Print the figures as JSON");
+  app.add_flag("--no-max-pace", skip_max, "Skip the as-fast-as-possible slowdown runs");
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::warn);
+  std::vector<std::size_t> counts;
+  try {
+    counts = parse_list(client_list);
+  } catch (const std::exception&) {
+    fmt::print(stderr, "--clients '{}': expected numbers separated by commas\n", client_list);
+    return 2;
+  }
+
+  std::vector<EncodeResult> encodes{measure_encoding(particles, wire::Encoding::F32, 40),
+                                    measure_encoding(particles, wire::Encoding::Q16, 40)};
+  std::vector<StreamResult> streams;
+  for (const auto encoding : {wire::Encoding::F32, wire::Encoding::Q16}) {
+    streams.push_back(measure_stream(particles, frame_rate, encoding, net::Pacing::realtime, 0, seconds));
+    for (const auto n : counts)
+      streams.push_back(measure_stream(particles, frame_rate, encoding, net::Pacing::realtime, n, seconds));
+  }
+  if (!skip_max) {
+    streams.push_back(measure_stream(particles, frame_rate, wire::Encoding::F32, net::Pacing::max, 0, seconds));
+    for (const auto n : counts)
+      streams.push_back(measure_stream(particles, frame_rate, wire::Encoding::F32, net::Pacing::max, n, seconds));
+  }
+
+  if (json) {
+    nlohmann::json j;
+    j["particles"] = particles;
+    j["frame_rate"] = frame_rate;
+    for (const auto& e : encodes)
+      j["encoding"].push_back({{"encoding", e.encoding}, {"encode_ms_median", e.encode_ms_median},
+                               {"bytes_per_frame", e.bytes_per_frame},
+                               {"max_position_error", e.max_position_error}});
+    for (const auto& s : streams)
+      j["streams"].push_back({{"encoding", s.encoding}, {"pace", s.pace}, {"clients", s.clients},
+                              {"seconds", s.seconds}, {"steps_per_second", s.steps_per_second},
+                              {"real_time_factor", s.real_time_factor},
+                              {"delivered_fps_per_client", s.delivered_fps_per_client},
+                              {"delivered_fraction", s.delivered_fraction},
+                              {"megabytes_per_second", s.megabytes_per_second},
+                              {"latency_median_ms", s.latency_median_ms},
+                              {"latency_p99_ms", s.latency_p99_ms}, {"drops", s.drops}});
+    fmt::print("{}\n", j.dump(2));
+    return 0;
+  }
+  fmt::print("encoding, {} particles (median of 40 frames)\n", particles);
+  fmt::print("{:<8} {:>12} {:>14} {:>16}\n", "encoding", "encode ms", "bytes/frame", "max pos error");
+  for (const auto& e : encodes)
+    fmt::print("{:<8} {:>12.3f} {:>14} {:>16.3g}\n", e.encoding, e.encode_ms_median, e.bytes_per_frame,
+               e.max_position_error);
+  fmt::print("\nstreaming, {} particles, {} frames/s target, {} s per row\n", particles, frame_rate, seconds);
+  fmt::print("{:<5} {:<9} {:>7} {:>9} {:>6} {:>12} {:>9} {:>9} {:>10} {:>10} {:>7}\n", "enc", "pace",
+             "clients", "steps/s", "rtf", "fps/client", "deliv %", "MB/s", "lat med ms", "lat p99 ms",
+             "drops");
+  for (const auto& s : streams)
+    fmt::print("{:<5} {:<9} {:>7} {:>9.1f} {:>6.2f} {:>12.1f} {:>9.1f} {:>9.1f} {:>10.2f} {:>10.2f} {:>7}\n",
+               s.encoding, s.pace, s.clients, s.steps_per_second, s.real_time_factor,
+               s.delivered_fps_per_client, 100 * s.delivered_fraction, s.megabytes_per_second,
+               s.latency_median_ms, s.latency_p99_ms, s.drops);
+  return 0;
+}
