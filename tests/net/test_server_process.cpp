@@ -10,7 +10,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -55,23 +54,28 @@ class ServerProcess {
     }
     ::close(out_);
   }
-  // Reads output until `pattern` matches (returns the first group) or the timeout passes.
-  std::optional<std::string> wait_for_output(const std::regex& pattern, std::chrono::milliseconds timeout) {
+  // Reads output until it holds `text`; returns the rest of that line (or nothing on timeout).
+  std::optional<std::string> wait_for_output(const std::string& text, std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-      std::smatch m;
-      if (std::regex_search(output_, m, pattern)) return m.size() > 1 ? m[1].str() : m[0].str();
+    for (;;) {
+      if (const auto at = output_.find(text); at != std::string::npos) {
+        const auto start = at + text.size();
+        const auto end = output_.find('\n', start);
+        if (end != std::string::npos) return output_.substr(start, end - start);
+      }
+      if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
       pollfd p{out_, POLLIN, 0};
       if (::poll(&p, 1, 50) > 0) {
         char buffer[4096];
         const auto n = ::read(out_, buffer, sizeof buffer);
-        if (n <= 0) break;
+        if (n <= 0) {
+          if (output_.find(text) == std::string::npos) return std::nullopt;
+          output_ += '\n';  // the last line, unterminated
+          continue;
+        }
         output_.append(buffer, static_cast<std::size_t>(n));
       }
     }
-    std::smatch m;
-    if (std::regex_search(output_, m, pattern)) return m.size() > 1 ? m[1].str() : m[0].str();
-    return std::nullopt;
   }
   void signal(int sig) { ::kill(pid_, sig); }
   // The exit code, or nothing if it did not exit within the timeout.
@@ -101,7 +105,7 @@ TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
   std::remove(stats_path.c_str());
   ServerProcess server({"--scene", "synthetic:500", "--port", "0", "--stats-interval", "0.5",
                         "--stats-json", stats_path});
-  const auto port = server.wait_for_output(std::regex(R"(listening on 127\.0\.0\.1:(\d+))"), 10s);
+  const auto port = server.wait_for_output("listening on 127.0.0.1:", 10s);
   ASSERT_TRUE(port.has_value()) << server.output();
   EXPECT_NE(server.output().find("500 particles"), std::string::npos) << server.output();
   EXPECT_NE(server.output().find("fluidcast-viewer --host 127.0.0.1 --port " + *port), std::string::npos);
@@ -117,7 +121,7 @@ TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
   while (client.stats().frames_received < 10 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(10ms);
   EXPECT_GE(client.stats().frames_received, 10u);
-  EXPECT_TRUE(server.wait_for_output(std::regex("clients 1"), 5s).has_value()) << server.output();
+  EXPECT_TRUE(server.wait_for_output("clients 1", 5s).has_value()) << server.output();
 
   server.signal(SIGTERM);
   const auto code = server.wait_exit(2s);
@@ -148,7 +152,7 @@ TEST(ServerProcess, NonLoopbackBindWithoutTokenIsRefused) {
   const auto code = server.wait_exit(5s);
   ASSERT_TRUE(code.has_value());
   EXPECT_NE(*code, 0);
-  server.wait_for_output(std::regex("token"), 1s);
+  (void)server.wait_for_output("token", 1s);
   EXPECT_NE(server.output().find("--token-file"), std::string::npos) << server.output();
 }
 
@@ -156,13 +160,13 @@ TEST(ServerProcess, BadSceneAndMissingTokenFileAreNamed) {
   {
     ServerProcess server({"--scene", "synthetic:abc", "--port", "0"});
     ASSERT_EQ(server.wait_exit(5s), std::optional<int>(2));
-    server.wait_for_output(std::regex("synthetic:abc"), 1s);
+    (void)server.wait_for_output("synthetic:abc", 1s);
     EXPECT_NE(server.output().find("synthetic:abc"), std::string::npos) << server.output();
   }
   {
     ServerProcess server({"--token-file", "/nonexistent/token", "--port", "0"});
     ASSERT_EQ(server.wait_exit(5s), std::optional<int>(2));
-    server.wait_for_output(std::regex("/nonexistent/token"), 1s);
+    (void)server.wait_for_output("/nonexistent/token", 1s);
     EXPECT_NE(server.output().find("/nonexistent/token"), std::string::npos) << server.output();
   }
 }
