@@ -180,8 +180,9 @@ class StreamClient::Connection {
         received.sequence = frame->sequence();
         received.buffer = std::make_shared<const Buffer>(
             std::vector<std::uint8_t>(bytes.begin(), bytes.end()));
-        const double latency_ms =
-            static_cast<double>(received.receive_time_ns - frame->send_time_ns()) / 1e6;
+        // In double: a hostile send time must not overflow the subtraction.
+        const double latency_ms = (static_cast<double>(received.receive_time_ns) -
+                                   static_cast<double>(frame->send_time_ns())) / 1e6;
         {
           const std::lock_guard lock(owner_.mutex_);
           auto& s = owner_.stats_;
