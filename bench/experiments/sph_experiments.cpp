@@ -1,0 +1,354 @@
+#include "sph_experiments.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "scene/scene.hpp"
+#include "sph/solver.hpp"
+
+namespace fluidcast::bench {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kGravity = 9.81;
+
+/// Martin & Moyce (1952), column n^2 = 2, a = 2.25 in: (T = t sqrt(2g/a), Z = x_front/a), the
+/// points of /work/shared/reference/dam_break_martin_moyce_1952.csv (PySPH's comparison set).
+constexpr std::array<std::array<double, 2>, 15> kMartinMoyce{{
+    {0.832, 1.217}, {1.219, 1.474}, {1.997, 2.292}, {2.547, 2.995}, {3.345, 4.134},
+    {4.034, 4.944}, {4.418, 5.881}, {5.091, 6.980}, {5.685, 7.945}, {6.306, 8.966},
+    {6.822, 9.986}, {7.439, 10.963}, {8.031, 11.977}, {8.633, 13.005}, {9.237, 13.970}}};
+
+/// Simulated time is compared at T_sim = T_exp - kGateShift: the experiment's gate release
+/// delays its early front by about this much (the usual shift of SPH comparisons).
+constexpr double kGateShift = 0.175;
+/// Column width a: Martin & Moyce's 2.25 in.
+constexpr float kColumnWidth = 0.05715f;
+/// Compression beyond which a run counts as unstable (WCSPH aims at about 1 %).
+constexpr double kUnstableDensityRatio = 1.2;
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// The built-in dam break reshaped to Martin & Moyce's column (width a, height 2a) in a tank
+/// 7a long, 4 particle layers deep (quasi two-dimensional, walls free-slip).
+scene::Scene dam_break(int particles_per_width) {
+  scene::Scene s = scene::load_scene("dam_break");
+  const float a = kColumnWidth;
+  const float dx = a / static_cast<float>(particles_per_width);
+  const float depth = 4.0f * dx;
+  s.name = fmt::format("martin_moyce_{}", particles_per_width);
+  s.particle_spacing = dx;
+  s.domain = {{0, 0, 0}, {7.0f * a, 2.5f * a, depth}};
+  s.blocks = {scene::FluidBlock{{{0, 0, 0}, {a, 2.0f * a, depth}}, {}}};
+  s.spheres.clear();
+  s.particles.clear();
+  s.frame_rate = 400.0f;  // output (front sampling) every dT = 0.046
+  return s;
+}
+
+/// The built-in hydrostatic column reshaped: width 0.1 m, height `height`, 4 layers deep at
+/// spacing `dx`; boundary model and equation of state set by the caller.
+scene::Scene hydrostatic(float dx, float height) {
+  scene::Scene s = scene::load_scene("hydrostatic");
+  const float width = 0.1f;
+  const float depth = 4.0f * dx;
+  s.name = fmt::format("hydrostatic_{:.4f}", dx);
+  s.particle_spacing = dx;
+  s.domain = {{0, 0, 0}, {width, 1.25f * height, depth}};
+  s.blocks = {scene::FluidBlock{{{0, 0, 0}, {width, height, depth}}, {}}};
+  s.spheres.clear();
+  s.particles.clear();
+  s.frame_rate = 60.0f;
+  return s;
+}
+
+/// Health of one frame: finite state, compression, clamp engaged.
+struct Health {
+  bool finite = true;
+  double max_density_ratio = 0;
+  double mean_compression = 0;  ///< mean over particles of max(rho/rho0 - 1, 0)
+  double max_speed = 0;
+};
+
+Health health_of(const sph::Solver& solver) {
+  Health h;
+  const double rho0 = solver.parameters().rest_density;
+  const auto x = solver.x(), y = solver.y(), z = solver.z();
+  const auto rho = solver.densities();
+  const auto vx = solver.vx(), vy = solver.vy(), vz = solver.vz();
+  double compression = 0;
+  for (std::size_t i = 0; i < solver.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || !std::isfinite(z[i]) || !std::isfinite(rho[i]) ||
+        !std::isfinite(vx[i]) || !std::isfinite(vy[i]) || !std::isfinite(vz[i]))
+      h.finite = false;
+    const double ratio = rho[i] / rho0;
+    h.max_density_ratio = std::max(h.max_density_ratio, ratio);
+    compression += std::max(ratio - 1.0, 0.0);
+    h.max_speed = std::max(h.max_speed, std::sqrt(double(vx[i]) * vx[i] + double(vy[i]) * vy[i] + double(vz[i]) * vz[i]));
+  }
+  h.mean_compression = solver.size() > 0 ? compression / static_cast<double>(solver.size()) : 0;
+  return h;
+}
+
+/// What one dam-break run measured.
+struct DamBreakResult {
+  bool stable = true;
+  double cost = kNaN;             ///< wall s per simulated s
+  double front_rms = kNaN;        ///< RMS of Z_sim - Z_exp over the compared points (shifted)
+  double front_rms_unshifted = kNaN;
+  double mean_compression = kNaN; ///< time mean of the mean compression
+  double max_density_ratio = 0;
+  double mean_dt = kNaN;
+  std::size_t particles = 0;
+};
+
+DamBreakResult run_dam_break(const scene::Scene& s, double t_final_dimensionless, int threads) {
+  DamBreakResult r;
+  sph::Solver solver(s, threads);
+  r.particles = solver.size();
+  const double a = kColumnWidth;
+  const double time_scale = std::sqrt(2.0 * kGravity / a);  // T = t * time_scale
+  const double t_end = t_final_dimensionless / time_scale;
+  const double dx = s.particle_spacing;
+  std::vector<double> times{0.0}, fronts{1.0};
+  double compression_sum = 0;
+  int frames = 0, substeps = 0;
+  const auto start = Clock::now();
+  while (solver.time() < t_end) {
+    solver.advance_frame();
+    substeps += solver.last_frame_stats().substeps;
+    const Health h = health_of(solver);
+    ++frames;
+    compression_sum += h.mean_compression;
+    r.max_density_ratio = std::max(r.max_density_ratio, h.max_density_ratio);
+    if (!h.finite || h.max_density_ratio > kUnstableDensityRatio ||
+        h.max_speed >= 0.99 * solver.parameters().speed_limit)
+      r.stable = false;
+    if (!h.finite) break;
+    const auto x = solver.x();
+    const double front = *std::max_element(x.begin(), x.end()) + 0.5 * dx;
+    times.push_back(solver.time() * time_scale);
+    fronts.push_back(front / a);
+  }
+  const double wall = seconds_since(start);
+  r.cost = solver.time() > 0 ? wall / solver.time() : kNaN;
+  r.mean_compression = frames > 0 ? compression_sum / frames : kNaN;
+  r.mean_dt = substeps > 0 ? solver.time() / substeps : kNaN;
+  const auto rms = [&](double shift) {
+    double sum = 0;
+    int count = 0;
+    for (const auto& [t_exp, z_exp] : kMartinMoyce) {
+      const double t = t_exp - shift;
+      if (t <= 0 || t > times.back()) continue;
+      const auto it = std::lower_bound(times.begin(), times.end(), t);
+      const std::size_t k = static_cast<std::size_t>(it - times.begin());
+      const double w = (t - times[k - 1]) / (times[k] - times[k - 1]);
+      const double z = fronts[k - 1] + w * (fronts[k] - fronts[k - 1]);
+      sum += (z - z_exp) * (z - z_exp);
+      ++count;
+    }
+    return count > 0 ? std::sqrt(sum / count) : kNaN;
+  };
+  if (std::isfinite(r.cost) && times.back() >= t_final_dimensionless - 1e-6) {
+    r.front_rms = rms(kGateShift);
+    r.front_rms_unshifted = rms(0.0);
+  }
+  return r;
+}
+
+/// What one hydrostatic run measured, averaged over the second half of the run.
+struct HydrostaticResult {
+  bool stable = true;
+  double cost = kNaN;
+  double density_error = kNaN;   ///< mean |rho/rho0 - 1| below the surface layer
+  double wall_pressure_error = kNaN;  ///< mean |p - rho0 g (H - y)| / (rho0 g H), within one support of a wall
+  double interior_pressure_error = kNaN;
+  double height_error = kNaN;    ///< (H_sim - H0) / H0, H_sim = mean of the top layer
+  std::size_t particles = 0, boundary_particles = 0;
+};
+
+HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int threads) {
+  HydrostaticResult r;
+  sph::Solver solver(s, threads);
+  r.particles = solver.size();
+  r.boundary_particles = solver.boundary_size();
+  const double rho0 = solver.parameters().rest_density;
+  const double g = kGravity;
+  const double h0 = s.blocks.front().box.max.y;
+  const double support = s.support_radius();
+  const double dx = s.particle_spacing;
+  const Box3f d = s.domain;
+  double density_sum = 0, wall_sum = 0, interior_sum = 0, height_sum = 0;
+  int samples = 0;
+  const auto start = Clock::now();
+  while (solver.time() < settle_time - 1e-9) {
+    solver.advance_frame();
+    const Health health = health_of(solver);
+    if (!health.finite || health.max_density_ratio > kUnstableDensityRatio ||
+        health.max_speed >= 0.99 * solver.parameters().speed_limit)
+      r.stable = false;
+    if (!health.finite) break;
+    if (solver.time() < 0.5 * settle_time) continue;
+    const auto x = solver.x(), y = solver.y();
+    const auto rho = solver.densities(), p = solver.pressures();
+    // The surface: mean height of the particles in the top lattice layer.
+    const float top = *std::max_element(y.begin(), y.end());
+    double top_sum = 0;
+    int top_count = 0;
+    for (std::size_t i = 0; i < solver.size(); ++i)
+      if (y[i] > top - 0.5 * dx) top_sum += y[i], ++top_count;
+    const double height = top_sum / top_count + 0.5 * dx;
+    double density = 0, wall = 0, interior = 0;
+    int density_n = 0, wall_n = 0, interior_n = 0;
+    for (std::size_t i = 0; i < solver.size(); ++i) {
+      if (y[i] > height - support) continue;  // surface layer: kernel truncated, p ~ 0 anyway
+      density += std::abs(rho[i] / rho0 - 1.0), ++density_n;
+      const double expected = rho0 * g * (height - y[i]);
+      const double err = std::abs(p[i] - expected) / (rho0 * g * h0);
+      const double wall_distance = std::min({x[i] - d.min.x, d.max.x - x[i], y[i] - d.min.y});
+      if (wall_distance < support) wall += err, ++wall_n;
+      else interior += err, ++interior_n;
+    }
+    density_sum += density_n ? density / density_n : 0;
+    wall_sum += wall_n ? wall / wall_n : 0;
+    interior_sum += interior_n ? interior / interior_n : kNaN;
+    height_sum += height;
+    ++samples;
+  }
+  const double wall_time = seconds_since(start);
+  r.cost = solver.time() > 0 ? wall_time / solver.time() : kNaN;
+  if (samples > 0) {
+    r.density_error = density_sum / samples;
+    r.wall_pressure_error = wall_sum / samples;
+    r.interior_pressure_error = interior_sum / samples;
+    r.height_error = (height_sum / samples - h0) / h0;
+  }
+  return r;
+}
+
+}  // namespace
+
+ResultTable run_time_stepping(const ExperimentOptions& options) {
+  ResultTable table("time_stepping", {"cfl", "fixed_dt_s", "mean_dt_s", "wall_s_per_sim_s",
+                                      "front_rms_Z", "front_rms_Z_unshifted", "mean_compression",
+                                      "max_density_ratio"});
+  const int resolution = options.quick ? 10 : 20;
+  const double t_final = options.quick ? 2.7 : 4.6;
+  const scene::Scene base = dam_break(resolution);
+  std::vector<double> cfls = options.quick ? std::vector<double>{0.2, 0.4, 1.0}
+                                           : std::vector<double>{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0};
+  for (const double cfl : cfls) {
+    scene::Scene s = base;
+    s.time_stepping.cfl_number = static_cast<float>(cfl);
+    const DamBreakResult r = run_dam_break(s, t_final, options.threads);
+    table.add_row(fmt::format("cfl {:.1f}", cfl),
+                  {cfl, kNaN, r.mean_dt, r.cost, r.front_rms, r.front_rms_unshifted, r.mean_compression,
+                   r.max_density_ratio},
+                  r.stable);
+  }
+  // Fixed steps: the CFL and force criteria switched off, every substep max_time_step.
+  std::vector<double> fixed = options.quick ? std::vector<double>{1e-4, 4e-4}
+                                            : std::vector<double>{2.5e-5, 5e-5, 1e-4, 2e-4, 4e-4};
+  for (const double dt : fixed) {
+    scene::Scene s = base;
+    s.time_stepping.cfl_number = 1e6f;
+    s.time_stepping.force_factor = 1e6f;
+    s.time_stepping.max_time_step = static_cast<float>(dt);
+    const DamBreakResult r = run_dam_break(s, t_final, options.threads);
+    table.add_row(fmt::format("fixed {:.3g} s", dt),
+                  {kNaN, dt, r.mean_dt, r.cost, r.front_rms, r.front_rms_unshifted, r.mean_compression,
+                   r.max_density_ratio},
+                  r.stable);
+  }
+  table.add_note(fmt::format(
+      "Martin & Moyce column a = {} m, {} particles per width, 4 layers deep; front compared at "
+      "T_sim = T_exp - {} up to T = {}; unstable = NaN, compression > {} or |v| at the speed limit",
+      kColumnWidth, resolution, kGateShift, t_final, kUnstableDensityRatio - 1.0));
+  return table;
+}
+
+ResultTable run_equation_of_state(const ExperimentOptions& options) {
+  ResultTable table("equation_of_state", {"speed_of_sound", "stiffness_K", "wall_s_per_sim_s",
+                                          "density_error", "height_error"});
+  const float dx = options.quick ? 0.02f : 0.01f;
+  const float height = 0.2f;
+  const double settle = options.quick ? 0.3 : 0.6;
+  const std::vector<float> speeds = options.quick ? std::vector<float>{10, 40} : std::vector<float>{5, 10, 20, 40, 80};
+  for (const float c : speeds) {
+    scene::Scene s = hydrostatic(dx, height);
+    s.physics.equation_of_state = scene::EquationOfState::Tait;
+    s.physics.speed_of_sound = c;
+    const HydrostaticResult r = run_hydrostatic(s, settle, options.threads);
+    table.add_row(fmt::format("tait c={:g}", c), {c, kNaN, r.cost, r.density_error, r.height_error}, r.stable);
+  }
+  const std::vector<float> stiffnesses = options.quick ? std::vector<float>{100, 1600}
+                                                       : std::vector<float>{20, 100, 400, 1600, 6400};
+  for (const float k : stiffnesses) {
+    scene::Scene s = hydrostatic(dx, height);
+    s.physics.equation_of_state = scene::EquationOfState::IdealGas;
+    s.physics.stiffness = k;
+    s.physics.speed_of_sound = std::sqrt(k);  // the sound speed of p = K (rho - rho0)
+    const HydrostaticResult r = run_hydrostatic(s, settle, options.threads);
+    table.add_row(fmt::format("ideal gas K={:g}", k), {std::sqrt(k), k, r.cost, r.density_error, r.height_error},
+                  r.stable);
+  }
+  table.add_note(fmt::format("hydrostatic column 0.1 x {} m, spacing {} m, boundary particles, settled {} s, "
+                             "errors averaged over the second half; density error = mean |rho/rho0 - 1| "
+                             "below the surface layer; time step from c (CFL 0.4)",
+                             height, dx, settle));
+  return table;
+}
+
+ResultTable run_resolution(const ExperimentOptions& options) {
+  ResultTable table("resolution", {"particles_per_width", "particles", "wall_s_per_sim_s", "front_rms_Z",
+                                   "front_rms_Z_unshifted", "mean_compression"});
+  const std::vector<int> resolutions = options.quick ? std::vector<int>{5, 10} : std::vector<int>{10, 20, 40};
+  const double t_final = options.quick ? 2.7 : 4.6;
+  for (const int n : resolutions) {
+    const DamBreakResult r = run_dam_break(dam_break(n), t_final, options.threads);
+    table.add_row(fmt::format("{} per width", n),
+                  {static_cast<double>(n), static_cast<double>(r.particles), r.cost, r.front_rms,
+                   r.front_rms_unshifted, r.mean_compression},
+                  r.stable);
+  }
+  table.add_note(fmt::format("Martin & Moyce column, CFL 0.4, Tait c = 10 sqrt(2 g 2a), compared up to T = {}",
+                             t_final));
+  return table;
+}
+
+ResultTable run_boundary_model(const ExperimentOptions& options) {
+  ResultTable table("boundary_model", {"spacing_m", "particles", "boundary_particles", "wall_s_per_sim_s",
+                                       "wall_pressure_error", "interior_pressure_error", "height_error",
+                                       "density_error"});
+  const std::vector<float> spacings = options.quick ? std::vector<float>{0.02f} : std::vector<float>{0.01f, 0.005f};
+  const double settle = options.quick ? 0.3 : 0.5;
+  for (const float dx : spacings) {
+    for (const auto model : {scene::BoundaryModel::BouncingBox, scene::BoundaryModel::BoundaryParticles}) {
+      scene::Scene s = hydrostatic(dx, 0.2f);
+      s.boundary.model = model;
+      const HydrostaticResult r = run_hydrostatic(s, settle, options.threads);
+      const bool box = model == scene::BoundaryModel::BouncingBox;
+      table.add_row(fmt::format("{} dx={:g}", box ? "bouncing box" : "boundary particles", dx),
+                    {dx, static_cast<double>(r.particles), static_cast<double>(r.boundary_particles), r.cost,
+                     r.wall_pressure_error, r.interior_pressure_error, r.height_error, r.density_error},
+                    r.stable);
+    }
+  }
+  table.add_note(fmt::format("hydrostatic column 0.1 x 0.2 m, Tait c = 10 sqrt(2 g H), settled {} s; pressure "
+                             "error = mean |p - rho0 g (H - y)| / (rho0 g H0) within one support of the floor "
+                             "and side walls (wall) or farther (interior)",
+                             settle));
+  return table;
+}
+
+}  // namespace fluidcast::bench
