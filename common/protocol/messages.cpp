@@ -44,6 +44,19 @@ flatbuffers::Offset<wire::SceneInfo> build_scene_info(FlatBufferBuilder& fbb,
   return b.Finish();
 }
 
+// Quantisation of one axis to 16 bits, with the scale computed once per frame.
+struct Q16Axis {
+  float lo, scale;
+  Q16Axis(float min, float max) : lo(min), scale(max > min ? 65535.0f / (max - min) : 0.0f) {}
+  std::uint16_t operator()(float v) const {
+    const float t = (v - lo) * scale + 0.5f;
+    // NaN fails both comparisons and lands on 0, like values below the box.
+    if (!(t >= 1.0f)) return 0;
+    if (t >= 65535.0f) return 65535;
+    return static_cast<std::uint16_t>(t);
+  }
+};
+
 // Writes the particles of one frame straight into the builder (no intermediate copy), calling
 // `at(i)` for particle i's (x, y, z, radius).
 template <class At>
@@ -62,13 +75,12 @@ SharedBuffer build_frame(const FrameHeader& header, std::size_t n, At at,
     for (std::size_t i = 0; i < n; ++i) radius_scale = std::max(radius_scale, at(i)[3]);
     wire::ParticleQ16* out = nullptr;
     q16 = fbb.CreateUninitializedVectorOfStructs(n, &out);
+    // One scale per axis, hoisted out of the loop: the hot loop is multiply-add-clamp.
     const Box3f& b = enc.q16_box;
+    const Q16Axis ax(b.min.x, b.max.x), ay(b.min.y, b.max.y), az(b.min.z, b.max.z), ar(0.0f, radius_scale);
     for (std::size_t i = 0; i < n; ++i) {
       const auto p = at(i);
-      const auto w = radius_scale > 0 ? quantize_q16(p[3], 0.0f, radius_scale) : std::uint16_t{0};
-      out[i] = wire::ParticleQ16(quantize_q16(p[0], b.min.x, b.max.x),
-                                 quantize_q16(p[1], b.min.y, b.max.y),
-                                 quantize_q16(p[2], b.min.z, b.max.z), w);
+      out[i] = wire::ParticleQ16(ax(p[0]), ay(p[1]), az(p[2]), ar(p[3]));
     }
   } else {
     wire::Particle* out = nullptr;
@@ -210,13 +222,7 @@ SceneInfoData to_scene_info_data(const wire::SceneInfo& s) {
   return out;
 }
 
-std::uint16_t quantize_q16(float value, float lo, float hi) {
-  const float span = hi - lo;
-  if (!(span > 0)) return 0;
-  const float t = std::clamp((value - lo) / span, 0.0f, 1.0f);  // NaN -> lo via clamp below
-  if (!(t == t)) return 0;
-  return static_cast<std::uint16_t>(std::lround(t * 65535.0f));
-}
+std::uint16_t quantize_q16(float value, float lo, float hi) { return Q16Axis(lo, hi)(value); }
 
 float dequantize_q16(std::uint16_t q, float lo, float hi) {
   return lo + (hi - lo) * (static_cast<float>(q) / 65535.0f);
