@@ -67,10 +67,18 @@ TEST(Solver, MomentumConservedWithoutGravityAndWalls) {
   EXPECT_GT(spread, 0.08);
 }
 
+// 10 x 20 x 6 = 1200 particles: above the size where the loops go parallel.
 scene::Scene small_dam_break() {
-  auto scene = box_scene({{0, 0, 0}, {0.4f, 0.3f, 0.08f}}, 0.01f);
-  scene.blocks.push_back({{{0, 0, 0}, {0.1f, 0.2f, 0.08f}}, {}});
+  auto scene = box_scene({{0, 0, 0}, {0.4f, 0.3f, 0.06f}}, 0.01f);
+  scene.blocks.push_back({{{0, 0, 0}, {0.1f, 0.2f, 0.06f}}, {}});
   scene.physics.xsph = 0.1f;
+  return scene;
+}
+
+// 5 x 10 x 5 particles at a coarser spacing, for the API tests.
+scene::Scene tiny_dam_break() {
+  auto scene = box_scene({{0, 0, 0}, {0.4f, 0.3f, 0.1f}}, 0.02f);
+  scene.blocks.push_back({{{0, 0, 0}, {0.1f, 0.2f, 0.1f}}, {}});
   return scene;
 }
 
@@ -102,7 +110,7 @@ TEST(Solver, BitIdenticalForOneAndTwoThreads) {
 }
 
 TEST(Solver, FramesEndExactlyOnTheOutputInterval) {
-  auto scene = small_dam_break();
+  auto scene = tiny_dam_break();
   scene.frame_rate = 50.0f;
   Solver solver(scene);
   for (int frame = 1; frame <= 3; ++frame) {
@@ -120,7 +128,7 @@ TEST(Solver, FramesEndExactlyOnTheOutputInterval) {
 }
 
 TEST(Solver, ResetRestoresTheInitialState) {
-  const auto scene = small_dam_break();
+  const auto scene = tiny_dam_break();
   Solver solver(scene, 2);
   const std::vector<float> y0(solver.y().begin(), solver.y().end());
   const std::vector<std::uint32_t> id0(solver.ids().begin(), solver.ids().end());
@@ -158,13 +166,14 @@ TEST(Solver, DerivesSpeedOfSoundAndLatticeMass) {
   Solver solver(scene);
   // 10 x sqrt(2 g H) with H = the top of the column.
   const double expected_c = 10.0 * std::sqrt(2.0 * 9.81 * 0.195);
+  ASSERT_EQ(scene.blocks[0].box.max.y, 0.2f);
   EXPECT_NEAR(solver.parameters().speed_of_sound, expected_c, 1e-3 * expected_c);
   // Interior particles of the initial lattice have rho0.
   double interior = 0;
   int count = 0;
   for (std::size_t i = 0; i < solver.size(); ++i) {
     if (solver.x()[i] > 0.03f && solver.x()[i] < 0.07f && solver.y()[i] > 0.05f && solver.y()[i] < 0.15f &&
-        solver.z()[i] > 0.03f && solver.z()[i] < 0.05f) {
+        solver.z()[i] > 0.02f && solver.z()[i] < 0.04f) {
       interior += solver.densities()[i];
       ++count;
     }
@@ -183,10 +192,43 @@ TEST(Solver, BoundaryParticlesOnlyWhenAsked) {
   // particle at a free surface.
   for (std::size_t i = 0; i < with_walls.size(); ++i) {
     if (with_walls.y()[i] < 0.01f && with_walls.x()[i] > 0.03f && with_walls.x()[i] < 0.07f &&
-        with_walls.z()[i] > 0.03f && with_walls.z()[i] < 0.05f) {
+        with_walls.z()[i] > 0.02f && with_walls.z()[i] < 0.04f) {
       EXPECT_NEAR(with_walls.densities()[i], 1000.0, 5.0);
     }
   }
+}
+
+}  // namespace
+}  // namespace fluidcast::sph
+
+namespace fluidcast::sph {
+namespace {
+
+// On the initial lattice, the (renormalised) symmetric pressure force of a hydrostatic pressure
+// field p = rho0 g (H - y) balances gravity exactly for interior particles.
+TEST(WcsphStep, HydrostaticPressureBalancesGravityOnTheLattice) {
+  auto scene = testing::box_scene({{0, 0, 0}, {0.16f, 0.16f, 0.16f}}, 0.01f);
+  scene.blocks.push_back({{{0, 0, 0}, {0.16f, 0.16f, 0.16f}}, {}});
+  scene.physics.viscosity = 0.0f;
+  Solver solver(scene, 1);
+  auto& particles = solver.particles();
+  const double rho0 = solver.parameters().rest_density, g = 9.81, top = 0.16;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    particles.density[i] = static_cast<float>(rho0);
+    particles.pressure[i] = static_cast<float>(rho0 * g * (top - particles.y[i]));
+    particles.pressure_term[i] = static_cast<float>(particles.pressure[i] / (rho0 * rho0));
+  }
+  solver.step().compute_forces(particles, solver.grid());
+  const double h = solver.parameters().support_radius;
+  int interior = 0;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const auto away = [&](float c) { return c > h && c < 0.16 - h; };
+    if (!away(particles.x[i]) || !away(particles.y[i]) || !away(particles.z[i])) continue;
+    ++interior;
+    EXPECT_NEAR(particles.ay[i], 0.0, 0.01 * g) << "particle at y = " << particles.y[i];
+    EXPECT_NEAR(particles.ax[i], 0.0, 1e-3 * g);
+  }
+  EXPECT_GT(interior, 100);
 }
 
 }  // namespace
