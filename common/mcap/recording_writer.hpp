@@ -14,7 +14,7 @@ namespace fluidcast::mcap {
 
 /// Chunking and compression of a recording.
 struct RecordingOptions {
-  Compression compression = Compression::zstd;
+  Compression compression = Compression::lz4;
   std::uint64_t chunk_target_bytes = 4u << 20;
   int compression_level = 1;
 };

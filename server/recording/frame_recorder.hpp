@@ -20,7 +20,9 @@ namespace fluidcast {
 
 /// Settings of a FrameRecorder.
 struct RecorderOptions {
-  mcap::Compression compression = mcap::Compression::zstd;
+  /// lz4 by default: it keeps up with 100k particles at 60 fps on 2 busy cores, zstd level 1 does
+  /// not always (docs/performance/record.md); recompress offline with `fluidcast-rec cut --compression zstd`.
+  mcap::Compression compression = mcap::Compression::lz4;
   std::uint64_t chunk_target_bytes = 4u << 20;
   int compression_level = 1;
   /// Frames that may wait for the writer thread before push() blocks.
