@@ -51,7 +51,8 @@ struct ServerArgs {
   int handshake_timeout_ms = 5000;
   int write_timeout_ms = 5000;
   std::string record;
-  std::string record_compression = "zstd";
+  // lz4 keeps up with 100k-particle frames at 60 frames/s; zstd did not (docs/performance/record.md).
+  std::string record_compression = "lz4";
   std::uint64_t record_chunk_bytes = 4u << 20;
   std::string replay;
   double speed = 1.0;

@@ -13,6 +13,8 @@ function(fluidcast_test name)
   if(T_LABELS)
     set(_labels ${T_LABELS})
   endif()
+  # gtest_discover_tests flattens list-valued properties: escape the separators.
+  string(REPLACE ";" "\\;" _labels "${_labels}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}")
 endfunction()
 
