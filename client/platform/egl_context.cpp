@@ -119,7 +119,8 @@ EglContext::~EglContext() {
   if (surface_ != nullptr) eglDestroySurface(display, static_cast<EGLSurface>(surface_));
   if (context_ != nullptr) eglDestroyContext(display, static_cast<EGLContext>(context_));
   eglTerminate(display);
-  gladLoaderUnloadEGL();
+  // libEGL stays loaded: unloading it gains nothing at exit and would hide Mesa's lifetime
+  // allocations from the leak checker's suppressions (they would come from an unknown module).
 }
 
 }  // namespace fluidcast::platform

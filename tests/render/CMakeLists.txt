@@ -9,7 +9,7 @@ target_compile_definitions(test_render_gl PRIVATE FLUIDCAST_HEADLESS="$<TARGET_F
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_BINARY_DIR}/render_env.cmake")
 file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/render_env.cmake"
   "foreach(_t IN LISTS test_render_gl_TESTS)\n"
-  "  set_tests_properties(\${_t} PROPERTIES ENVIRONMENT \"EGL_PLATFORM=surfaceless;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp\")\n"
+  "  set_tests_properties(\${_t} PROPERTIES ENVIRONMENT \"EGL_PLATFORM=surfaceless;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:fast_unwind_on_malloc=0\")\n"
   "endforeach()\n")
 
 # The viewer in a virtual X server: renders 10 synthetic frames, writes a screenshot, exits 0.
@@ -18,7 +18,7 @@ if(XVFB_RUN)
   set(_shot "${CMAKE_CURRENT_BINARY_DIR}/viewer-screenshot.png")
   add_test(NAME viewer_xvfb_clean COMMAND "${CMAKE_COMMAND}" -E rm -f "${_shot}")
   add_test(NAME viewer_xvfb_screenshot
-    COMMAND "${CMAKE_COMMAND}" -E env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
+    COMMAND "${CMAKE_COMMAND}" -E env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:fast_unwind_on_malloc=0"
             "${XVFB_RUN}" -a -s "-screen 0 1024x768x24"
             $<TARGET_FILE:fluidcast-viewer> --synthetic 40 --frames 10 --grid 40 --width 320 --height 240
             --screenshot "${_shot}")
