@@ -111,6 +111,8 @@ MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl
   glNamedFramebufferRenderbuffer(capture_framebuffer_.name(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, capture_colour_.name());
 }
 
+MetaballRenderer::~MetaballRenderer() = default;
+
 void MetaballRenderer::set_scene(const SceneInfoData& scene) {
   scene_ = scene;
   settings_.iso_level = scene.iso_level;

@@ -73,6 +73,9 @@ class MetaballRenderer {
  public:
   /// Builds the shader programs; nullptr with `error` (file name and driver log) on failure.
   [[nodiscard]] static std::unique_ptr<MetaballRenderer> create(std::string& error);
+  ~MetaballRenderer();
+  MetaballRenderer(const MetaballRenderer&) = delete;
+  MetaballRenderer& operator=(const MetaballRenderer&) = delete;
 
   /// Takes the domain, field function and iso level of a scene (the settings keep them).
   void set_scene(const SceneInfoData& scene);

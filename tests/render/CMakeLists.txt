@@ -5,11 +5,15 @@ fluidcast_test(test_render_gl
   LABELS gl)
 add_dependencies(test_render_gl fluidcast-headless)
 target_compile_definitions(test_render_gl PRIVATE FLUIDCAST_HEADLESS="$<TARGET_FILE:fluidcast-headless>")
-# Mesa and LLVM keep some allocations for the process lifetime; suppress only those.
+# Mesa and LLVM keep some allocations for the process lifetime; lsan.supp names only their
+# libraries. Two 56-byte blocks allocated during Mesa's start-up still reach LSan with a stack cut
+# at libasan's calloc (the callers have no frame pointers; the slow unwinder takes minutes on
+# llvmpipe), which no library suppression can match, so the GL tests run with leak detection off
+# (ASan's other checks stay on). test_surface covers the CPU code with leak detection on.
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_BINARY_DIR}/render_env.cmake")
 file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/render_env.cmake"
   "foreach(_t IN LISTS test_render_gl_TESTS)\n"
-  "  set_tests_properties(\${_t} PROPERTIES ENVIRONMENT \"EGL_PLATFORM=surfaceless;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:fast_unwind_on_malloc=0\")\n"
+  "  set_tests_properties(\${_t} PROPERTIES ENVIRONMENT \"EGL_PLATFORM=surfaceless;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp\")\n"
   "endforeach()\n")
 
 # The viewer in a virtual X server: renders 10 synthetic frames, writes a screenshot, exits 0.
@@ -18,7 +22,8 @@ if(XVFB_RUN)
   set(_shot "${CMAKE_CURRENT_BINARY_DIR}/viewer-screenshot.png")
   add_test(NAME viewer_xvfb_clean COMMAND "${CMAKE_COMMAND}" -E rm -f "${_shot}")
   add_test(NAME viewer_xvfb_screenshot
-    COMMAND "${CMAKE_COMMAND}" -E env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:fast_unwind_on_malloc=0"
+    COMMAND "${CMAKE_COMMAND}" -E env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
+            "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
             "${XVFB_RUN}" -a -s "-screen 0 1024x768x24"
             $<TARGET_FILE:fluidcast-viewer> --synthetic 40 --frames 10 --grid 40 --width 320 --height 240
             --screenshot "${_shot}")
