@@ -63,6 +63,13 @@ bool StreamFrameSource::alive() const {
   return true;
 }
 
+bool StreamFrameSource::control(wire::ControlAction action, double seek_time) {
+  const auto scene = client_.scene_info();
+  if (!scene || !scene->control_allowed || client_.state() != ClientState::streaming) return false;
+  (void)client_.send_control(action, seek_time);
+  return true;
+}
+
 std::string StreamFrameSource::status() const {
   const ClientState state = client_.state();
   switch (state) {

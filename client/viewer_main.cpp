@@ -1,6 +1,7 @@
 // fluidcast-viewer: a window with the live metaball surface of a fluidcast stream (or of
 // synthetic frames). Keys: space pause, +/- iso level, [ ] grid, W wireframe, O orbit, R reset
 // camera, S screenshot, H help, Esc quit. Mouse: drag to orbit, scroll to zoom.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -22,7 +23,7 @@ namespace {
 
 constexpr const char* kHelp =
     "keys: space pause | +/- iso level | [ ] grid | W wireframe | O orbit | R reset camera | "
-    "S screenshot | H help | Esc quit; mouse: drag orbit, scroll zoom";
+    "S screenshot | left/right seek (replays) | H help | Esc quit; mouse: drag orbit, scroll zoom";
 
 bool save_screenshot(const std::string& path, int width, int height) {
   std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
@@ -45,6 +46,14 @@ bool save_screenshot(const std::string& path, int width, int height) {
 }
 
 }  // namespace
+
+// " | replay 2.3 / 10.0 s (23 %)" for replays, "" otherwise: where the recording stands.
+static std::string replay_progress(const fluidcast::SceneInfoData& scene, double sim_time) {
+  if (scene.source != fluidcast::wire::Source::Replay || !(scene.end_time > scene.start_time)) return "";
+  const double fraction = (sim_time - scene.start_time) / (scene.end_time - scene.start_time);
+  return fmt::format(" | replay {:.1f} / {:.1f} s ({:.0f} %) | arrows seek", sim_time, scene.end_time,
+                     100.0 * std::clamp(fraction, 0.0, 1.0));
+}
 
 int main(int argc, char** argv) {
   CLI::App app{"fluidcast-viewer: draws a fluidcast stream (or synthetic frames) as metaballs "
@@ -71,6 +80,7 @@ int main(int argc, char** argv) {
   fluidcast::app::apply_log_level(log_level);
 
   std::string error;
+  source_options.client_name = "fluidcast-viewer";
   auto source = fluidcast::client::open_frame_source(source_options, error);
   if (!source) {
     spdlog::error("{}", error);
@@ -92,6 +102,8 @@ int main(int argc, char** argv) {
   fluidcast::SceneInfoData scene;
   bool have_scene = false;
   bool paused = false;
+  bool server_paused = false;
+  double sim_time = 0;
   bool take_screenshot = false;
   bool refresh = false;
   int screenshot_count = 0;
@@ -103,7 +115,22 @@ int main(int argc, char** argv) {
       case GLFW_KEY_ESCAPE: window->request_close(); break;
       case GLFW_KEY_SPACE:
         paused = !paused;
-        // TODO(integration) covers sending Pause/Resume when scene.control_allowed.
+        // With a server that allows control the simulation (or replay) pauses for everyone;
+        // otherwise only this window stops taking frames.
+        server_paused = source->control(paused ? fluidcast::wire::ControlAction::Pause
+                                               : fluidcast::wire::ControlAction::Resume) && paused;
+        break;
+      case GLFW_KEY_LEFT:
+      case GLFW_KEY_RIGHT:
+        // Replays: seek a second back or forward (the server must allow control).
+        if (scene.source == fluidcast::wire::Source::Replay) {
+          const double step = key == GLFW_KEY_LEFT ? -1.0 : 1.0;
+          const double target = std::clamp(sim_time + step, scene.start_time, scene.end_time);
+          if (!source->control(fluidcast::wire::ControlAction::Seek, target))
+            spdlog::warn("seeking needs a server started with --allow-control");
+          else if (paused || server_paused)
+            (void)source->control(fluidcast::wire::ControlAction::Step);
+        }
         break;
       case GLFW_KEY_EQUAL:
       case GLFW_KEY_KP_ADD: settings.iso_level *= 1.1f; refresh = true; break;
@@ -130,8 +157,10 @@ int main(int argc, char** argv) {
   std::int64_t latency_ns = 0;
   while (!window->should_close()) {
     window->poll_events();
-    if (!paused) {
+    // While the server is paused for everyone, frames that come (a step, a seek) are shown.
+    if (!paused || server_paused) {
       if (auto input = source->poll(); input && input->frame != nullptr) {
+        sim_time = input->frame->sim_time();
         if (!have_scene || !(input->scene == scene)) {
           scene = input->scene;
           renderer->set_scene(scene);
@@ -177,7 +206,8 @@ int main(int argc, char** argv) {
                                     "iso {:.3f} grid {} | {}{}",
                                     frames_since_title / since_title, s.sequence, static_cast<double>(latency_ns) * 1e-6,
                                     s.particles, s.triangles, renderer->settings().iso_level, renderer->settings().grid,
-                                    source->status(), paused ? " | paused" : ""));
+                                    source->status(), paused ? " | paused" : "") +
+                        replay_progress(scene, sim_time));
       title_time = now;
       frames_since_title = 0;
     }

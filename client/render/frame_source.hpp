@@ -27,6 +27,9 @@ class FrameSource {
   [[nodiscard]] virtual bool alive() const = 0;
   /// A line for the status display ("synthetic", "connected to ...", "waiting for server").
   [[nodiscard]] virtual std::string status() const = 0;
+  /// Asks the frame's producer to pause, resume, step, reset or seek (a server that allows
+  /// control). False when this source has no producer to ask.
+  virtual bool control(wire::ControlAction /*action*/, double /*seek_time*/ = 0) { return false; }
 };
 
 }  // namespace fluidcast::render
