@@ -15,7 +15,12 @@ if(Asio_FOUND AND NOT TARGET Asio::asio)
   add_library(Asio::asio INTERFACE IMPORTED)
   set_target_properties(Asio::asio PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES "${Asio_INCLUDE_DIR}"
-    INTERFACE_COMPILE_DEFINITIONS "ASIO_STANDALONE;ASIO_NO_DEPRECATED"
+    # ASIO_HAS_STD_ALIGNED_ALLOC is fixed here because asio/detail/config.hpp derives it from
+    # _GLIBCXX_HAVE_ALIGNED_ALLOC, which is only defined once some standard header came first:
+    # translation units that include asio first otherwise pick operator new and the others
+    # free() for the same inline functions (an ODR violation ASan reports as
+    # alloc-dealloc-mismatch; chriskohlhoff/asio#1139).
+    INTERFACE_COMPILE_DEFINITIONS "ASIO_STANDALONE;ASIO_NO_DEPRECATED;ASIO_HAS_STD_ALIGNED_ALLOC=1"
     INTERFACE_LINK_LIBRARIES Threads::Threads)
 endif()
 mark_as_advanced(Asio_INCLUDE_DIR)

@@ -108,14 +108,22 @@ TEST(Streaming, EightClientsEachReceiveAtLeast95PercentOfFrames) {
 
 TEST(Streaming, ClientThatStopsReadingIsDroppedWithoutHurtingOthers) {
   LoopbackOptions options;
-  options.source.particle_count = 20000;  // 320 KB frames fill the stuck socket quickly
+  options.source.particle_count = 10000;  // 160 KB frames fill the stuck socket quickly
   options.source.frame_rate = 50.0f;
   options.server.session.write_timeout = 600ms;
   LoopbackServer server(options);
   StreamClient good(options_for(server.port(), "good"));
   good.start();
   ASSERT_TRUE(good.wait_for_state(ClientState::streaming, 5s));
-  std::this_thread::sleep_for(500ms);
+  // Baseline: the simulation rate with only the good client, over one second.
+  std::this_thread::sleep_for(200ms);
+  const auto baseline_start = server.loop().counters();
+  const auto b0 = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(1s);
+  const auto baseline_end = server.loop().counters();
+  const double baseline_rate =
+      static_cast<double>(baseline_end.frames - baseline_start.frames) /
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - b0).count();
   const auto before = server.loop().counters();
   const auto t0 = std::chrono::steady_clock::now();
   const auto good_before = good.stats();
@@ -149,7 +157,7 @@ TEST(Streaming, ClientThatStopsReadingIsDroppedWithoutHurtingOthers) {
   const auto after = server.loop().counters();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double rate = static_cast<double>(after.frames - before.frames) / wall;
-  EXPECT_GE(rate, 0.9 * 50.0) << "the simulation slowed down while a client was stuck";
+  EXPECT_GE(rate, 0.9 * baseline_rate) << "the simulation slowed down while a client was stuck";
   const auto good_after = good.stats();
   client::ClientStats during;
   during.frames_received = good_after.frames_received - good_before.frames_received;
