@@ -55,7 +55,8 @@ void expect_error_then_close(RawPeer& p, wire::ErrorCode code, const std::string
 }
 
 std::vector<std::uint8_t> hello_bytes(HelloData hello = {}) {
-  const auto b = encode_hello(hello)->bytes();
+  const SharedBuffer message = encode_hello(hello);  // keep it alive while copying
+  const auto b = message->bytes();
   return {b.begin(), b.end()};
 }
 
