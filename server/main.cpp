@@ -15,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
+#include "app/token_file.hpp"
 #include "net/auth_token.hpp"
 #include "net/broadcaster.hpp"
 #include "net/frame_loop.hpp"
@@ -88,7 +89,7 @@ int run(const ServerArgs& args) {
   if (args.max_clients == 0) throw std::runtime_error("--max-clients must be >= 1");
   if (args.queue_depth == 0) throw std::runtime_error("--queue-depth must be >= 1");
   std::string token;
-  if (!args.token_file.empty()) token = net::read_token_file(args.token_file);
+  if (!args.token_file.empty()) token = app::read_token_file(args.token_file);
   if (token.empty() && !is_loopback(args.bind) && !args.insecure)
     throw std::runtime_error("--bind " + args.bind +
                              " is not a loopback address: give --token-file F (or state --insecure)");

@@ -1,7 +1,5 @@
 #include "net/auth_token.hpp"
 
-#include <fstream>
-#include <stdexcept>
 
 namespace fluidcast::net {
 
@@ -15,18 +13,6 @@ bool constant_time_equal(std::string_view given, std::string_view expected) {
     difference |= static_cast<unsigned>(a ^ b);
   }
   return difference == 0 && n == given.size();
-}
-
-std::string read_token_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("token file '" + path + "': cannot be opened");
-  std::string line;
-  std::getline(in, line);
-  const auto first = line.find_first_not_of(" \t\r\n");
-  const auto last = line.find_last_not_of(" \t\r\n");
-  if (first == std::string::npos)
-    throw std::runtime_error("token file '" + path + "': its first line holds no token");
-  return line.substr(first, last - first + 1);
 }
 
 }  // namespace fluidcast::net

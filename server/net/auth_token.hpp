@@ -1,5 +1,5 @@
 #pragma once
-/// Shared-secret tokens for `--token-file`: reading them and comparing them without leaking,
+/// Shared-secret tokens for `--token-file`: comparing them without leaking,
 /// through timing, how much of a guess was right. Tokens are never logged.
 
 #include <string>
@@ -11,8 +11,6 @@ namespace fluidcast::net {
 /// where the first difference is.
 [[nodiscard]] bool constant_time_equal(std::string_view given, std::string_view expected);
 
-/// Reads a token file: its first line without surrounding whitespace. Throws std::runtime_error
-/// naming the file when it cannot be read or holds no token.
-[[nodiscard]] std::string read_token_file(const std::string& path);
+/// Token files are read with app::read_token_file (common/app/token_file.hpp), shared with clients.
 
 }  // namespace fluidcast::net

@@ -3,7 +3,7 @@
 fluidcast_test(test_net_unit
   SOURCES test_frame_mailbox.cpp test_auth_token.cpp test_broadcaster.cpp test_synthetic_source.cpp
           test_frame_loop.cpp
-  LIBS fluidcast::server_net fluidcast::client_net
+  LIBS fluidcast::server_net fluidcast::client_net fluidcast::app
   LABELS net)
 fluidcast_test(test_net_stream
   SOURCES test_streaming.cpp test_hostile_peers.cpp test_control.cpp raw_peer.cpp loopback_server.cpp

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "app/token_file.hpp"
 #include "net/auth_token.hpp"
 
 namespace fluidcast::net {
@@ -26,15 +27,15 @@ TEST(AuthToken, ReadsTheFirstLineTrimmed) {
     std::ofstream out(path);
     out << "  tok-123 \nsecond line\n";
   }
-  EXPECT_EQ(read_token_file(path), "tok-123");
+  EXPECT_EQ(app::read_token_file(path), "tok-123");
   {
     std::ofstream out(path);
     out << "\n";
   }
-  EXPECT_THROW((void)read_token_file(path), std::runtime_error);
+  EXPECT_THROW((void)app::read_token_file(path), std::runtime_error);
   std::remove(path.c_str());
   try {
-    (void)read_token_file(path);
+    (void)app::read_token_file(path);
     FAIL() << "a missing file must throw";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
