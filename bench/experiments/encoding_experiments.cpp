@@ -48,7 +48,7 @@ ResultTable run_encoding(const ExperimentOptions& options) {
   ResultTable table("encoding", {"encoding", "compression", "bytes_per_frame", "bytes_per_particle",
                                  "max_position_error_m", "max_error_spacings", "encode_ms", "lossless"});
   scene::Scene s = scene::load_scene("dam_break");
-  if (options.quick) s.particle_spacing = 0.02f;
+  s.particle_spacing = options.quick ? 0.04f : 0.02f;
   const int frame_count = options.quick ? 6 : 20;
   sph::Solver solver(s, options.threads);
   std::vector<SourceFrame> frames;
@@ -110,7 +110,8 @@ ResultTable run_encoding(const ExperimentOptions& options) {
       mcap::RecordingReader reader(path);
       bool lossless = reader.frame_count() == messages.size();
       for (std::size_t f = 0; lossless && f < messages.size(); ++f) {
-        const auto back = reader.read_frame(f).message->bytes();
+        const mcap::RecordedFrame recorded = reader.read_frame(f);  // owns the bytes `back` views
+        const auto back = recorded.message->bytes();
         const auto sent = messages[f]->bytes();
         lossless = std::equal(back.begin(), back.end(), sent.begin(), sent.end());
       }

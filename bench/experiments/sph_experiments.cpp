@@ -174,6 +174,7 @@ struct HydrostaticResult {
   double wall_pressure_error = kNaN;  ///< mean |p - rho0 g (H - y)| / (rho0 g H), within one support of a wall
   double interior_pressure_error = kNaN;
   double height_error = kNaN;    ///< (H_sim - H0) / H0, H_sim = mean of the top layer
+  double density_bias = kNaN;    ///< mean rho/rho0 - 1 below the surface layer (signed)
   std::size_t particles = 0, boundary_particles = 0;
 };
 
@@ -188,7 +189,10 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
   const double support = s.support_radius();
   const double dx = s.particle_spacing;
   const Box3f d = s.domain;
-  double density_sum = 0, wall_sum = 0, interior_sum = 0, height_sum = 0;
+  // Time means per particle (by id), so the acoustic noise of WCSPH averages out.
+  const std::size_t n = solver.size();
+  std::vector<double> mean_p(n, 0.0), mean_y(n, 0.0), mean_x(n, 0.0);
+  double density_sum = 0, bias_sum = 0, height_sum = 0;
   int samples = 0;
   const auto start = Clock::now();
   while (solver.time() < settle_time - 1e-9) {
@@ -201,36 +205,46 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
     if (solver.time() < 0.5 * settle_time) continue;
     const auto x = solver.x(), y = solver.y();
     const auto rho = solver.densities(), p = solver.pressures();
+    const auto id = solver.ids();
     // The surface: mean height of the particles in the top lattice layer.
     const float top = *std::max_element(y.begin(), y.end());
     double top_sum = 0;
     int top_count = 0;
-    for (std::size_t i = 0; i < solver.size(); ++i)
+    for (std::size_t i = 0; i < n; ++i)
       if (y[i] > top - 0.5 * dx) top_sum += y[i], ++top_count;
     const double height = top_sum / top_count + 0.5 * dx;
-    double density = 0, wall = 0, interior = 0;
-    int density_n = 0, wall_n = 0, interior_n = 0;
-    for (std::size_t i = 0; i < solver.size(); ++i) {
-      if (y[i] > height - support) continue;  // surface layer: kernel truncated, p ~ 0 anyway
-      density += std::abs(rho[i] / rho0 - 1.0), ++density_n;
-      const double expected = rho0 * g * (height - y[i]);
-      const double err = std::abs(p[i] - expected) / (rho0 * g * h0);
-      const double wall_distance = std::min({x[i] - d.min.x, d.max.x - x[i], y[i] - d.min.y});
+    double density = 0, bias = 0;
+    int density_n = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      mean_p[id[i]] += p[i], mean_y[id[i]] += y[i], mean_x[id[i]] += x[i];
+      if (y[i] > height - support) continue;  // surface layer: kernel truncated
+      density += std::abs(rho[i] / rho0 - 1.0), bias += rho[i] / rho0 - 1.0, ++density_n;
+    }
+    density_sum += density_n ? density / density_n : 0;
+    bias_sum += density_n ? bias / density_n : 0;
+    height_sum += height;
+    ++samples;
+  }
+  if (samples > 0) {
+    const double height = height_sum / samples;
+    double wall = 0, interior = 0;
+    int wall_n = 0, interior_n = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double py = mean_p[k] / samples, y = mean_y[k] / samples, x = mean_x[k] / samples;
+      if (y > height - support) continue;
+      const double err = std::abs(py - rho0 * g * (height - y)) / (rho0 * g * h0);
+      const double wall_distance = std::min({x - d.min.x, d.max.x - x, y - d.min.y});
       if (wall_distance < support) wall += err, ++wall_n;
       else interior += err, ++interior_n;
     }
-    density_sum += density_n ? density / density_n : 0;
-    wall_sum += wall_n ? wall / wall_n : 0;
-    interior_sum += interior_n ? interior / interior_n : kNaN;
-    height_sum += height;
-    ++samples;
+    r.wall_pressure_error = wall_n ? wall / wall_n : kNaN;
+    r.interior_pressure_error = interior_n ? interior / interior_n : kNaN;
+    r.density_bias = bias_sum / samples;
   }
   const double wall_time = seconds_since(start);
   r.cost = solver.time() > 0 ? wall_time / solver.time() : kNaN;
   if (samples > 0) {
     r.density_error = density_sum / samples;
-    r.wall_pressure_error = wall_sum / samples;
-    r.interior_pressure_error = interior_sum / samples;
     r.height_error = (height_sum / samples - h0) / h0;
   }
   return r;
@@ -242,7 +256,7 @@ ResultTable run_time_stepping(const ExperimentOptions& options) {
   ResultTable table("time_stepping", {"cfl", "fixed_dt_s", "mean_dt_s", "wall_s_per_sim_s",
                                       "front_rms_Z", "front_rms_Z_unshifted", "mean_compression",
                                       "max_density_ratio"});
-  const int resolution = options.quick ? 10 : 20;
+  const int resolution = options.quick ? 6 : 10;
   const double t_final = options.quick ? 2.7 : 4.6;
   const scene::Scene base = dam_break(resolution);
   std::vector<double> cfls = options.quick ? std::vector<double>{0.2, 0.4, 1.0}
@@ -257,8 +271,8 @@ ResultTable run_time_stepping(const ExperimentOptions& options) {
                   r.stable);
   }
   // Fixed steps: the CFL and force criteria switched off, every substep max_time_step.
-  std::vector<double> fixed = options.quick ? std::vector<double>{1e-4, 4e-4}
-                                            : std::vector<double>{2.5e-5, 5e-5, 1e-4, 2e-4, 4e-4};
+  std::vector<double> fixed = options.quick ? std::vector<double>{2e-4, 1.6e-3}
+                                            : std::vector<double>{1e-4, 2e-4, 4e-4, 8e-4, 1.6e-3, 2.5e-3};
   for (const double dt : fixed) {
     scene::Scene s = base;
     s.time_stepping.cfl_number = 1e6f;
@@ -272,15 +286,15 @@ ResultTable run_time_stepping(const ExperimentOptions& options) {
   }
   table.add_note(fmt::format(
       "Martin & Moyce column a = {} m, {} particles per width, 4 layers deep; front compared at "
-      "T_sim = T_exp - {} up to T = {}; unstable = NaN, compression > {} or |v| at the speed limit",
-      kColumnWidth, resolution, kGateShift, t_final, kUnstableDensityRatio - 1.0));
+      "T_sim = T_exp - {} up to T = {}; unstable = NaN, max rho/rho0 > {} or |v| at the speed limit",
+      kColumnWidth, resolution, kGateShift, t_final, kUnstableDensityRatio));
   return table;
 }
 
 ResultTable run_equation_of_state(const ExperimentOptions& options) {
   ResultTable table("equation_of_state", {"speed_of_sound", "stiffness_K", "wall_s_per_sim_s",
-                                          "density_error", "height_error"});
-  const float dx = options.quick ? 0.02f : 0.01f;
+                                          "density_error", "density_bias", "height_error"});
+  const float dx = options.quick ? 0.025f : 0.0125f;
   const float height = 0.2f;
   const double settle = options.quick ? 0.3 : 0.6;
   const std::vector<float> speeds = options.quick ? std::vector<float>{10, 40} : std::vector<float>{5, 10, 20, 40, 80};
@@ -289,7 +303,7 @@ ResultTable run_equation_of_state(const ExperimentOptions& options) {
     s.physics.equation_of_state = scene::EquationOfState::Tait;
     s.physics.speed_of_sound = c;
     const HydrostaticResult r = run_hydrostatic(s, settle, options.threads);
-    table.add_row(fmt::format("tait c={:g}", c), {c, kNaN, r.cost, r.density_error, r.height_error}, r.stable);
+    table.add_row(fmt::format("tait c={:g}", c), {c, kNaN, r.cost, r.density_error, r.density_bias, r.height_error}, r.stable);
   }
   const std::vector<float> stiffnesses = options.quick ? std::vector<float>{100, 1600}
                                                        : std::vector<float>{20, 100, 400, 1600, 6400};
@@ -299,7 +313,7 @@ ResultTable run_equation_of_state(const ExperimentOptions& options) {
     s.physics.stiffness = k;
     s.physics.speed_of_sound = std::sqrt(k);  // the sound speed of p = K (rho - rho0)
     const HydrostaticResult r = run_hydrostatic(s, settle, options.threads);
-    table.add_row(fmt::format("ideal gas K={:g}", k), {std::sqrt(k), k, r.cost, r.density_error, r.height_error},
+    table.add_row(fmt::format("ideal gas K={:g}", k), {std::sqrt(k), k, r.cost, r.density_error, r.density_bias, r.height_error},
                   r.stable);
   }
   table.add_note(fmt::format("hydrostatic column 0.1 x {} m, spacing {} m, boundary particles, settled {} s, "
@@ -313,7 +327,7 @@ ResultTable run_resolution(const ExperimentOptions& options) {
   ResultTable table("resolution", {"particles_per_width", "particles", "wall_s_per_sim_s", "front_rms_Z",
                                    "front_rms_Z_unshifted", "mean_compression"});
   const std::vector<int> resolutions = options.quick ? std::vector<int>{5, 10} : std::vector<int>{10, 20, 40};
-  const double t_final = options.quick ? 2.7 : 4.6;
+  const double t_final = options.quick ? 2.7 : 3.4;
   for (const int n : resolutions) {
     const DamBreakResult r = run_dam_break(dam_break(n), t_final, options.threads);
     table.add_row(fmt::format("{} per width", n),
@@ -330,7 +344,7 @@ ResultTable run_boundary_model(const ExperimentOptions& options) {
   ResultTable table("boundary_model", {"spacing_m", "particles", "boundary_particles", "wall_s_per_sim_s",
                                        "wall_pressure_error", "interior_pressure_error", "height_error",
                                        "density_error"});
-  const std::vector<float> spacings = options.quick ? std::vector<float>{0.02f} : std::vector<float>{0.01f, 0.005f};
+  const std::vector<float> spacings = options.quick ? std::vector<float>{0.025f} : std::vector<float>{0.02f, 0.01f};
   const double settle = options.quick ? 0.3 : 0.5;
   for (const float dx : spacings) {
     for (const auto model : {scene::BoundaryModel::BouncingBox, scene::BoundaryModel::BoundaryParticles}) {
@@ -345,7 +359,7 @@ ResultTable run_boundary_model(const ExperimentOptions& options) {
     }
   }
   table.add_note(fmt::format("hydrostatic column 0.1 x 0.2 m, Tait c = 10 sqrt(2 g H), settled {} s; pressure "
-                             "error = mean |p - rho0 g (H - y)| / (rho0 g H0) within one support of the floor "
+                             "error = mean over particles of |time-mean p - rho0 g (H - y)| / (rho0 g H0) within one support of the floor "
                              "and side walls (wall) or farther (interior)",
                              settle));
   return table;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -115,30 +116,6 @@ Spread spread(const std::vector<double>& values) {
   return s;
 }
 
-/// Distance of `p` to the uncut field's iso-surface, first order: |F(p) - iso| / |grad F(p)|,
-/// F summed over every ball without cut-off (g(d) = a^2/d^2 or a/d).
-double uncut_distance(const std::array<float, 3>& p, const std::vector<Metaball>& balls, FieldKind kind, float iso) {
-  double f = 0, gx = 0, gy = 0, gz = 0;
-  for (const auto& b : balls) {
-    const double dx = p[0] - b.x, dy = p[1] - b.y, dz = p[2] - b.z;
-    const double d2 = std::max(dx * dx + dy * dy + dz * dz, 1e-12);
-    const double d = std::sqrt(d2);
-    // g and dg/dd / d (so grad = that * (dx, dy, dz)).
-    double g = 0, slope_over_d = 0;
-    if (kind == FieldKind::inverse_square) {
-      g = double(b.radius) * b.radius / d2;
-      slope_over_d = -2.0 * g / d2;
-    } else {
-      g = b.radius / d;
-      slope_over_d = -g / d2;
-    }
-    f += g;
-    gx += slope_over_d * dx, gy += slope_over_d * dy, gz += slope_over_d * dz;
-  }
-  const double grad = std::sqrt(gx * gx + gy * gy + gz * gz);
-  return grad > 0 ? std::abs(f - iso) / grad : kNaN;
-}
-
 }  // namespace
 
 ResultTable run_marching_cubes_grid(const ExperimentOptions& options) {
@@ -212,27 +189,45 @@ ResultTable run_field_function(const ExperimentOptions& options) {
   table.add_row("compact R=1.41a", {0, compact.radius_scale, 0.25, kNaN, kNaN, compact_ms,
                                     static_cast<double>(mesh.triangle_count())});
   const std::vector<float> cutoffs = options.quick ? std::vector<float>{2, 4} : std::vector<float>{1.5f, 2, 3, 4, 6, 8};
+  // The "uncut" reference: a cut-off of 30 a covers the whole unit cube from every ball. Its iso
+  // is its value one radius above the highest ball, so the reference surface passes there; the
+  // cut fields use the same iso (a fixed iso draws a dome: the inverse sums grow with N).
+  constexpr float kUncutScale = 30.0f;
+  const Metaball top = *std::max_element(balls.begin(), balls.end(), [](const Metaball& a, const Metaball& b) { return a.y < b.y; });
   for (const FieldKind kind : {FieldKind::inverse_square, FieldKind::inverse_linear}) {
-    // iso 1: a lone uncut ball shows at d = a, like the compact ball at R = sqrt(2) a, iso 0.25.
-    const float iso = 1.0f;
+    const FieldFunction uncut{kind, compact.radius_scale, kUncutScale};
+    double iso_sum = 0;
+    for (const auto& b : balls) {
+      const float dx = b.x - top.x, dy = b.y - (top.y + radius), dz = b.z - top.z;
+      iso_sum += uncut.value(dx * dx + dy * dy + dz * dz, b.radius);
+    }
+    const float iso = static_cast<float>(iso_sum);
+    TriangleMesh reference;
+    const double uncut_ms = median_frame_ms(balls, uncut, domain, grid, iso, 1, reference);
+    const VertexDistance to_reference(reference, radius);
+    table.add_row(fmt::format("{} uncut (Rc={:g}a)", surface::field_kind_name(kind), kUncutScale),
+                  {static_cast<double>(static_cast<int>(kind)), kUncutScale, iso, 0.0, 0.0, uncut_ms,
+                   static_cast<double>(reference.triangle_count())});
     for (const float rc : cutoffs) {
       FieldFunction field{kind, compact.radius_scale, rc};
       const double ms = median_frame_ms(balls, field, domain, grid, iso, repeats, mesh);
+      // Both ways: cut vertices to the uncut surface, and uncut vertices to the cut surface (what
+      // the cut lost shows only in the second); distances capped at 1.5 radii.
       std::vector<double> deviation;
-      const std::size_t stride = std::max<std::size_t>(1, mesh.vertices.size() / 4000);
-      for (std::size_t i = 0; i < mesh.vertices.size(); i += stride)
-        deviation.push_back(uncut_distance(mesh.vertices[i], balls, kind, iso) / radius);
+      for (const auto& v : mesh.vertices) deviation.push_back(to_reference.distance(v) / radius);
+      const VertexDistance to_cut(mesh, radius);
+      for (const auto& v : reference.vertices) deviation.push_back(to_cut.distance(v) / radius);
       const Spread d = spread(deviation);
       table.add_row(fmt::format("{} Rc={:g}a", surface::field_kind_name(kind), rc),
                     {static_cast<double>(static_cast<int>(kind)), rc, iso, d.mean, d.max, ms,
-                     static_cast<double>(mesh.triangle_count())},
-                    !mesh.vertices.empty());
+                     static_cast<double>(mesh.triangle_count())});
     }
   }
   table.add_note(fmt::format(
-      "seed_box scene after 0.5 s ({} balls, radius {} m), grid {} over the unit cube, iso 1 for the inverse "
-      "fields; deviation = |F_uncut(v) - iso| / |grad F_uncut(v)| at the cut surface's vertices (first-order "
-      "distance to the uncut surface), in ball radii; compact has no uncut form (its support is exact)",
+      "seed_box scene after 0.5 s ({} balls, radius {} m), grid {} over the unit cube; uncut = cut-off 30 a (the "
+      "whole cube); iso of each inverse field = its uncut value one radius above the highest ball; deviation = "
+      "nearest-vertex distance between the cut and the uncut surface, both ways (capped at 1.5 radii), in ball "
+      "radii; no triangles = the cut field never reaches that iso; compact has no uncut form",
       balls.size(), radius, grid));
   return table;
 }
