@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -30,6 +31,8 @@ constexpr std::array<std::array<double, 2>, 15> kMartinMoyce{{
 constexpr double kGateShift = 0.175;
 /// Column width a: Martin & Moyce's 2.25 in.
 constexpr float kColumnWidth = 0.05715f;
+/// Particles that must have reached the front position (2 columns of the 4-layer slab).
+constexpr std::size_t kFrontParticles = 8;
 /// Compression beyond which a run counts as unstable (WCSPH aims at about 1 %).
 constexpr double kUnstableDensityRatio = 1.2;
 
@@ -121,6 +124,7 @@ DamBreakResult run_dam_break(const scene::Scene& s, double t_final_dimensionless
   const double t_end = t_final_dimensionless / time_scale;
   const double dx = s.particle_spacing;
   std::vector<double> times{0.0}, fronts{1.0};
+  std::vector<float> front_x;
   double compression_sum = 0;
   int frames = 0, substeps = 0;
   const auto start = Clock::now();
@@ -135,8 +139,12 @@ DamBreakResult run_dam_break(const scene::Scene& s, double t_final_dimensionless
         h.max_speed >= 0.99 * solver.parameters().speed_limit)
       r.stable = false;
     if (!h.finite) break;
-    const auto x = solver.x();
-    const double front = *std::max_element(x.begin(), x.end()) + 0.5 * dx;
+    // The leading edge without the odd particle squirted ahead along the floor: the x that
+    // kFrontParticles particles (two lattice columns of the 4-layer slab) reach.
+    front_x.assign(solver.x().begin(), solver.x().end());
+    const std::size_t k = std::min<std::size_t>(kFrontParticles, front_x.size()) - 1;
+    std::nth_element(front_x.begin(), front_x.begin() + static_cast<std::ptrdiff_t>(k), front_x.end(), std::greater<float>());
+    const double front = front_x[k] + 0.5 * dx;
     times.push_back(solver.time() * time_scale);
     fronts.push_back(front / a);
   }
@@ -173,7 +181,7 @@ struct HydrostaticResult {
   double density_error = kNaN;   ///< mean |rho/rho0 - 1| below the surface layer
   double wall_pressure_error = kNaN;  ///< mean |p - rho0 g (H - y)| / (rho0 g H), within one support of a wall
   double interior_pressure_error = kNaN;
-  double height_error = kNaN;    ///< (H_sim - H0) / H0, H_sim = mean of the top layer
+  double height_error = kNaN;    ///< (H_sim - H0) / H0, H_sim = top-layer height, robust to splashes
   double density_bias = kNaN;    ///< mean rho/rho0 - 1 below the surface layer (signed)
   std::size_t particles = 0, boundary_particles = 0;
 };
@@ -192,6 +200,7 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
   // Time means per particle (by id), so the acoustic noise of WCSPH averages out.
   const std::size_t n = solver.size();
   std::vector<double> mean_p(n, 0.0), mean_y(n, 0.0), mean_x(n, 0.0);
+  std::vector<float> sorted_y;
   double density_sum = 0, bias_sum = 0, height_sum = 0;
   int samples = 0;
   const auto start = Clock::now();
@@ -206,13 +215,14 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
     const auto x = solver.x(), y = solver.y();
     const auto rho = solver.densities(), p = solver.pressures();
     const auto id = solver.ids();
-    // The surface: mean height of the particles in the top lattice layer.
-    const float top = *std::max_element(y.begin(), y.end());
-    double top_sum = 0;
-    int top_count = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (y[i] > top - 0.5 * dx) top_sum += y[i], ++top_count;
-    const double height = top_sum / top_count + 0.5 * dx;
+    // The surface, robust to a few splashed particles: the height below which all but half a
+    // lattice layer of the particles lie (a settled column's top layer centre), plus dx/2.
+    sorted_y.assign(y.begin(), y.end());
+    const double layers = h0 / dx;
+    const auto rank = static_cast<std::size_t>(std::clamp((1.0 - 0.5 / layers) * static_cast<double>(n), 0.0,
+                                                          static_cast<double>(n - 1)));
+    std::nth_element(sorted_y.begin(), sorted_y.begin() + static_cast<std::ptrdiff_t>(rank), sorted_y.end());
+    const double height = sorted_y[rank] + 0.5 * dx;
     double density = 0, bias = 0;
     int density_n = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -285,7 +295,8 @@ ResultTable run_time_stepping(const ExperimentOptions& options) {
                   r.stable);
   }
   table.add_note(fmt::format(
-      "Martin & Moyce column a = {} m, {} particles per width, 4 layers deep; front compared at "
+      "Martin & Moyce column a = {} m, {} particles per width, 4 layers deep; front = the x that 8 particles "
+      "reach, + dx/2; compared at "
       "T_sim = T_exp - {} up to T = {}; unstable = NaN, max rho/rho0 > {} or |v| at the speed limit",
       kColumnWidth, resolution, kGateShift, t_final, kUnstableDensityRatio));
   return table;
@@ -335,7 +346,8 @@ ResultTable run_resolution(const ExperimentOptions& options) {
                    r.front_rms_unshifted, r.mean_compression},
                   r.stable);
   }
-  table.add_note(fmt::format("Martin & Moyce column, CFL 0.4, Tait c = 10 sqrt(2 g 2a), compared up to T = {}",
+  table.add_note(fmt::format("Martin & Moyce column 4 layers deep, CFL 0.4, Tait c = 10 sqrt(2 g 2a), front = the x that 8 "
+                             "particles reach, compared at T_sim = T_exp - 0.175 up to T = {}",
                              t_final));
   return table;
 }
