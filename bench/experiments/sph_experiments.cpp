@@ -59,12 +59,12 @@ scene::Scene dam_break(int particles_per_width) {
   return s;
 }
 
-/// The built-in hydrostatic column reshaped: width 0.1 m, height `height`, 4 layers deep at
+/// The built-in hydrostatic column reshaped: 0.1 x 0.1 m cross-section, height `height`, at
 /// spacing `dx`; boundary model and equation of state set by the caller.
 scene::Scene hydrostatic(float dx, float height) {
   scene::Scene s = scene::load_scene("hydrostatic");
   const float width = 0.1f;
-  const float depth = 4.0f * dx;
+  const float depth = width;
   s.name = fmt::format("hydrostatic_{:.4f}", dx);
   s.particle_spacing = dx;
   s.domain = {{0, 0, 0}, {width, 1.25f * height, depth}};
@@ -111,6 +111,7 @@ struct DamBreakResult {
   double front_rms_unshifted = kNaN;
   double mean_compression = kNaN; ///< time mean of the mean compression
   double max_density_ratio = 0;
+  double max_speed_ratio = 0;     ///< max |v| / speed limit over the run
   double mean_dt = kNaN;
   std::size_t particles = 0;
 };
@@ -135,6 +136,7 @@ DamBreakResult run_dam_break(const scene::Scene& s, double t_final_dimensionless
     ++frames;
     compression_sum += h.mean_compression;
     r.max_density_ratio = std::max(r.max_density_ratio, h.max_density_ratio);
+    r.max_speed_ratio = std::max(r.max_speed_ratio, h.max_speed / solver.parameters().speed_limit);
     if (!h.finite || h.max_density_ratio > kUnstableDensityRatio ||
         h.max_speed >= 0.99 * solver.parameters().speed_limit)
       r.stable = false;
@@ -199,7 +201,7 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
   const Box3f d = s.domain;
   // Time means per particle (by id), so the acoustic noise of WCSPH averages out.
   const std::size_t n = solver.size();
-  std::vector<double> mean_p(n, 0.0), mean_y(n, 0.0), mean_x(n, 0.0);
+  std::vector<double> mean_p(n, 0.0), mean_y(n, 0.0), mean_x(n, 0.0), mean_z(n, 0.0);
   std::vector<float> sorted_y;
   double density_sum = 0, bias_sum = 0, height_sum = 0;
   int samples = 0;
@@ -212,7 +214,7 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
       r.stable = false;
     if (!health.finite) break;
     if (solver.time() < 0.5 * settle_time) continue;
-    const auto x = solver.x(), y = solver.y();
+    const auto x = solver.x(), y = solver.y(), z = solver.z();
     const auto rho = solver.densities(), p = solver.pressures();
     const auto id = solver.ids();
     // The surface, robust to a few splashed particles: the height below which all but half a
@@ -226,7 +228,7 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
     double density = 0, bias = 0;
     int density_n = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      mean_p[id[i]] += p[i], mean_y[id[i]] += y[i], mean_x[id[i]] += x[i];
+      mean_p[id[i]] += p[i], mean_y[id[i]] += y[i], mean_x[id[i]] += x[i], mean_z[id[i]] += z[i];
       if (y[i] > height - support) continue;  // surface layer: kernel truncated
       density += std::abs(rho[i] / rho0 - 1.0), bias += rho[i] / rho0 - 1.0, ++density_n;
     }
@@ -240,10 +242,11 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
     double wall = 0, interior = 0;
     int wall_n = 0, interior_n = 0;
     for (std::size_t k = 0; k < n; ++k) {
-      const double py = mean_p[k] / samples, y = mean_y[k] / samples, x = mean_x[k] / samples;
+      const double py = mean_p[k] / samples, y = mean_y[k] / samples, x = mean_x[k] / samples,
+                 z = mean_z[k] / samples;
       if (y > height - support) continue;
       const double err = std::abs(py - rho0 * g * (height - y)) / (rho0 * g * h0);
-      const double wall_distance = std::min({x - d.min.x, d.max.x - x, y - d.min.y});
+      const double wall_distance = std::min({x - d.min.x, d.max.x - x, z - d.min.z, d.max.z - z, y - d.min.y});
       if (wall_distance < support) wall += err, ++wall_n;
       else interior += err, ++interior_n;
     }
@@ -327,7 +330,7 @@ ResultTable run_equation_of_state(const ExperimentOptions& options) {
     table.add_row(fmt::format("ideal gas K={:g}", k), {std::sqrt(k), k, r.cost, r.density_error, r.density_bias, r.height_error},
                   r.stable);
   }
-  table.add_note(fmt::format("hydrostatic column 0.1 x {} m, spacing {} m, boundary particles, settled {} s, "
+  table.add_note(fmt::format("hydrostatic column 0.1 x 0.1 x {} m, spacing {} m, boundary particles, settled {} s, "
                              "errors averaged over the second half; density error = mean |rho/rho0 - 1| "
                              "below the surface layer; time step from c (CFL 0.4)",
                              height, dx, settle));
@@ -336,14 +339,15 @@ ResultTable run_equation_of_state(const ExperimentOptions& options) {
 
 ResultTable run_resolution(const ExperimentOptions& options) {
   ResultTable table("resolution", {"particles_per_width", "particles", "wall_s_per_sim_s", "front_rms_Z",
-                                   "front_rms_Z_unshifted", "mean_compression"});
+                                   "front_rms_Z_unshifted", "mean_compression", "max_density_ratio",
+                                   "max_speed_over_limit"});
   const std::vector<int> resolutions = options.quick ? std::vector<int>{5, 10} : std::vector<int>{10, 20, 40};
   const double t_final = options.quick ? 2.7 : 3.4;
   for (const int n : resolutions) {
     const DamBreakResult r = run_dam_break(dam_break(n), t_final, options.threads);
     table.add_row(fmt::format("{} per width", n),
                   {static_cast<double>(n), static_cast<double>(r.particles), r.cost, r.front_rms,
-                   r.front_rms_unshifted, r.mean_compression},
+                   r.front_rms_unshifted, r.mean_compression, r.max_density_ratio, r.max_speed_ratio},
                   r.stable);
   }
   table.add_note(fmt::format("Martin & Moyce column 4 layers deep, CFL 0.4, Tait c = 10 sqrt(2 g 2a), front = the x that 8 "
@@ -370,9 +374,9 @@ ResultTable run_boundary_model(const ExperimentOptions& options) {
                     r.stable);
     }
   }
-  table.add_note(fmt::format("hydrostatic column 0.1 x 0.2 m, Tait c = 10 sqrt(2 g H), settled {} s; pressure "
+  table.add_note(fmt::format("hydrostatic column 0.1 x 0.1 x 0.2 m, Tait c = 10 sqrt(2 g H), settled {} s; pressure "
                              "error = mean over particles of |time-mean p - rho0 g (H - y)| / (rho0 g H0) within one support of the floor "
-                             "and side walls (wall) or farther (interior)",
+                             "and the four side walls (wall) or farther (interior)",
                              settle));
   return table;
 }
