@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -30,6 +31,8 @@ constexpr std::array<std::array<double, 2>, 15> kMartinMoyce{{
 constexpr double kGateShift = 0.175;
 /// Column width a: Martin & Moyce's 2.25 in.
 constexpr float kColumnWidth = 0.05715f;
+/// Particles that must have reached the front position (2 columns of the 4-layer slab).
+constexpr std::size_t kFrontParticles = 8;
 /// Compression beyond which a run counts as unstable (WCSPH aims at about 1 %).
 constexpr double kUnstableDensityRatio = 1.2;
 
@@ -56,12 +59,12 @@ scene::Scene dam_break(int particles_per_width) {
   return s;
 }
 
-/// The built-in hydrostatic column reshaped: width 0.1 m, height `height`, 4 layers deep at
+/// The built-in hydrostatic column reshaped: 0.1 x 0.1 m cross-section, height `height`, at
 /// spacing `dx`; boundary model and equation of state set by the caller.
 scene::Scene hydrostatic(float dx, float height) {
   scene::Scene s = scene::load_scene("hydrostatic");
   const float width = 0.1f;
-  const float depth = 4.0f * dx;
+  const float depth = width;
   s.name = fmt::format("hydrostatic_{:.4f}", dx);
   s.particle_spacing = dx;
   s.domain = {{0, 0, 0}, {width, 1.25f * height, depth}};
@@ -108,6 +111,7 @@ struct DamBreakResult {
   double front_rms_unshifted = kNaN;
   double mean_compression = kNaN; ///< time mean of the mean compression
   double max_density_ratio = 0;
+  double max_speed_ratio = 0;     ///< max |v| / speed limit over the run
   double mean_dt = kNaN;
   std::size_t particles = 0;
 };
@@ -121,6 +125,7 @@ DamBreakResult run_dam_break(const scene::Scene& s, double t_final_dimensionless
   const double t_end = t_final_dimensionless / time_scale;
   const double dx = s.particle_spacing;
   std::vector<double> times{0.0}, fronts{1.0};
+  std::vector<float> front_x;
   double compression_sum = 0;
   int frames = 0, substeps = 0;
   const auto start = Clock::now();
@@ -131,12 +136,17 @@ DamBreakResult run_dam_break(const scene::Scene& s, double t_final_dimensionless
     ++frames;
     compression_sum += h.mean_compression;
     r.max_density_ratio = std::max(r.max_density_ratio, h.max_density_ratio);
+    r.max_speed_ratio = std::max(r.max_speed_ratio, h.max_speed / solver.parameters().speed_limit);
     if (!h.finite || h.max_density_ratio > kUnstableDensityRatio ||
         h.max_speed >= 0.99 * solver.parameters().speed_limit)
       r.stable = false;
     if (!h.finite) break;
-    const auto x = solver.x();
-    const double front = *std::max_element(x.begin(), x.end()) + 0.5 * dx;
+    // The leading edge without the odd particle squirted ahead along the floor: the x that
+    // kFrontParticles particles (two lattice columns of the 4-layer slab) reach.
+    front_x.assign(solver.x().begin(), solver.x().end());
+    const std::size_t k = std::min<std::size_t>(kFrontParticles, front_x.size()) - 1;
+    std::nth_element(front_x.begin(), front_x.begin() + static_cast<std::ptrdiff_t>(k), front_x.end(), std::greater<float>());
+    const double front = front_x[k] + 0.5 * dx;
     times.push_back(solver.time() * time_scale);
     fronts.push_back(front / a);
   }
@@ -173,7 +183,8 @@ struct HydrostaticResult {
   double density_error = kNaN;   ///< mean |rho/rho0 - 1| below the surface layer
   double wall_pressure_error = kNaN;  ///< mean |p - rho0 g (H - y)| / (rho0 g H), within one support of a wall
   double interior_pressure_error = kNaN;
-  double height_error = kNaN;    ///< (H_sim - H0) / H0, H_sim = mean of the top layer
+  double height_error = kNaN;    ///< (H_sim - H0) / H0, H_sim = top-layer height, robust to splashes
+  double density_bias = kNaN;    ///< mean rho/rho0 - 1 below the surface layer (signed)
   std::size_t particles = 0, boundary_particles = 0;
 };
 
@@ -188,7 +199,11 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
   const double support = s.support_radius();
   const double dx = s.particle_spacing;
   const Box3f d = s.domain;
-  double density_sum = 0, wall_sum = 0, interior_sum = 0, height_sum = 0;
+  // Time means per particle (by id), so the acoustic noise of WCSPH averages out.
+  const std::size_t n = solver.size();
+  std::vector<double> mean_p(n, 0.0), mean_y(n, 0.0), mean_x(n, 0.0), mean_z(n, 0.0);
+  std::vector<float> sorted_y;
+  double density_sum = 0, bias_sum = 0, height_sum = 0;
   int samples = 0;
   const auto start = Clock::now();
   while (solver.time() < settle_time - 1e-9) {
@@ -199,38 +214,50 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
       r.stable = false;
     if (!health.finite) break;
     if (solver.time() < 0.5 * settle_time) continue;
-    const auto x = solver.x(), y = solver.y();
+    const auto x = solver.x(), y = solver.y(), z = solver.z();
     const auto rho = solver.densities(), p = solver.pressures();
-    // The surface: mean height of the particles in the top lattice layer.
-    const float top = *std::max_element(y.begin(), y.end());
-    double top_sum = 0;
-    int top_count = 0;
-    for (std::size_t i = 0; i < solver.size(); ++i)
-      if (y[i] > top - 0.5 * dx) top_sum += y[i], ++top_count;
-    const double height = top_sum / top_count + 0.5 * dx;
-    double density = 0, wall = 0, interior = 0;
-    int density_n = 0, wall_n = 0, interior_n = 0;
-    for (std::size_t i = 0; i < solver.size(); ++i) {
-      if (y[i] > height - support) continue;  // surface layer: kernel truncated, p ~ 0 anyway
-      density += std::abs(rho[i] / rho0 - 1.0), ++density_n;
-      const double expected = rho0 * g * (height - y[i]);
-      const double err = std::abs(p[i] - expected) / (rho0 * g * h0);
-      const double wall_distance = std::min({x[i] - d.min.x, d.max.x - x[i], y[i] - d.min.y});
+    const auto id = solver.ids();
+    // The surface, robust to a few splashed particles: the height below which all but half a
+    // lattice layer of the particles lie (a settled column's top layer centre), plus dx/2.
+    sorted_y.assign(y.begin(), y.end());
+    const double layers = h0 / dx;
+    const auto rank = static_cast<std::size_t>(std::clamp((1.0 - 0.5 / layers) * static_cast<double>(n), 0.0,
+                                                          static_cast<double>(n - 1)));
+    std::nth_element(sorted_y.begin(), sorted_y.begin() + static_cast<std::ptrdiff_t>(rank), sorted_y.end());
+    const double height = sorted_y[rank] + 0.5 * dx;
+    double density = 0, bias = 0;
+    int density_n = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      mean_p[id[i]] += p[i], mean_y[id[i]] += y[i], mean_x[id[i]] += x[i], mean_z[id[i]] += z[i];
+      if (y[i] > height - support) continue;  // surface layer: kernel truncated
+      density += std::abs(rho[i] / rho0 - 1.0), bias += rho[i] / rho0 - 1.0, ++density_n;
+    }
+    density_sum += density_n ? density / density_n : 0;
+    bias_sum += density_n ? bias / density_n : 0;
+    height_sum += height;
+    ++samples;
+  }
+  if (samples > 0) {
+    const double height = height_sum / samples;
+    double wall = 0, interior = 0;
+    int wall_n = 0, interior_n = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double py = mean_p[k] / samples, y = mean_y[k] / samples, x = mean_x[k] / samples,
+                 z = mean_z[k] / samples;
+      if (y > height - support) continue;
+      const double err = std::abs(py - rho0 * g * (height - y)) / (rho0 * g * h0);
+      const double wall_distance = std::min({x - d.min.x, d.max.x - x, z - d.min.z, d.max.z - z, y - d.min.y});
       if (wall_distance < support) wall += err, ++wall_n;
       else interior += err, ++interior_n;
     }
-    density_sum += density_n ? density / density_n : 0;
-    wall_sum += wall_n ? wall / wall_n : 0;
-    interior_sum += interior_n ? interior / interior_n : kNaN;
-    height_sum += height;
-    ++samples;
+    r.wall_pressure_error = wall_n ? wall / wall_n : kNaN;
+    r.interior_pressure_error = interior_n ? interior / interior_n : kNaN;
+    r.density_bias = bias_sum / samples;
   }
   const double wall_time = seconds_since(start);
   r.cost = solver.time() > 0 ? wall_time / solver.time() : kNaN;
   if (samples > 0) {
     r.density_error = density_sum / samples;
-    r.wall_pressure_error = wall_sum / samples;
-    r.interior_pressure_error = interior_sum / samples;
     r.height_error = (height_sum / samples - h0) / h0;
   }
   return r;
@@ -242,7 +269,7 @@ ResultTable run_time_stepping(const ExperimentOptions& options) {
   ResultTable table("time_stepping", {"cfl", "fixed_dt_s", "mean_dt_s", "wall_s_per_sim_s",
                                       "front_rms_Z", "front_rms_Z_unshifted", "mean_compression",
                                       "max_density_ratio"});
-  const int resolution = options.quick ? 10 : 20;
+  const int resolution = options.quick ? 6 : 10;
   const double t_final = options.quick ? 2.7 : 4.6;
   const scene::Scene base = dam_break(resolution);
   std::vector<double> cfls = options.quick ? std::vector<double>{0.2, 0.4, 1.0}
@@ -257,8 +284,8 @@ ResultTable run_time_stepping(const ExperimentOptions& options) {
                   r.stable);
   }
   // Fixed steps: the CFL and force criteria switched off, every substep max_time_step.
-  std::vector<double> fixed = options.quick ? std::vector<double>{1e-4, 4e-4}
-                                            : std::vector<double>{2.5e-5, 5e-5, 1e-4, 2e-4, 4e-4};
+  std::vector<double> fixed = options.quick ? std::vector<double>{2e-4, 1.6e-3}
+                                            : std::vector<double>{1e-4, 2e-4, 4e-4, 8e-4, 1.6e-3, 2.5e-3};
   for (const double dt : fixed) {
     scene::Scene s = base;
     s.time_stepping.cfl_number = 1e6f;
@@ -271,16 +298,17 @@ ResultTable run_time_stepping(const ExperimentOptions& options) {
                   r.stable);
   }
   table.add_note(fmt::format(
-      "Martin & Moyce column a = {} m, {} particles per width, 4 layers deep; front compared at "
-      "T_sim = T_exp - {} up to T = {}; unstable = NaN, compression > {} or |v| at the speed limit",
-      kColumnWidth, resolution, kGateShift, t_final, kUnstableDensityRatio - 1.0));
+      "Martin & Moyce column a = {} m, {} particles per width, 4 layers deep; front = the x that 8 particles "
+      "reach, + dx/2; compared at "
+      "T_sim = T_exp - {} up to T = {}; unstable = NaN, max rho/rho0 > {} or |v| at the speed limit",
+      kColumnWidth, resolution, kGateShift, t_final, kUnstableDensityRatio));
   return table;
 }
 
 ResultTable run_equation_of_state(const ExperimentOptions& options) {
   ResultTable table("equation_of_state", {"speed_of_sound", "stiffness_K", "wall_s_per_sim_s",
-                                          "density_error", "height_error"});
-  const float dx = options.quick ? 0.02f : 0.01f;
+                                          "density_error", "density_bias", "height_error"});
+  const float dx = options.quick ? 0.025f : 0.0125f;
   const float height = 0.2f;
   const double settle = options.quick ? 0.3 : 0.6;
   const std::vector<float> speeds = options.quick ? std::vector<float>{10, 40} : std::vector<float>{5, 10, 20, 40, 80};
@@ -289,7 +317,7 @@ ResultTable run_equation_of_state(const ExperimentOptions& options) {
     s.physics.equation_of_state = scene::EquationOfState::Tait;
     s.physics.speed_of_sound = c;
     const HydrostaticResult r = run_hydrostatic(s, settle, options.threads);
-    table.add_row(fmt::format("tait c={:g}", c), {c, kNaN, r.cost, r.density_error, r.height_error}, r.stable);
+    table.add_row(fmt::format("tait c={:g}", c), {c, kNaN, r.cost, r.density_error, r.density_bias, r.height_error}, r.stable);
   }
   const std::vector<float> stiffnesses = options.quick ? std::vector<float>{100, 1600}
                                                        : std::vector<float>{20, 100, 400, 1600, 6400};
@@ -299,10 +327,10 @@ ResultTable run_equation_of_state(const ExperimentOptions& options) {
     s.physics.stiffness = k;
     s.physics.speed_of_sound = std::sqrt(k);  // the sound speed of p = K (rho - rho0)
     const HydrostaticResult r = run_hydrostatic(s, settle, options.threads);
-    table.add_row(fmt::format("ideal gas K={:g}", k), {std::sqrt(k), k, r.cost, r.density_error, r.height_error},
+    table.add_row(fmt::format("ideal gas K={:g}", k), {std::sqrt(k), k, r.cost, r.density_error, r.density_bias, r.height_error},
                   r.stable);
   }
-  table.add_note(fmt::format("hydrostatic column 0.1 x {} m, spacing {} m, boundary particles, settled {} s, "
+  table.add_note(fmt::format("hydrostatic column 0.1 x 0.1 x {} m, spacing {} m, boundary particles, settled {} s, "
                              "errors averaged over the second half; density error = mean |rho/rho0 - 1| "
                              "below the surface layer; time step from c (CFL 0.4)",
                              height, dx, settle));
@@ -311,17 +339,19 @@ ResultTable run_equation_of_state(const ExperimentOptions& options) {
 
 ResultTable run_resolution(const ExperimentOptions& options) {
   ResultTable table("resolution", {"particles_per_width", "particles", "wall_s_per_sim_s", "front_rms_Z",
-                                   "front_rms_Z_unshifted", "mean_compression"});
+                                   "front_rms_Z_unshifted", "mean_compression", "max_density_ratio",
+                                   "max_speed_over_limit"});
   const std::vector<int> resolutions = options.quick ? std::vector<int>{5, 10} : std::vector<int>{10, 20, 40};
-  const double t_final = options.quick ? 2.7 : 4.6;
+  const double t_final = options.quick ? 2.7 : 3.4;
   for (const int n : resolutions) {
     const DamBreakResult r = run_dam_break(dam_break(n), t_final, options.threads);
     table.add_row(fmt::format("{} per width", n),
                   {static_cast<double>(n), static_cast<double>(r.particles), r.cost, r.front_rms,
-                   r.front_rms_unshifted, r.mean_compression},
+                   r.front_rms_unshifted, r.mean_compression, r.max_density_ratio, r.max_speed_ratio},
                   r.stable);
   }
-  table.add_note(fmt::format("Martin & Moyce column, CFL 0.4, Tait c = 10 sqrt(2 g 2a), compared up to T = {}",
+  table.add_note(fmt::format("Martin & Moyce column 4 layers deep, CFL 0.4, Tait c = 10 sqrt(2 g 2a), front = the x that 8 "
+                             "particles reach, compared at T_sim = T_exp - 0.175 up to T = {}",
                              t_final));
   return table;
 }
@@ -330,7 +360,7 @@ ResultTable run_boundary_model(const ExperimentOptions& options) {
   ResultTable table("boundary_model", {"spacing_m", "particles", "boundary_particles", "wall_s_per_sim_s",
                                        "wall_pressure_error", "interior_pressure_error", "height_error",
                                        "density_error"});
-  const std::vector<float> spacings = options.quick ? std::vector<float>{0.02f} : std::vector<float>{0.01f, 0.005f};
+  const std::vector<float> spacings = options.quick ? std::vector<float>{0.025f} : std::vector<float>{0.02f, 0.01f};
   const double settle = options.quick ? 0.3 : 0.5;
   for (const float dx : spacings) {
     for (const auto model : {scene::BoundaryModel::BouncingBox, scene::BoundaryModel::BoundaryParticles}) {
@@ -344,9 +374,9 @@ ResultTable run_boundary_model(const ExperimentOptions& options) {
                     r.stable);
     }
   }
-  table.add_note(fmt::format("hydrostatic column 0.1 x 0.2 m, Tait c = 10 sqrt(2 g H), settled {} s; pressure "
-                             "error = mean |p - rho0 g (H - y)| / (rho0 g H0) within one support of the floor "
-                             "and side walls (wall) or farther (interior)",
+  table.add_note(fmt::format("hydrostatic column 0.1 x 0.1 x 0.2 m, Tait c = 10 sqrt(2 g H), settled {} s; pressure "
+                             "error = mean over particles of |time-mean p - rho0 g (H - y)| / (rho0 g H0) within one support of the floor "
+                             "and the four side walls (wall) or farther (interior)",
                              settle));
   return table;
 }
