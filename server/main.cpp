@@ -45,7 +45,8 @@ struct ServerArgs {
   bool allow_control = false;
   std::string token_file;
   bool insecure = false;
-  std::string encoding = "f32";
+  // q16 halves the bytes per frame for 0.0004 particle spacings of error (docs/REPORT.md, 7).
+  std::string encoding = "q16";
   std::string stats_json;
   double stats_interval = 5;
   float frame_rate = 60;
