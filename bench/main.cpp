@@ -1,7 +1,8 @@
 // fluidcast-bench: runs one of the benchmark programs installed beside it.
-//   fluidcast-bench sph --json        ->  fluidcast-bench-sph --json
+//   fluidcast-bench sph --json        ->  sph/fluidcast-bench-sph --json
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -19,10 +20,12 @@ int usage(const std::filesystem::path& dir) {
   std::printf("usage: fluidcast-bench <benchmark> [options]   (<benchmark> --help for its options)\n\n"
               "benchmarks found beside this program:\n");
   std::vector<std::string> names;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind("fluidcast-bench-", 0) == 0) names.push_back(name.substr(16));
+    if (entry.is_regular_file() && name.rfind("fluidcast-bench-", 0) == 0) names.push_back(name.substr(16));
   }
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
   for (const auto& n : names) std::printf("  %s\n", n.c_str());
   if (names.empty()) std::printf("  (none)\n");
   return 2;
@@ -33,7 +36,10 @@ int usage(const std::filesystem::path& dir) {
 int main(int argc, char** argv) {
   const auto dir = self_dir();
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") return usage(dir);
-  const auto program = dir / ("fluidcast-bench-" + std::string(argv[1]));
+  // Each benchmark is built in its own folder (bench/<name>/); a flat layout works too.
+  const std::string exe = "fluidcast-bench-" + std::string(argv[1]);
+  auto program = dir / argv[1] / exe;
+  if (!std::filesystem::exists(program)) program = dir / exe;
   if (!std::filesystem::exists(program)) {
     std::fprintf(stderr, "fluidcast-bench: unknown benchmark '%s'\n\n", argv[1]);
     return usage(dir);

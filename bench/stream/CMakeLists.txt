@@ -3,4 +3,3 @@ add_executable(fluidcast-bench-stream main.cpp)
 target_link_libraries(fluidcast-bench-stream PRIVATE fluidcast::server_net fluidcast::client_net
   fluidcast::warnings Asio::asio CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json spdlog::spdlog)
 # Beside fluidcast-bench, which runs it as `fluidcast-bench stream`.
-set_target_properties(fluidcast-bench-stream PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
