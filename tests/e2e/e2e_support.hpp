@@ -3,7 +3,7 @@
 
 #include <cstdint>
 #include <memory>
-#include <regex>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -24,9 +24,9 @@ inline std::vector<std::string> headless_env() {
 inline std::unique_ptr<ChildProcess> start_server(std::vector<std::string> args, std::uint16_t& port) {
   args.insert(args.end(), {"--port", "0", "--stats-interval", "0.5"});
   auto server = std::make_unique<ChildProcess>(FLUIDCAST_SERVER_EXE, std::move(args));
-  const auto found =
-      server->wait_for_output(std::regex(R"(listening on 127\.0\.0\.1:(\d+))"), std::chrono::seconds(30));
-  port = found ? static_cast<std::uint16_t>(std::stoi(*found)) : 0;
+  // "listening on 127.0.0.1:PORT[ (control allowed)]"
+  const auto found = server->wait_for_output("listening on 127.0.0.1:", std::chrono::seconds(30));
+  port = found ? static_cast<std::uint16_t>(std::strtoul(found->c_str(), nullptr, 10)) : 0;
   return server;
 }
 

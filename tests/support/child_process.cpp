@@ -60,12 +60,15 @@ void ChildProcess::drain(int timeout_ms) {
   }
 }
 
-std::optional<std::string> ChildProcess::wait_for_output(const std::regex& pattern,
+std::optional<std::string> ChildProcess::wait_for_output(const std::string& marker,
                                                          std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
-    std::smatch m;
-    if (std::regex_search(output_, m, pattern)) return m.size() > 1 ? m[1].str() : m[0].str();
+    if (const auto at = output_.find(marker); at != std::string::npos) {
+      const auto begin = at + marker.size();
+      if (const auto end = output_.find('\n', begin); end != std::string::npos)
+        return output_.substr(begin, end - begin);
+    }
     if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
     drain(50);
   }

@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <optional>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -21,8 +20,9 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 
-  /// Reads output until `pattern` matches; returns its first group (or the whole match).
-  std::optional<std::string> wait_for_output(const std::regex& pattern, std::chrono::milliseconds timeout);
+  /// Reads output until `marker` appears followed by a complete line; returns the rest of that
+  /// line after the marker. (No std::regex: GCC 12 warns inside it under ASan.)
+  std::optional<std::string> wait_for_output(const std::string& marker, std::chrono::milliseconds timeout);
   /// Sends a signal.
   void signal(int sig);
   /// The exit code once the process exits within `timeout` (-signal if killed by one).
