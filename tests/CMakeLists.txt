@@ -2,7 +2,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# fluidcast_test(<name> SOURCES ... LIBS ... [LABELS ...]): one GoogleTest executable.
+# fluidcast_test(<name> SOURCES ... LIBS ... [LABELS <label>]): one GoogleTest executable.
+# One label per executable: gtest_discover_tests (CMake 3.25) cannot carry a list-valued property.
 function(fluidcast_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -13,8 +14,6 @@ function(fluidcast_test name)
   if(T_LABELS)
     set(_labels ${T_LABELS})
   endif()
-  # gtest_discover_tests flattens list-valued properties: escape the separators.
-  string(REPLACE ";" "\\;" _labels "${_labels}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}")
 endfunction()
 

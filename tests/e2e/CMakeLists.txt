@@ -2,7 +2,7 @@
 fluidcast_test(test_end_to_end
   SOURCES test_live_stream.cpp test_record_replay.cpp
   LIBS fluidcast::test_support fluidcast::client_net fluidcast::mcap fluidcast::protocol PNG::PNG
-  LABELS e2e gl)
+  LABELS e2e)  # needs an EGL context too (Mesa llvmpipe is enough)
 add_dependencies(test_end_to_end fluidcast-server fluidcast-headless fluidcast-rec)
 target_compile_definitions(test_end_to_end PRIVATE
   FLUIDCAST_SERVER_EXE="$<TARGET_FILE:fluidcast-server>"

@@ -13,11 +13,12 @@
 
 namespace fluidcast::testing {
 
-/// Environment for the headless client: EGL without a display; Mesa's lifetime allocations
-/// suppressed for LeakSanitizer.
+/// Environment for the headless client: EGL without a display. Under ASan, leak checking is off
+/// for the GL process only: Mesa keeps allocations for the process lifetime whose stacks end in
+/// libasan, so no suppression matches them (tests/render/CMakeLists.txt does the same).
 inline std::vector<std::string> headless_env() {
-  return {"EGL_PLATFORM=surfaceless",
-          std::string("LSAN_OPTIONS=suppressions=") + FLUIDCAST_LSAN_SUPP + ":fast_unwind_on_malloc=0"};
+  return {"EGL_PLATFORM=surfaceless", "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1",
+          std::string("LSAN_OPTIONS=suppressions=") + FLUIDCAST_LSAN_SUPP};
 }
 
 /// Starts fluidcast-server on a free port and returns it with its port (0 when it failed).

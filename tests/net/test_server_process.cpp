@@ -108,7 +108,7 @@ TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
   const auto port = server.wait_for_output("listening on 127.0.0.1:", 10s);
   ASSERT_TRUE(port.has_value()) << server.output();
   EXPECT_NE(server.output().find("500 particles"), std::string::npos) << server.output();
-  EXPECT_NE(server.output().find("fluidcast-viewer --host 127.0.0.1 --port " + *port), std::string::npos);
+  EXPECT_NE(server.output().find("fluidcast-viewer --connect 127.0.0.1:" + *port), std::string::npos);
 
   client::ClientOptions o;
   o.port = static_cast<std::uint16_t>(std::stoi(*port));
