@@ -20,8 +20,15 @@ ChildProcess::ChildProcess(const std::string& executable, std::vector<std::strin
                            std::vector<std::string> extra_env) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe() failed");
+  // The inherited environment, with `extra_env` entries replacing variables of the same name.
+  const auto name_of = [](const std::string& entry) { return entry.substr(0, entry.find('=')); };
   std::vector<std::string> env;
-  for (char** e = environ; *e != nullptr; ++e) env.emplace_back(*e);
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    bool replaced = false;
+    for (const auto& extra : extra_env) replaced = replaced || name_of(extra) == name_of(entry);
+    if (!replaced) env.push_back(entry);
+  }
   for (auto& e : extra_env) env.push_back(std::move(e));
   pid_ = ::fork();
   if (pid_ < 0) throw std::runtime_error("fork() failed");
