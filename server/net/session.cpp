@@ -1,5 +1,7 @@
 #include "net/session.hpp"
 
+#include <fmt/format.h>
+
 #include <asio/post.hpp>
 #include <asio/write.hpp>
 #include <spdlog/spdlog.h>
@@ -14,8 +16,10 @@ std::string endpoint_text(const asio::ip::tcp::socket& socket) {
   std::error_code ec;
   const auto ep = socket.remote_endpoint(ec);
   if (ec) return "unknown peer";
-  if (ep.address().is_v6()) return "[" + ep.address().to_string() + "]:" + std::to_string(ep.port());
-  return ep.address().to_string() + ":" + std::to_string(ep.port());
+  // fmt rather than string concatenation: GCC 12 at -O3 reports a false -Wrestrict in
+  // operator+(const char*, std::string&&).
+  if (ep.address().is_v6()) return fmt::format("[{}]:{}", ep.address().to_string(), ep.port());
+  return fmt::format("{}:{}", ep.address().to_string(), ep.port());
 }
 }  // namespace
 
