@@ -37,6 +37,12 @@ add_library(fluidcast::warnings ALIAS fluidcast_warnings)
 target_compile_options(fluidcast_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
   -Wold-style-cast -Woverloaded-virtual -Werror)
+# GCC 12 at -O3 (release) reports false buffer overflows and overlaps inside libstdc++'s inlined
+# string and vector code (GCC bugs 105329, 105651); they are not errors in our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(fluidcast_warnings INTERFACE
+    $<$<CONFIG:Release>:-Wno-restrict -Wno-stringop-overflow>)
+endif()
 
 include(FluidcastEmbed)
 
