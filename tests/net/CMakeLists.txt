@@ -11,7 +11,7 @@ fluidcast_test(test_net_stream
   LABELS net integration)
 fluidcast_test(test_net_process
   SOURCES test_server_process.cpp
-  LIBS fluidcast::client_net nlohmann_json::nlohmann_json
+  LIBS fluidcast::client_net fluidcast::test_support nlohmann_json::nlohmann_json
   LABELS net integration)
 target_compile_definitions(test_net_process PRIVATE
   FLUIDCAST_SERVER_EXE="$<TARGET_FILE:fluidcast-server>")

@@ -2,11 +2,7 @@
 // SIGTERM and exits 0 within 2 s; bad flags get a clear error and a non-zero exit.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -16,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "child_process.hpp"
 #include "net/stream_client.hpp"
 
 namespace fluidcast::testing {
@@ -24,80 +21,11 @@ namespace {
 using namespace std::chrono_literals;
 using client::ClientState;
 
-/// A child process with its stdout and stderr on one pipe.
-class ServerProcess {
+/// The real fluidcast-server as a child process (stdout and stderr captured together).
+class ServerProcess : public ChildProcess {
  public:
-  explicit ServerProcess(std::vector<std::string> args) {
-    int fds[2];
-    if (::pipe(fds) != 0) throw std::runtime_error("pipe() failed");
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::dup2(fds[1], 1);
-      ::dup2(fds[1], 2);
-      ::close(fds[0]);
-      ::close(fds[1]);
-      std::vector<char*> argv;
-      std::string exe = FLUIDCAST_SERVER_EXE;
-      argv.push_back(exe.data());
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(exe.c_str(), argv.data());
-      ::_exit(127);
-    }
-    ::close(fds[1]);
-    out_ = fds[0];
-  }
-  ~ServerProcess() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-    ::close(out_);
-  }
-  // Reads output until it holds `text`; returns the rest of that line (or nothing on timeout).
-  std::optional<std::string> wait_for_output(const std::string& text, std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    for (;;) {
-      if (const auto at = output_.find(text); at != std::string::npos) {
-        const auto start = at + text.size();
-        const auto end = output_.find('\n', start);
-        if (end != std::string::npos) return output_.substr(start, end - start);
-      }
-      if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
-      pollfd p{out_, POLLIN, 0};
-      if (::poll(&p, 1, 50) > 0) {
-        char buffer[4096];
-        const auto n = ::read(out_, buffer, sizeof buffer);
-        if (n <= 0) {
-          if (output_.find(text) == std::string::npos) return std::nullopt;
-          output_ += '\n';  // the last line, unterminated
-          continue;
-        }
-        output_.append(buffer, static_cast<std::size_t>(n));
-      }
-    }
-  }
-  void signal(int sig) { ::kill(pid_, sig); }
-  // The exit code, or nothing if it did not exit within the timeout.
-  std::optional<int> wait_exit(std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    return std::nullopt;
-  }
-  [[nodiscard]] const std::string& output() const { return output_; }
-
- private:
-  pid_t pid_ = -1;
-  int out_ = -1;
-  bool exited_ = false;
-  std::string output_;
+  explicit ServerProcess(std::vector<std::string> args)
+      : ChildProcess(FLUIDCAST_SERVER_EXE, std::move(args)) {}
 };
 
 TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
