@@ -35,7 +35,9 @@ std::size_t ParticleSet::bytes() const {
   for (const auto* a : {&x, &y, &z, &vx, &vy, &vz, &density, &pressure, &pressure_term, &ax, &ay, &az, &xsph_x,
                         &xsph_y, &xsph_z})
     floats += a->capacity();
-  return floats * sizeof(float) + (id.capacity() + scratch_ids_.capacity()) * sizeof(std::uint32_t);
+  return floats * sizeof(float) +
+         (id.capacity() + scratch_ids_.capacity() + neighbour_word_offset.capacity()) * sizeof(std::uint32_t) +
+         neighbour_words.capacity() * sizeof(std::uint64_t);
 }
 
 }  // namespace fluidcast::sph

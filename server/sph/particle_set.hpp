@@ -22,6 +22,13 @@ struct ParticleSet {
   std::vector<float> ax, ay, az;
   /// XSPH velocity correction (only allocated when XSPH is on).
   std::vector<float> xsph_x, xsph_y, xsph_z;
+  /// Which grid candidates of each particle are its neighbours (0 < r < h), found by the density
+  /// pass and reused by the force pass: bit k of particle i's words (from word
+  /// `neighbour_word_offset[i]` on) is the k-th candidate in the grid's range order. Four 64-bit
+  /// words cover the ~216 candidates of an interior particle: 36 bytes instead of recomputing
+  /// the 216 distances, or 4 bytes per stored neighbour index.
+  std::vector<std::uint32_t> neighbour_word_offset;
+  std::vector<std::uint64_t> neighbour_words;
 
   /// Number of particles.
   [[nodiscard]] std::size_t size() const { return x.size(); }

@@ -3,9 +3,14 @@
 #include "sph/parallel_thresholds.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace fluidcast::sph {
 
@@ -76,6 +81,70 @@ float poly6_sum(const float* r2, std::size_t count, float h2) {
   return sum;
 }
 
+constexpr std::size_t kMaskBits = 64;
+
+std::size_t mask_words(std::size_t candidates) { return (candidates + kMaskBits - 1) / kMaskBits; }
+
+/// Bit k of the words = candidate k is a neighbour (0 < r^2 < h^2). `r2` is padded up to the
+/// next multiple of kMaskBits with a value that is not inside.
+void neighbour_mask(const float* r2, std::size_t count, float h2, std::uint64_t* words) {
+  const std::size_t n = mask_words(count);
+#if defined(__SSE2__)
+  // Four compares and one movemask per four candidates (the portable loop below is not
+  // vectorised by GCC and costs as much as the distances themselves).
+  const __m128 limit = _mm_set1_ps(h2);
+  const __m128 zero = _mm_setzero_ps();
+  for (std::size_t w = 0; w < n; ++w) {
+    const float* chunk = r2 + w * kMaskBits;
+    std::uint64_t bits = 0;
+    for (std::size_t b = 0; b < kMaskBits; b += 4) {
+      const __m128 v = _mm_loadu_ps(chunk + b);
+      const __m128 inside = _mm_and_ps(_mm_cmplt_ps(v, limit), _mm_cmpgt_ps(v, zero));
+      bits |= static_cast<std::uint64_t>(_mm_movemask_ps(inside)) << b;
+    }
+    words[w] = bits;
+  }
+#else
+  for (std::size_t w = 0; w < n; ++w) {
+    const float* chunk = r2 + w * kMaskBits;
+    std::uint64_t bits = 0;
+    for (std::size_t b = 0; b < kMaskBits; ++b)
+      bits |= static_cast<std::uint64_t>(chunk[b] < h2 && chunk[b] > 0.0f) << b;
+    words[w] = bits;
+  }
+#endif
+}
+
+/// The sorted slots of particle i's neighbours, ascending in candidate order (the order the
+/// density pass saw them), from its mask words; returns their count. `out` has room for every
+/// candidate plus kLanes.
+template <class Grid>
+std::size_t neighbours_from_mask(const Grid& grid, float xi, float yi, float zi,
+                                 const std::uint64_t* words, std::uint32_t* out) {
+  std::uint32_t range_begin[9];
+  std::uint32_t range_first[10];  // candidate index of each range's first slot
+  std::size_t ranges = 0;
+  std::uint32_t total = 0;
+  grid.for_each_candidate_range(xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
+    range_begin[ranges] = begin;
+    range_first[ranges] = total;
+    total += end - begin;
+    ++ranges;
+  });
+  range_first[ranges] = total;
+  std::size_t count = 0;
+  std::size_t r = 0;
+  const std::size_t n = mask_words(total);
+  for (std::size_t w = 0; w < n; ++w) {
+    for (std::uint64_t bits = words[w]; bits != 0; bits &= bits - 1) {
+      const auto k = static_cast<std::uint32_t>(w * kMaskBits) + static_cast<std::uint32_t>(std::countr_zero(bits));
+      while (k >= range_first[r + 1]) ++r;
+      out[count++] = range_begin[r] + (k - range_first[r]);
+    }
+  }
+  return count;
+}
+
 }  // namespace
 
 void WcsphStep::compute_density(ParticleSet& particles, const NeighbourGrid& grid) const {
@@ -92,6 +161,21 @@ void WcsphStep::compute_density(ParticleSet& particles, const NeighbourGrid& gri
   const float* pz = particles.z.data();
   const Index n = static_cast<Index>(particles.size());
   particles.pressure_term.resize(particles.size());
+  // Where each particle's neighbour mask goes: a prefix sum of its mask words.
+  auto& offsets = particles.neighbour_word_offset;
+  offsets.resize(particles.size() + 1);
+#pragma omp parallel for schedule(static) if(n > kParallelNeighbourLoop)
+  for (Index ii = 0; ii < n; ++ii) {
+    const std::size_t i = at(ii);
+    std::uint32_t candidates = 0;
+    grid.for_each_candidate_range(px[i], py[i], pz[i],
+                                  [&](std::uint32_t begin, std::uint32_t end) { candidates += end - begin; });
+    offsets[i + 1] = static_cast<std::uint32_t>(mask_words(candidates));
+  }
+  offsets[0] = 0;
+  for (std::size_t i = 0; i < particles.size(); ++i) offsets[i + 1] += offsets[i];
+  particles.neighbour_words.resize(offsets.back());
+  std::uint64_t* words = particles.neighbour_words.data();
 #pragma omp parallel if(n > kParallelNeighbourLoop)
   {
     NeighbourScratch scratch;
@@ -101,6 +185,11 @@ void WcsphStep::compute_density(ParticleSet& particles, const NeighbourGrid& gri
       const float xi = px[i], yi = py[i], zi = pz[i];
       std::size_t count = candidate_distances(grid, px, py, pz, xi, yi, zi, h2, scratch);
       float density = fluid_factor * poly6_sum(scratch.r2.data(), count, h2);
+      const std::size_t masked = mask_words(count) * kMaskBits;
+      if (scratch.r2.size() < masked) scratch.r2.resize(masked);
+      std::fill(scratch.r2.begin() + static_cast<std::ptrdiff_t>(count),
+                scratch.r2.begin() + static_cast<std::ptrdiff_t>(masked), h2);
+      neighbour_mask(scratch.r2.data(), count, h2, words + offsets[i]);
       if (boundary_ != nullptr) {
         count = candidate_distances(boundary_->grid(), boundary_->x().data(), boundary_->y().data(),
                                     boundary_->z().data(), xi, yi, zi, h2, scratch);
@@ -213,6 +302,8 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
                                 : (xsph ? &fluid_forces<false, true> : &fluid_forces<false, false>);
   const Vec3f g = parameters_.gravity;
   const Index n = static_cast<Index>(particles.size());
+  const std::uint32_t* words_begin = particles.neighbour_word_offset.data();
+  const std::uint64_t* words = particles.neighbour_words.data();
 #pragma omp parallel if(n > kParallelNeighbourLoop)
   {
     NeighbourScratch scratch;
@@ -220,21 +311,11 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
     for (Index ii = 0; ii < n; ++ii) {
       const std::size_t i = at(ii);
       const float xi = in.px[i], yi = in.py[i], zi = in.pz[i];
-      // Compact the candidates to the neighbours inside the support (fixed order).
-      std::size_t count = 0;
-      grid.for_each_candidate_range(xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
-        if (scratch.index.size() < count + (end - begin) + kLanes) {
-          scratch.index.resize(2 * (count + (end - begin) + kLanes));
-          scratch.r2.resize(scratch.index.size());
-        }
-        for (std::uint32_t j = begin; j < end; ++j) {
-          const float dx = xi - in.px[j], dy = yi - in.py[j], dz = zi - in.pz[j];
-          const float r2 = dx * dx + dy * dy + dz * dz;
-          scratch.index[count] = j;
-          count += (r2 < h2 && r2 > 0.0f) ? 1 : 0;
-        }
-      });
-      if (scratch.index.size() < count + kLanes) scratch.index.resize(count + kLanes);
+      // The neighbours inside the support, in the density pass's candidate order, from its masks.
+      const std::size_t capacity = (words_begin[i + 1] - words_begin[i]) * kMaskBits + kLanes;
+      if (scratch.index.size() < capacity) scratch.index.resize(2 * capacity);
+      const std::size_t count =
+          neighbours_from_mask(grid, xi, yi, zi, words + words_begin[i], scratch.index.data());
       for (std::size_t k = count; k % kLanes != 0; ++k) scratch.index[k] = static_cast<std::uint32_t>(i);
       const ForceSums sums = sums_for(in, i, scratch.index.data(), count);
       float ax = sums.ax, ay = sums.ay, az = sums.az;

@@ -33,7 +33,8 @@ class WcsphStep {
   void sort_by_cell(ParticleSet& particles, NeighbourGrid& grid) const;
   /// Density (fluid and boundary neighbours) and pressure from the equation of state.
   void compute_density(ParticleSet& particles, const NeighbourGrid& grid) const;
-  /// Accelerations (pressure, viscosity, gravity) and the XSPH correction.
+  /// Accelerations (pressure, viscosity, gravity) and the XSPH correction; needs the neighbour
+  /// masks of `compute_density` on the same grid and positions.
   void compute_forces(ParticleSet& particles, const NeighbourGrid& grid) const;
   /// max |v| and max |a|; exact (max is order independent).
   [[nodiscard]] MotionExtremes extremes(const ParticleSet& particles) const;
