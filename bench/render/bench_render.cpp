@@ -1,6 +1,11 @@
 // fluidcast-bench-render: ms per frame of the accelerated and seed pipelines for synthetic
 // frames, split into upload, field, active cells, marching cubes (geometry shader with the
-// rasterizer off) and shading (the rest of the full draw); medians over --frames frames.
+// rasterizer off) and shading (the rest of the full draw); medians over --frames frames. The CPU
+// columns are load-independent measures of work: the calling thread's CPU time in the full draw
+// (llvmpipe's vertex, geometry and setup stages run there, serially) and the whole process's CPU
+// time for the frame (update and full draw, every thread).
+#include <time.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -21,6 +26,12 @@ namespace {
 
 using namespace fluidcast;
 
+double cpu_ms(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -32,6 +43,7 @@ struct Row {
   std::uint32_t balls = 0;
   int grid = 0;
   double upload = 0, field = 0, cells = 0, marching_cubes = 0, shading = 0, total = 0;
+  double draw_cpu_main = 0, frame_cpu = 0;
   std::size_t triangles = 0;
   bool skipped = false;
 };
@@ -91,19 +103,25 @@ int main(int argc, char** argv) {
           continue;
         }
         render::SyntheticFrameSource source(n);
-        std::vector<double> upload, field, cells, mc, shading, total;
+        std::vector<double> upload, field, cells, mc, shading, total, draw_cpu_main, frame_cpu;
         for (int f = 0; f <= frames; ++f) {
           const auto input = source.frame_at(static_cast<std::uint64_t>(f));
           renderer->set_scene(input.scene);
           renderer->settings().pipeline = pipeline;
           renderer->settings().grid = grid;
+          const double process_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
           renderer->update(*input.frame);
+          const double update_cpu = cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - process_start;
           target.bind();
           renderer->settings().rasterizer_discard = true;
           renderer->draw(camera, width, height);
           const double mc_ms = renderer->stats().draw_ms;
           renderer->settings().rasterizer_discard = false;
+          const double draw_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
+          const double draw_start_main = cpu_ms(CLOCK_THREAD_CPUTIME_ID);
           renderer->draw(camera, width, height);
+          draw_cpu_main.push_back(cpu_ms(CLOCK_THREAD_CPUTIME_ID) - draw_start_main);
+          frame_cpu.push_back(update_cpu + cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - draw_start);
           const auto& s = renderer->stats();
           if (f == 0) continue;  // warm-up
           upload.push_back(s.upload_ms);
@@ -120,6 +138,8 @@ int main(int argc, char** argv) {
         row.marching_cubes = median(mc);
         row.shading = median(shading);
         row.total = median(total);
+        row.draw_cpu_main = median(draw_cpu_main);
+        row.frame_cpu = median(frame_cpu);
         rows.push_back(row);
         if (!json) {
           std::fprintf(stderr, "  %s %u balls grid %d: %.1f ms\n", pipeline_name.c_str(), n, grid, row.total);
@@ -138,22 +158,23 @@ int main(int argc, char** argv) {
                               {"upload_ms", r.upload}, {"field_ms", r.field}, {"cells_ms", r.cells},
                               {"marching_cubes_ms", r.marching_cubes}, {"shading_ms", r.shading},
                               {"total_ms", r.total}, {"fps", r.total > 0 ? 1000.0 / r.total : 0.0},
+                              {"draw_cpu_main_thread_ms", r.draw_cpu_main}, {"frame_cpu_ms", r.frame_cpu},
                               {"triangles", r.triangles}});
     }
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
   std::printf("renderer: %s, %dx%d, median of %d frames (ms)\n", context->renderer_name().c_str(), width, height, frames);
-  std::printf("| pipeline | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| pipeline | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles | draw cpu, main thread | frame cpu, all threads |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows) {
     if (r.skipped) {
       std::printf("| %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) |||||||| \n", r.pipeline.c_str(), r.balls, r.grid);
       continue;
     }
-    std::printf("| %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu |\n", r.pipeline.c_str(), r.balls,
-                r.grid, r.upload, r.field, r.cells, r.marching_cubes, r.shading, r.total,
-                r.total > 0 ? 1000.0 / r.total : 0.0, r.triangles);
+    std::printf("| %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu | %.2f | %.2f |\n", r.pipeline.c_str(),
+                r.balls, r.grid, r.upload, r.field, r.cells, r.marching_cubes, r.shading, r.total,
+                r.total > 0 ? 1000.0 / r.total : 0.0, r.triangles, r.draw_cpu_main, r.frame_cpu);
   }
   return 0;
 }
