@@ -69,7 +69,7 @@ bool write_video(const std::string& png_dir, const std::string& video, double fp
 
 int main(int argc, char** argv) {
   CLI::App app{"fluidcast-headless: renders a fluidcast stream (or synthetic frames) off-screen as "
-               "metaballs (marching cubes in a geometry shader) and writes PNGs and stats."};
+               "metaballs (marching cubes in a geometry or compute shader) and writes PNGs and stats."};
   std::string log_level = "info";
   fluidcast::client::FrameSourceOptions source_options;
   int frames = 10;
@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   int width = 640, height = 480;
   int grid = 80;
   std::string pipeline_name = "accelerated";
+  std::string marching_cubes_name = "auto";
   std::string field_name;
   float iso_level = -1;
   std::string stats_json;
@@ -93,6 +94,10 @@ int main(int argc, char** argv) {
   app.add_option("--height", height, "Image height")->check(CLI::Range(16, 8192));
   app.add_option("--grid", grid, "Marching-cubes cells along the domain's longest side")->check(CLI::Range(2, 1024));
   app.add_option("--pipeline", pipeline_name, "accelerated or seed")->check(CLI::IsMember({"accelerated", "seed"}));
+  app.add_option("--marching-cubes", marching_cubes_name,
+                 "Where the accelerated pipeline runs marching cubes: geometry (shader, every draw), compute (shader, once "
+                 "per frame) or auto (compute on llvmpipe, where it is faster; geometry elsewhere)")
+      ->check(CLI::IsMember({"auto", "geometry", "compute"}));
   app.add_option("--field", field_name, "compact, inverse_square or inverse_linear (default: the scene's)")
       ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
   app.add_option("--iso", iso_level, "Iso level (default: the scene's)");
@@ -183,6 +188,7 @@ int main(int argc, char** argv) {
       if (iso_level > 0) renderer->settings().iso_level = iso_level;
       renderer->settings().grid = grid;
       (void)fluidcast::render::parse_pipeline(pipeline_name, renderer->settings().pipeline);
+      (void)fluidcast::render::parse_marching_cubes_stage(marching_cubes_name, renderer->settings().marching_cubes);
       const auto& d = scene.domain;
       camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
       have_scene = true;
@@ -213,9 +219,9 @@ int main(int argc, char** argv) {
     if (stats_file != nullptr) {
       std::fprintf(stats_file,
                    "{\"frame\":%d,\"sequence\":%llu,\"particles\":%zu,\"active_cells\":%zu,\"triangles\":%zu,"
-                   "\"upload_ms\":%.3f,\"field_ms\":%.3f,\"cells_ms\":%.3f,\"draw_ms\":%.3f}\n",
+                   "\"upload_ms\":%.3f,\"field_ms\":%.3f,\"cells_ms\":%.3f,\"marching_cubes_ms\":%.3f,\"draw_ms\":%.3f}\n",
                    rendered, static_cast<unsigned long long>(stats.sequence), stats.particles, stats.active_cells,
-                   stats.triangles, stats.upload_ms, stats.field_ms, stats.cells_ms, stats.draw_ms);
+                   stats.triangles, stats.upload_ms, stats.field_ms, stats.cells_ms, stats.marching_cubes_ms, stats.draw_ms);
     }
     ++rendered;
   }

@@ -57,11 +57,12 @@ static std::string replay_progress(const fluidcast::SceneInfoData& scene, double
 
 int main(int argc, char** argv) {
   CLI::App app{"fluidcast-viewer: draws a fluidcast stream (or synthetic frames) as metaballs "
-               "(marching cubes in a geometry shader) in a window."};
+               "(marching cubes in a geometry or compute shader) in a window."};
   std::string log_level = "info";
   fluidcast::client::FrameSourceOptions source_options;
   int grid = 80;
   std::string pipeline_name = "accelerated";
+  std::string marching_cubes_name = "auto";
   std::string field_name;
   int frames = 0;
   std::string screenshot = "fluidcast-screenshot.png";
@@ -70,6 +71,10 @@ int main(int argc, char** argv) {
   fluidcast::client::add_frame_source_options(app, source_options);
   app.add_option("--grid", grid, "Marching-cubes cells along the domain's longest side")->check(CLI::Range(2, 1024));
   app.add_option("--pipeline", pipeline_name, "accelerated or seed")->check(CLI::IsMember({"accelerated", "seed"}));
+  app.add_option("--marching-cubes", marching_cubes_name,
+                 "Where the accelerated pipeline runs marching cubes: geometry (shader, every draw), compute (shader, once "
+                 "per frame) or auto (compute on llvmpipe, where it is faster; geometry elsewhere)")
+      ->check(CLI::IsMember({"auto", "geometry", "compute"}));
   app.add_option("--field", field_name, "compact, inverse_square or inverse_linear (default: the scene's)")
       ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
   app.add_option("--frames", frames, "Exit after N rendered frames (0: run until closed)")->check(CLI::Range(0, 100'000'000));
@@ -169,6 +174,7 @@ int main(int argc, char** argv) {
           }
           renderer->settings().grid = grid;
           (void)fluidcast::render::parse_pipeline(pipeline_name, renderer->settings().pipeline);
+          (void)fluidcast::render::parse_marching_cubes_stage(marching_cubes_name, renderer->settings().marching_cubes);
           const auto& d = scene.domain;
           camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
           have_scene = true;

@@ -1,12 +1,9 @@
-// Marching cubes for one cell, shared by both geometry shaders. The table is
-// common/surface/marching_cubes_table.hpp uploaded as an R32I texture (37 x 256, -1 terminated).
-// Edge interpolation and normals match common/surface/marching_cubes.cpp.
-uniform isampler2D triangle_table;
-uniform mat4 view_projection;
+// Marching cubes for one cell, shared by the geometry shaders and the compute shader. The table is
+// common/surface/marching_cubes_table.hpp packed as one RG32UI texel per case (256 x 1): edge k
+// is nibble k of x (k < 8) or of y (k >= 8), the triangle count is y >> 28. Edge interpolation
+// and normals match common/surface/marching_cubes.cpp.
+uniform usampler2D triangle_table;
 uniform float iso_level;
-
-out vec3 world_position;
-out vec3 world_normal;
 
 const ivec2 kEdgeCorners[12] = ivec2[12](
     ivec2(0, 1), ivec2(2, 3), ivec2(4, 5), ivec2(6, 7),
@@ -23,24 +20,23 @@ int cell_case(float f[8]) {
   return c;
 }
 
-// Emits the cell's triangles; corner_position(i) = origin + (base + corner_offset(i)) * spacing.
-void emit_cell(int cube_case, float f[8], vec3 g[8], vec3 cell_origin, ivec3 base, float spacing) {
-  for (int t = 0; t < 36; t += 3) {
-    if (texelFetch(triangle_table, ivec2(t, cube_case), 0).r < 0) break;
-    for (int v = 0; v < 3; ++v) {
-      int e = texelFetch(triangle_table, ivec2(t + v, cube_case), 0).r;
-      int a = kEdgeCorners[e].x;
-      int b = kEdgeCorners[e].y;
-      float s = (iso_level - f[a]) / (f[b] - f[a]);
-      vec3 pa = cell_origin + (vec3(base) + corner_offset(a)) * spacing;
-      vec3 pb = cell_origin + (vec3(base) + corner_offset(b)) * spacing;
-      world_position = pa + s * (pb - pa);
-      vec3 n = -(g[a] + s * (g[b] - g[a]));
-      float len = length(n);
-      world_normal = len > 0.0 ? n / len : vec3(0.0);
-      gl_Position = view_projection * vec4(world_position, 1.0);
-      EmitVertex();
-    }
-    EndPrimitive();
-  }
+// The case's packed edge list (see above).
+uvec2 case_edges(int cube_case) { return texelFetch(triangle_table, ivec2(cube_case, 0), 0).rg; }
+// Three per triangle.
+int edge_count(uvec2 row) { return 3 * int(row.y >> 28u); }
+int edge_at(uvec2 row, int k) { return int(((k < 8 ? row.x : row.y) >> uint(4 * (k & 7))) & 15u); }
+
+// The surface vertex on edge e of the cell at `base`: corner_position(i) = cell_origin +
+// (base + corner_offset(i)) * spacing; the normal is the interpolated gradient, negated (outward).
+void edge_vertex(int e, float f[8], vec3 g[8], vec3 cell_origin, ivec3 base, float spacing,
+                 out vec3 position, out vec3 normal) {
+  int a = kEdgeCorners[e].x;
+  int b = kEdgeCorners[e].y;
+  float s = (iso_level - f[a]) / (f[b] - f[a]);
+  vec3 pa = cell_origin + (vec3(base) + corner_offset(a)) * spacing;
+  vec3 pb = cell_origin + (vec3(base) + corner_offset(b)) * spacing;
+  position = pa + s * (pb - pa);
+  vec3 n = -(g[a] + s * (g[b] - g[a]));
+  float len = length(n);
+  normal = len > 0.0 ? n / len : vec3(0.0);
 }

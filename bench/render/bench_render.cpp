@@ -40,6 +40,7 @@ double median(std::vector<double> v) {
 
 struct Row {
   std::string pipeline;
+  std::string stage;
   std::uint32_t balls = 0;
   int grid = 0;
   double upload = 0, field = 0, cells = 0, marching_cubes = 0, shading = 0, total = 0;
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> balls{100, 1000, 10000, 100000};
   std::vector<int> grids{32, 64, 80, 128};
   std::vector<std::string> pipelines{"accelerated", "seed"};
+  std::vector<std::string> stages{"geometry", "compute"};
   int frames = 5;
   int width = 640, height = 480;
   double max_seed_evaluations = 1.5e9;
@@ -64,6 +66,9 @@ int main(int argc, char** argv) {
   app.add_option("--balls", balls, "Ball counts");
   app.add_option("--grids", grids, "Grid resolutions (cells along the box)");
   app.add_option("--pipelines", pipelines, "Pipelines")->check(CLI::IsMember({"accelerated", "seed"}));
+  app.add_option("--marching-cubes", stages,
+                 "Marching-cubes stages of the accelerated pipeline: geometry (shader, every draw), compute (shader, once per frame)")
+      ->check(CLI::IsMember({"geometry", "compute"}));
   app.add_option("--frames", frames, "Measured frames per case (after one warm-up)")->check(CLI::Range(1, 1000));
   app.add_option("--width", width, "Image width");
   app.add_option("--height", height, "Image height");
@@ -88,12 +93,23 @@ int main(int argc, char** argv) {
   render::OrbitCamera camera;
   camera.frame_box({0, 0, 0}, {1, 1, 1});
   std::vector<Row> rows;
+  // (pipeline, marching-cubes stage): the seed pipeline has its own single geometry pass.
+  std::vector<std::pair<std::string, std::string>> variants;
   for (const std::string& pipeline_name : pipelines) {
+    if (pipeline_name == "seed") {
+      variants.emplace_back(pipeline_name, "geometry");
+    } else {
+      for (const std::string& stage : stages) variants.emplace_back(pipeline_name, stage);
+    }
+  }
+  for (const auto& [pipeline_name, stage_name] : variants) {
     for (std::uint32_t n : balls) {
       for (int grid : grids) {
-        Row row{pipeline_name, n, grid};
+        Row row{pipeline_name, stage_name, n, grid};
         render::Pipeline pipeline{};
         (void)render::parse_pipeline(pipeline_name, pipeline);
+        render::MarchingCubesStage stage{};
+        (void)render::parse_marching_cubes_stage(stage_name, stage);
         const double evaluations = 8.0 * grid * grid * grid * static_cast<double>(n);
         // llvmpipe caps shader loops at 65535 iterations: the seed pass is wrong beyond that.
         if (pipeline == render::Pipeline::seed &&
@@ -108,14 +124,19 @@ int main(int argc, char** argv) {
           const auto input = source.frame_at(static_cast<std::uint64_t>(f));
           renderer->set_scene(input.scene);
           renderer->settings().pipeline = pipeline;
+          renderer->settings().marching_cubes = stage;
           renderer->settings().grid = grid;
           const double process_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
           renderer->update(*input.frame);
           const double update_cpu = cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - process_start;
           target.bind();
+          // The geometry stage's marching cubes: a draw with the rasterizer off. The compute
+          // stage's ran in update() and is timed there; its draw is all shading.
           renderer->settings().rasterizer_discard = true;
           renderer->draw(camera, width, height);
-          const double mc_ms = renderer->stats().draw_ms;
+          const bool compute = renderer->stats().marching_cubes_ms > 0;
+          const double discard_ms = compute ? 0.0 : renderer->stats().draw_ms;
+          const double mc_ms = compute ? renderer->stats().marching_cubes_ms : discard_ms;
           renderer->settings().rasterizer_discard = false;
           const double draw_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
           const double draw_start_main = cpu_ms(CLOCK_THREAD_CPUTIME_ID);
@@ -128,8 +149,8 @@ int main(int argc, char** argv) {
           field.push_back(s.field_ms);
           cells.push_back(s.cells_ms);
           mc.push_back(mc_ms);
-          shading.push_back(std::max(0.0, s.draw_ms - mc_ms));
-          total.push_back(s.upload_ms + s.field_ms + s.cells_ms + s.draw_ms);
+          shading.push_back(std::max(0.0, s.draw_ms - discard_ms));
+          total.push_back(s.upload_ms + s.field_ms + s.cells_ms + s.marching_cubes_ms + s.draw_ms);
           row.triangles = s.triangles;
         }
         row.upload = median(upload);
@@ -142,7 +163,8 @@ int main(int argc, char** argv) {
         row.frame_cpu = median(frame_cpu);
         rows.push_back(row);
         if (!json) {
-          std::fprintf(stderr, "  %s %u balls grid %d: %.1f ms\n", pipeline_name.c_str(), n, grid, row.total);
+          std::fprintf(stderr, "  %s (%s) %u balls grid %d: %.1f ms\n", pipeline_name.c_str(), stage_name.c_str(), n, grid,
+                       row.total);
         }
       }
     }
@@ -154,7 +176,7 @@ int main(int argc, char** argv) {
     out["height"] = height;
     out["frames"] = frames;
     for (const Row& r : rows) {
-      out["cases"].push_back({{"pipeline", r.pipeline}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
+      out["cases"].push_back({{"pipeline", r.pipeline}, {"marching_cubes_stage", r.stage}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
                               {"upload_ms", r.upload}, {"field_ms", r.field}, {"cells_ms", r.cells},
                               {"marching_cubes_ms", r.marching_cubes}, {"shading_ms", r.shading},
                               {"total_ms", r.total}, {"fps", r.total > 0 ? 1000.0 / r.total : 0.0},
@@ -165,15 +187,16 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::printf("renderer: %s, %dx%d, median of %d frames (ms)\n", context->renderer_name().c_str(), width, height, frames);
-  std::printf("| pipeline | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles | draw cpu, main thread | frame cpu, all threads |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| pipeline | marching cubes in | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles | draw cpu, main thread | frame cpu, all threads |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows) {
     if (r.skipped) {
-      std::printf("| %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) |||||||| \n", r.pipeline.c_str(), r.balls, r.grid);
+      std::printf("| %s | %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) |||||||||| \n", r.pipeline.c_str(),
+                  r.stage.c_str(), r.balls, r.grid);
       continue;
     }
-    std::printf("| %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu | %.2f | %.2f |\n", r.pipeline.c_str(),
-                r.balls, r.grid, r.upload, r.field, r.cells, r.marching_cubes, r.shading, r.total,
+    std::printf("| %s | %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu | %.2f | %.2f |\n",
+                r.pipeline.c_str(), r.stage.c_str(), r.balls, r.grid, r.upload, r.field, r.cells, r.marching_cubes, r.shading, r.total,
                 r.total > 0 ? 1000.0 / r.total : 0.0, r.triangles, r.draw_cpu_main, r.frame_cpu);
   }
   return 0;

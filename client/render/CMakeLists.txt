@@ -8,7 +8,8 @@ target_include_directories(fluidcast_render PUBLIC "${PROJECT_SOURCE_DIR}/client
 target_link_libraries(fluidcast_render
   PUBLIC fluidcast::gl fluidcast::protocol fluidcast::surface glm::glm
   PRIVATE fluidcast::warnings PNG::PNG spdlog::spdlog OpenMP::OpenMP_CXX)
-foreach(shader field_functions marching_cubes surface_accelerated.vert surface_accelerated.geom
+foreach(shader field_functions marching_cubes marching_cubes_emit marching_cubes.comp
+               surface_accelerated.vert surface_accelerated.geom surface_compute.vert
                surface_seed.vert surface_seed.geom surface.frag box.vert box.frag)
   string(REPLACE "." "_" _symbol "shader_${shader}")
   if(shader MATCHES "\\.")

@@ -12,6 +12,9 @@
 namespace fluidcast::embedded {
 extern const unsigned char shader_field_functions[];
 extern const unsigned char shader_marching_cubes[];
+extern const unsigned char shader_marching_cubes_emit[];
+extern const unsigned char shader_marching_cubes_comp[];
+extern const unsigned char shader_surface_compute_vert[];
 extern const unsigned char shader_surface_accelerated_vert[];
 extern const unsigned char shader_surface_accelerated_geom[];
 extern const unsigned char shader_surface_seed_vert[];
@@ -58,14 +61,28 @@ bool parse_pipeline(const std::string& name, Pipeline& out) {
   return true;
 }
 
+bool parse_marching_cubes_stage(const std::string& name, MarchingCubesStage& out) {
+  if (name == "auto") {
+    out = MarchingCubesStage::automatic;
+  } else if (name == "geometry") {
+    out = MarchingCubesStage::geometry_shader;
+  } else if (name == "compute") {
+    out = MarchingCubesStage::compute_shader;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
   using gl::ShaderStage;
   const std::string_view header = version_header();
   const std::vector<const char*> varyings{"world_position", "world_normal"};
   auto accelerated = gl::Program::build(
       {ShaderStage{GL_VERTEX_SHADER, "surface_accelerated.vert", {header, text(embedded::shader_surface_accelerated_vert)}},
-       ShaderStage{GL_GEOMETRY_SHADER, "marching_cubes.glsl + surface_accelerated.geom",
-                   {header, text(embedded::shader_marching_cubes), text(embedded::shader_surface_accelerated_geom)}},
+       ShaderStage{GL_GEOMETRY_SHADER, "marching_cubes.glsl + marching_cubes_emit.glsl + surface_accelerated.geom",
+                   {header, text(embedded::shader_marching_cubes), text(embedded::shader_marching_cubes_emit),
+                    text(embedded::shader_surface_accelerated_geom)}},
        ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, text(embedded::shader_surface_frag)}}},
       varyings);
   if (!accelerated.program) {
@@ -74,9 +91,9 @@ std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
   }
   auto seed = gl::Program::build(
       {ShaderStage{GL_VERTEX_SHADER, "surface_seed.vert", {header, text(embedded::shader_surface_seed_vert)}},
-       ShaderStage{GL_GEOMETRY_SHADER, "field_functions.glsl + marching_cubes.glsl + surface_seed.geom",
+       ShaderStage{GL_GEOMETRY_SHADER, "field_functions.glsl + marching_cubes.glsl + marching_cubes_emit.glsl + surface_seed.geom",
                    {header, text(embedded::shader_field_functions), text(embedded::shader_marching_cubes),
-                    text(embedded::shader_surface_seed_geom)}},
+                    text(embedded::shader_marching_cubes_emit), text(embedded::shader_surface_seed_geom)}},
        ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, text(embedded::shader_surface_frag)}}},
       varyings);
   if (!seed.program) {
@@ -90,15 +107,39 @@ std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
     error = box.error;
     return nullptr;
   }
-  return std::unique_ptr<MetaballRenderer>(
-      new MetaballRenderer(std::move(*accelerated.program), std::move(*seed.program), std::move(*box.program)));
+  auto marching_cubes = gl::Program::build({ShaderStage{
+      GL_COMPUTE_SHADER, "marching_cubes.glsl + marching_cubes.comp",
+      {header, text(embedded::shader_marching_cubes), text(embedded::shader_marching_cubes_comp)}}});
+  if (!marching_cubes.program) {
+    error = marching_cubes.error;
+    return nullptr;
+  }
+  auto mesh = gl::Program::build(
+      {ShaderStage{GL_VERTEX_SHADER, "surface_compute.vert", {header, text(embedded::shader_surface_compute_vert)}},
+       ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, text(embedded::shader_surface_frag)}}});
+  if (!mesh.program) {
+    error = mesh.error;
+    return nullptr;
+  }
+  const auto* renderer_name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string_view name = renderer_name != nullptr ? renderer_name : "";
+  const bool software = name.find("llvmpipe") != std::string_view::npos || name.find("softpipe") != std::string_view::npos;
+  return std::unique_ptr<MetaballRenderer>(new MetaballRenderer(
+      std::move(*accelerated.program), std::move(*seed.program), std::move(*box.program),
+      std::move(*marching_cubes.program), std::move(*mesh.program), software));
 }
 
-MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box)
-    : accelerated_program_(std::move(accelerated)), seed_program_(std::move(seed)), box_program_(std::move(box)) {
+MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box,
+                                   gl::Program marching_cubes, gl::Program mesh, bool software_renderer)
+    : accelerated_program_(std::move(accelerated)),
+      seed_program_(std::move(seed)),
+      box_program_(std::move(box)),
+      marching_cubes_program_(std::move(marching_cubes)),
+      mesh_program_(std::move(mesh)),
+      software_renderer_(software_renderer) {
   const auto texels = surface::marching_cubes_table_texels();
-  glTextureStorage2D(table_texture_.name(), 1, GL_R32I, surface::kTableRowLength, 256);
-  glTextureSubImage2D(table_texture_.name(), 0, 0, 0, surface::kTableRowLength, 256, GL_RED_INTEGER, GL_INT, texels.data());
+  glTextureStorage2D(table_texture_.name(), 1, GL_RG32UI, 256, 1);
+  glTextureSubImage2D(table_texture_.name(), 0, 0, 0, 256, 1, GL_RG_INTEGER, GL_UNSIGNED_INT, texels.data());
   for (GLuint t : {table_texture_.name()}) {
     glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
@@ -107,6 +148,11 @@ MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl
   glVertexArrayAttribIFormat(cell_vao_.name(), 0, 1, GL_UNSIGNED_INT, 0);
   glVertexArrayAttribBinding(cell_vao_.name(), 0, 0);
   glEnableVertexArrayAttrib(cell_vao_.name(), 0);
+  for (GLuint attribute : {0u, 1u}) {
+    glVertexArrayAttribFormat(mesh_vao_.name(), attribute, 3, GL_FLOAT, GL_FALSE, attribute * 3 * sizeof(float));
+    glVertexArrayAttribBinding(mesh_vao_.name(), attribute, 0);
+    glEnableVertexArrayAttrib(mesh_vao_.name(), attribute);
+  }
   glNamedRenderbufferStorage(capture_colour_.name(), GL_RGBA8, 1, 1);
   glNamedFramebufferRenderbuffer(capture_framebuffer_.name(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, capture_colour_.name());
 }
@@ -136,16 +182,77 @@ void MetaballRenderer::update(const wire::Frame& frame) {
   refresh();
 }
 
+MarchingCubesStage MetaballRenderer::marching_cubes_stage() const {
+  if (settings_.marching_cubes != MarchingCubesStage::automatic) return settings_.marching_cubes;
+  return software_renderer_ ? MarchingCubesStage::compute_shader : MarchingCubesStage::geometry_shader;
+}
+
+bool MetaballRenderer::uses_compute_stage() const {
+  return settings_.pipeline == Pipeline::accelerated && marching_cubes_stage() == MarchingCubesStage::compute_shader;
+}
+
 void MetaballRenderer::refresh() {
   if (!has_frame_) return;
+  mesh_current_ = false;
+  stats_.marching_cubes_ms = 0;
   if (settings_.pipeline == Pipeline::accelerated) {
     compute_field();
     upload_field();
+    if (uses_compute_stage()) run_marching_cubes();
   } else {
     stats_.field_ms = 0;
     stats_.cells_ms = 0;
     stats_.active_cells = 0;
   }
+}
+
+void MetaballRenderer::run_marching_cubes() {
+  const auto start = std::chrono::steady_clock::now();
+  // Each active cell's first vertex: a prefix sum of its triangles (the order the geometry
+  // shader would emit them in).
+  first_vertices_.resize(active_cells_.size());
+  std::size_t cell = 0;
+  std::uint32_t vertices = 0;
+  for (const auto& plane : plane_triangles_) {
+    for (const std::uint8_t triangles : plane) {
+      first_vertices_[cell++] = vertices;
+      vertices += 3u * triangles;
+    }
+  }
+  mesh_vertices_ = vertices;
+  if (mesh_vertices_ > mesh_capacity_) {
+    mesh_capacity_ = std::max<std::size_t>(mesh_vertices_ + mesh_vertices_ / 4, 3 * 1024);
+    mesh_buffer_ = gl::Buffer();
+    glNamedBufferStorage(mesh_buffer_.name(), static_cast<GLsizeiptr>(mesh_capacity_ * sizeof(CapturedVertex)), nullptr, 0);
+    glVertexArrayVertexBuffer(mesh_vao_.name(), 0, mesh_buffer_.name(), 0, sizeof(CapturedVertex));
+  }
+  glNamedBufferData(first_vertex_buffer_.name(), static_cast<GLsizeiptr>(first_vertices_.size() * sizeof(std::uint32_t)),
+                    first_vertices_.empty() ? nullptr : first_vertices_.data(), GL_STREAM_DRAW);
+  if (!active_cells_.empty()) {
+    const gl::Program& program = marching_cubes_program_;
+    program.use();
+    glUniform1f(program.uniform("iso_level"), settings_.iso_level);
+    glBindTextureUnit(0, table_texture_.name());
+    glUniform1i(program.uniform("triangle_table"), 0);
+    glBindTextureUnit(1, field_texture_.name());
+    glUniform1i(program.uniform("field_texture"), 1);
+    const auto p = lattice_.points();
+    const auto o = lattice_.origin();
+    glUniform3i(program.uniform("lattice_points"), p[0], p[1], p[2]);
+    glUniform3f(program.uniform("lattice_origin"), o[0], o[1], o[2]);
+    glUniform1f(program.uniform("lattice_spacing"), lattice_.spacing());
+    glUniform1ui(program.uniform("cell_count"), static_cast<GLuint>(active_cells_.size()));
+    glUniform1ui(program.uniform("vertex_capacity"), static_cast<GLuint>(mesh_capacity_));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cell_buffer_.name());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, first_vertex_buffer_.name());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, mesh_buffer_.name());
+    glDispatchCompute(static_cast<GLuint>((active_cells_.size() + 63) / 64), 1, 1);
+    glMemoryBarrier(GL_VERTEX_ATTRIB_ARRAY_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    for (GLuint binding : {0u, 1u, 2u}) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, 0);
+    glFinish();  // so the figure is the stage's own time
+  }
+  mesh_current_ = true;
+  stats_.marching_cubes_ms = ms_since(start);
 }
 
 void MetaballRenderer::compute_field() {
@@ -201,12 +308,15 @@ void MetaballRenderer::compute_field() {
     for (std::ptrdiff_t i = 0; i < n; ++i) inside_[static_cast<std::size_t>(i)] = values[static_cast<std::size_t>(i)] >= iso ? 1 : 0;
     const int cx = p[0] - 1, cy = p[1] - 1, cz = p[2] - 1;
     plane_cells_.resize(static_cast<std::size_t>(cz));
+    plane_triangles_.resize(static_cast<std::size_t>(cz));
     const std::size_t sx = 1, sy = static_cast<std::size_t>(p[0]), sz = static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]);
     std::size_t triangles = 0;
 #pragma omp parallel for schedule(dynamic, 2) reduction(+ : triangles)
     for (int k = 0; k < cz; ++k) {
       auto& out = plane_cells_[static_cast<std::size_t>(k)];
+      auto& out_triangles = plane_triangles_[static_cast<std::size_t>(k)];
       out.clear();
+      out_triangles.clear();
       for (int j = 0; j < cy; ++j) {
         const std::uint8_t* row = inside_.data() + lattice_.index(0, j, k);
         for (int i = 0; i < cx; ++i) {
@@ -215,7 +325,9 @@ void MetaballRenderer::compute_field() {
                         q[sz + sy] << 6 | q[sz + sy + sx] << 7;
           if (c != 0 && c != 255) {
             out.push_back(static_cast<std::uint32_t>(i + cx * (j + cy * k)));
-            triangles += surface::kMarchingCubesTable.triangle_count[static_cast<std::size_t>(c)];
+            const std::uint8_t count = surface::kMarchingCubesTable.triangle_count[static_cast<std::size_t>(c)];
+            out_triangles.push_back(count);
+            triangles += count;
           }
         }
       }
@@ -225,6 +337,8 @@ void MetaballRenderer::compute_field() {
       active_cells_.insert(active_cells_.end(), cells.begin(), cells.end());
     }
     stats_.triangles = triangles;
+  } else {
+    plane_triangles_.clear();
   }
   stats_.active_cells = active_cells_.size();
   stats_.cells_ms = ms_since(start);
@@ -265,6 +379,7 @@ void MetaballRenderer::bind_common(const gl::Program& program, const glm::mat4& 
   glUniform1f(program.uniform("iso_level"), settings_.iso_level);
   glBindTextureUnit(0, table_texture_.name());
   glUniform1i(program.uniform("triangle_table"), 0);
+  if (&program == &mesh_program_) return;
   if (&program == &accelerated_program_) {
     glBindTextureUnit(1, field_texture_.name());
     glUniform1i(program.uniform("field_texture"), 1);
@@ -295,7 +410,12 @@ void MetaballRenderer::bind_common(const gl::Program& program, const glm::mat4& 
 }
 
 void MetaballRenderer::draw_surface_geometry() {
-  if (settings_.pipeline == Pipeline::accelerated) {
+  if (uses_compute_stage()) {
+    if (!mesh_current_) run_marching_cubes();  // the stage was switched since the frame came
+    if (mesh_vertices_ == 0) return;
+    glBindVertexArray(mesh_vao_.name());
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(mesh_vertices_));
+  } else if (settings_.pipeline == Pipeline::accelerated) {
     if (active_cells_.empty()) return;
     glBindVertexArray(cell_vao_.name());
     glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(active_cells_.size()));
@@ -316,7 +436,9 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
   const glm::mat4 view_projection =
       camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
   if (has_frame_) {
-    const gl::Program& program = settings_.pipeline == Pipeline::accelerated ? accelerated_program_ : seed_program_;
+    const gl::Program& program = uses_compute_stage()                       ? mesh_program_
+                                 : settings_.pipeline == Pipeline::accelerated ? accelerated_program_
+                                                                               : seed_program_;
     bind_common(program, view_projection);
     const glm::vec3 eye = camera.position();
     const glm::vec3 light = glm::normalize(glm::vec3(0.4f, 1.0f, 0.6f));
@@ -330,11 +452,18 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
     glUniform1i(program.uniform("wireframe"), settings_.wireframe ? 1 : 0);
     glPolygonMode(GL_FRONT_AND_BACK, settings_.wireframe ? GL_LINE : GL_FILL);
     if (settings_.rasterizer_discard) glEnable(GL_RASTERIZER_DISCARD);
+    // The accelerated surface is closed (the lattice's outer layer is zero) and every triangle
+    // is counter-clockwise seen from outside, so back faces are hidden anyway: culling them
+    // halves the triangles rasterised and shaded. The seed pipeline's surface is open where it
+    // meets the domain, and a wireframe shows every edge.
+    const bool cull = settings_.pipeline == Pipeline::accelerated && !settings_.wireframe;
+    if (cull) glEnable(GL_CULL_FACE);
     const bool count_primitives = settings_.pipeline == Pipeline::seed;
     if (count_primitives) glBeginQuery(GL_PRIMITIVES_GENERATED, primitives_query_.name());
     draw_surface_geometry();
     if (count_primitives) glEndQuery(GL_PRIMITIVES_GENERATED);
     if (settings_.rasterizer_discard) glDisable(GL_RASTERIZER_DISCARD);
+    if (cull) glDisable(GL_CULL_FACE);
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     if (count_primitives) {
       GLuint64 primitives = 0;
@@ -360,6 +489,13 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
 std::vector<MetaballRenderer::CapturedVertex> MetaballRenderer::capture_triangles() {
   std::vector<CapturedVertex> out;
   if (!has_frame_) return out;
+  if (uses_compute_stage()) {
+    if (!mesh_current_) run_marching_cubes();
+    out.resize(mesh_vertices_);
+    if (!out.empty())
+      glGetNamedBufferSubData(mesh_buffer_.name(), 0, static_cast<GLsizeiptr>(out.size() * sizeof(CapturedVertex)), out.data());
+    return out;
+  }
   const gl::Program& program = settings_.pipeline == Pipeline::accelerated ? accelerated_program_ : seed_program_;
   GLint previous_framebuffer = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);

@@ -33,6 +33,16 @@ enum class Pipeline { accelerated, seed };
 /// Parses "accelerated" or "seed"; false when unknown.
 [[nodiscard]] bool parse_pipeline(const std::string& name, Pipeline& out);
 
+/// Where the accelerated pipeline runs marching cubes: in the geometry shader on every draw, or
+/// in a compute shader once per frame into a vertex buffer that every draw reuses (same
+/// triangles, same order). `automatic` takes the one measured faster on the renderer: compute on
+/// llvmpipe, whose geometry stage runs on one thread (docs/performance/render.md), geometry
+/// elsewhere.
+enum class MarchingCubesStage { automatic, geometry_shader, compute_shader };
+
+/// Parses "auto", "geometry" or "compute"; false when unknown.
+[[nodiscard]] bool parse_marching_cubes_stage(const std::string& name, MarchingCubesStage& out);
+
 /// Surface material for Phong shading.
 struct Material {
   glm::vec3 colour{0.16f, 0.46f, 0.86f};
@@ -44,6 +54,7 @@ struct Material {
 /// What the user may change while running.
 struct RenderSettings {
   Pipeline pipeline = Pipeline::accelerated;
+  MarchingCubesStage marching_cubes = MarchingCubesStage::automatic;
   /// Cells along the domain's longest side.
   int grid = 80;
   float iso_level = 0.25f;
@@ -65,6 +76,8 @@ struct FrameStats {
   double upload_ms = 0;
   double field_ms = 0;
   double cells_ms = 0;
+  /// The compute stage's marching cubes (dispatch to finish); 0 with the geometry stage.
+  double marching_cubes_ms = 0;
   double draw_ms = 0;
 };
 
@@ -88,8 +101,9 @@ class MetaballRenderer {
   void refresh();
   /// Clears the bound framebuffer and draws the surface and box for `camera`.
   void draw(const OrbitCamera& camera, int width, int height);
-  /// The triangles the geometry shader emits for the current frame (transform feedback),
-  /// three vertices (position, normal) per triangle.
+  /// The triangles of the current frame as the GPU made them (the geometry shader's through
+  /// transform feedback, or the compute stage's vertex buffer), three vertices (position,
+  /// normal) per triangle.
   struct CapturedVertex {
     std::array<float, 3> position;
     std::array<float, 3> normal;
@@ -97,15 +111,20 @@ class MetaballRenderer {
   [[nodiscard]] std::vector<CapturedVertex> capture_triangles();
 
   [[nodiscard]] const FrameStats& stats() const { return stats_; }
+  /// The marching-cubes stage the settings resolve to on this renderer.
+  [[nodiscard]] MarchingCubesStage marching_cubes_stage() const;
   /// The accelerated pipeline's lattice of the current frame.
   [[nodiscard]] const surface::FieldLattice& lattice() const { return lattice_; }
   /// The last frame's particles as metaballs (dequantised when q16).
   [[nodiscard]] const std::vector<surface::Metaball>& metaballs() const { return metaballs_; }
 
  private:
-  MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box);
+  MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box, gl::Program marching_cubes,
+                   gl::Program mesh, bool software_renderer);
   void compute_field();
   void upload_field();
+  void run_marching_cubes();
+  [[nodiscard]] bool uses_compute_stage() const;
   void bind_common(const gl::Program& program, const glm::mat4& view_projection);
   void draw_surface_geometry();
   [[nodiscard]] std::array<int, 3> seed_cells() const;
@@ -113,6 +132,15 @@ class MetaballRenderer {
   gl::Program accelerated_program_;
   gl::Program seed_program_;
   gl::Program box_program_;
+  gl::Program marching_cubes_program_;
+  gl::Program mesh_program_;
+  bool software_renderer_ = false;
+  gl::Buffer first_vertex_buffer_;
+  gl::Buffer mesh_buffer_;
+  std::size_t mesh_capacity_ = 0;  // vertices
+  std::size_t mesh_vertices_ = 0;
+  bool mesh_current_ = false;
+  gl::VertexArray mesh_vao_;
   gl::Texture table_texture_{GL_TEXTURE_2D};
   gl::Texture field_texture_{GL_TEXTURE_3D};
   std::array<int, 3> field_capacity_{0, 0, 0};
@@ -135,6 +163,8 @@ class MetaballRenderer {
   std::vector<float> field_texels_;
   std::vector<std::uint8_t> inside_;
   std::vector<std::vector<std::uint32_t>> plane_cells_;
+  std::vector<std::vector<std::uint8_t>> plane_triangles_;
+  std::vector<std::uint32_t> first_vertices_;
   FrameStats stats_;
   bool has_frame_ = false;
 };

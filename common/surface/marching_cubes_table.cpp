@@ -2,12 +2,16 @@
 
 namespace fluidcast::surface {
 
-std::array<std::int32_t, 256 * kTableRowLength> marching_cubes_table_texels() {
-  std::array<std::int32_t, 256 * kTableRowLength> texels{};
+std::array<std::uint32_t, 2 * 256> marching_cubes_table_texels() {
+  std::array<std::uint32_t, 2 * 256> texels{};
   for (std::size_t c = 0; c < 256; ++c) {
-    for (std::size_t i = 0; i < static_cast<std::size_t>(kTableRowLength); ++i) {
-      texels[c * kTableRowLength + i] = kMarchingCubesTable.triangle_edges[c][i];
-    }
+    std::uint64_t packed = 0;
+    const std::size_t edges = 3 * static_cast<std::size_t>(kMarchingCubesTable.triangle_count[c]);
+    for (std::size_t k = 0; k < edges; ++k)
+      packed |= static_cast<std::uint64_t>(kMarchingCubesTable.triangle_edges[c][k] & 15) << (4 * k);
+    texels[2 * c] = static_cast<std::uint32_t>(packed);
+    texels[2 * c + 1] = static_cast<std::uint32_t>(packed >> 32) |
+                        static_cast<std::uint32_t>(kMarchingCubesTable.triangle_count[c]) << 28;
   }
   return texels;
 }

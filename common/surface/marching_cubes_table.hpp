@@ -239,7 +239,11 @@ inline constexpr MarchingCubesTable kMarchingCubesTable = detail::generate_march
 /// The most triangles any case emits (sizes the geometry shader's max_vertices).
 inline constexpr int kMaxTrianglesPerCube = detail::max_triangle_count(kMarchingCubesTable);
 
-/// The table as rows of kTableRowLength int32 (for an R32I texture), -1 padded.
-[[nodiscard]] std::array<std::int32_t, 256 * kTableRowLength> marching_cubes_table_texels();
+static_assert(kMaxTrianglesPerCube <= 5, "the packed table holds 15 edges per case");
+
+/// The table packed for the shaders as one RG32UI texel per case: edge k of the case (three per
+/// triangle, k < 15) is the 4-bit nibble k of the 60-bit number x | (y & 0x0fffffff) << 32, and
+/// the triangle count is y >> 28. One texture fetch per cell instead of one per edge.
+[[nodiscard]] std::array<std::uint32_t, 2 * 256> marching_cubes_table_texels();
 
 }  // namespace fluidcast::surface

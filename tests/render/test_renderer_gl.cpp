@@ -1,5 +1,6 @@
 // The renderer on a real GL context: the geometry shader's triangles (transform feedback) equal
-// the CPU reference, the seed pipeline agrees with the accelerated one, images are not blank.
+// the CPU reference and the compute stage's equal the geometry shader's, the seed pipeline agrees
+// with the accelerated one, images are not blank and do not depend on the stage or on culling.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -35,10 +36,12 @@ class RendererGl : public ::testing::Test {
   }
   static MetaballRenderer& renderer() { return *renderer_; }
 
-  static void load(const FrameInput& input, Pipeline pipeline, int grid) {
+  static void load(const FrameInput& input, Pipeline pipeline, int grid,
+                   MarchingCubesStage stage = MarchingCubesStage::automatic) {
     ASSERT_NE(input.frame, nullptr);
     renderer().set_scene(input.scene);
     renderer().settings().pipeline = pipeline;
+    renderer().settings().marching_cubes = stage;
     renderer().settings().grid = grid;
     renderer().update(*input.frame);
   }
@@ -52,7 +55,7 @@ MetaballRenderer* RendererGl::renderer_ = nullptr;
 
 TEST_F(RendererGl, GeometryShaderTrianglesEqualTheCpuReference) {
   const SyntheticFrameSource source(40);
-  load(source.frame_at(5), Pipeline::accelerated, 48);
+  load(source.frame_at(5), Pipeline::accelerated, 48, MarchingCubesStage::geometry_shader);
   const auto captured = renderer().capture_triangles();
   const surface::TriangleMesh reference = surface::extract_isosurface(renderer().lattice(), renderer().settings().iso_level);
   ASSERT_GT(reference.triangle_count(), 1000u);
@@ -70,6 +73,38 @@ TEST_F(RendererGl, GeometryShaderTrianglesEqualTheCpuReference) {
   }
   EXPECT_LE(worst_position, 1e-5 * box_size);
   EXPECT_LE(worst_normal, 1e-3);
+}
+
+// The compute stage runs the same marching-cubes code into a vertex buffer at offsets from the
+// CPU's prefix sum: the same triangles in the same order as the geometry shader emits.
+TEST_F(RendererGl, ComputeStageTrianglesEqualTheGeometryShaders) {
+  for (const std::uint32_t balls : {40u, 3000u}) {
+    const SyntheticFrameSource source(balls);
+    const FrameInput input = source.frame_at(9);
+    load(input, Pipeline::accelerated, 48, MarchingCubesStage::geometry_shader);
+    const auto geometry = renderer().capture_triangles();
+    load(input, Pipeline::accelerated, 48, MarchingCubesStage::compute_shader);
+    ASSERT_EQ(renderer().marching_cubes_stage(), MarchingCubesStage::compute_shader);
+    const auto compute = renderer().capture_triangles();
+    ASSERT_GT(geometry.size(), 3000u) << balls << " balls";
+    ASSERT_EQ(compute.size(), geometry.size()) << balls << " balls";
+    EXPECT_EQ(compute.size() / 3, renderer().stats().triangles);
+    double worst_position = 0, worst_normal = 0;
+    for (std::size_t i = 0; i < compute.size(); ++i) {
+      for (std::size_t a = 0; a < 3; ++a) {
+        worst_position = std::max(worst_position, double(std::abs(compute[i].position[a] - geometry[i].position[a])));
+        worst_normal = std::max(worst_normal, double(std::abs(compute[i].normal[a] - geometry[i].normal[a])));
+      }
+    }
+    EXPECT_LE(worst_position, 1e-6) << balls << " balls";
+    EXPECT_LE(worst_normal, 1e-5) << balls << " balls";
+  }
+  // Switching the stage without a new frame rebuilds the mesh from the current lattice.
+  const SyntheticFrameSource source(40);
+  load(source.frame_at(2), Pipeline::accelerated, 32, MarchingCubesStage::geometry_shader);
+  const std::size_t triangles = renderer().capture_triangles().size();
+  renderer().settings().marching_cubes = MarchingCubesStage::compute_shader;
+  EXPECT_EQ(renderer().capture_triangles().size(), triangles);
 }
 
 TEST_F(RendererGl, SeedAndAcceleratedPipelinesGiveTheSameTriangleCount) {
@@ -146,6 +181,42 @@ TEST_F(RendererGl, ImagesShowTheFluidAndChangeBetweenFrames) {
   target.bind();
   renderer().draw(camera, 320, 240);
   EXPECT_LT(fluid_coverage(target.read_rgba()), 0.001);
+}
+
+// The same surface drawn three ways gives the same picture: the accelerated pipeline culls back
+// faces (its surface is closed and counter-clockwise from outside), with marching cubes in the
+// geometry shader or in the compute shader; the seed pipeline draws every face. A wrong winding
+// would cull the near side and show the far one; a wrong vertex layout would scramble it.
+TEST_F(RendererGl, ImagesAgreeAcrossStagesAndWithTheUnculledSeedPipeline) {
+  const SyntheticFrameSource source(25, 0.09f);
+  const FrameInput input = source.frame_at(4);
+  OffscreenTarget target(200, 150);
+  ASSERT_TRUE(target.complete());
+  OrbitCamera camera;
+  camera.frame_box({0, 0, 0}, {1, 1, 1});
+  const auto render = [&](Pipeline pipeline, MarchingCubesStage stage) {
+    load(input, pipeline, 32, stage);
+    target.bind();
+    renderer().draw(camera, 200, 150);
+    return target.read_rgba();
+  };
+  const auto seed = render(Pipeline::seed, MarchingCubesStage::automatic);
+  const auto geometry = render(Pipeline::accelerated, MarchingCubesStage::geometry_shader);
+  const auto compute = render(Pipeline::accelerated, MarchingCubesStage::compute_shader);
+  ASSERT_GT(fluid_coverage(seed), 0.05);
+  const auto differing_pixels = [](const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+    std::size_t count = 0;
+    for (std::size_t i = 0; i + 3 < a.size(); i += 4) {
+      int worst = 0;
+      for (std::size_t c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(a[i + c]) - int(b[i + c])));
+      count += worst > 8 ? 1 : 0;
+    }
+    return static_cast<double>(count) / static_cast<double>(a.size() / 4);
+  };
+  EXPECT_LT(differing_pixels(geometry, compute), 0.001);
+  // The seed pipeline sums its field in the geometry shader in another order, so silhouettes move
+  // by a pixel here and there (0.4 %); the wrong winding differs on 14 % of the pixels.
+  EXPECT_LT(differing_pixels(seed, geometry), 0.01);
 }
 
 }  // namespace

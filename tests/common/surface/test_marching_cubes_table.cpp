@@ -79,11 +79,19 @@ TEST(MarchingCubesTable, SingleCornerCasesCutOffTheCornerFacingOutward) {
   }
 }
 
-TEST(MarchingCubesTable, TexelsMirrorTheTable) {
+TEST(MarchingCubesTable, PackedTexelsMirrorTheTable) {
   const auto texels = marching_cubes_table_texels();
   for (std::size_t c = 0; c < 256; ++c) {
-    for (std::size_t i = 0; i < static_cast<std::size_t>(kTableRowLength); ++i) {
-      ASSERT_EQ(texels[c * kTableRowLength + i], kMarchingCubesTable.triangle_edges[c][i]);
+    const std::uint32_t x = texels[2 * c], y = texels[2 * c + 1];
+    const std::uint32_t triangles = y >> 28;
+    ASSERT_EQ(triangles, kMarchingCubesTable.triangle_count[c]) << "case " << c;
+    const std::uint64_t packed = x | static_cast<std::uint64_t>(y & 0x0fffffffu) << 32;
+    for (std::size_t k = 0; k < 3 * triangles; ++k)
+      ASSERT_EQ(static_cast<int>((packed >> (4 * k)) & 15), kMarchingCubesTable.triangle_edges[c][k])
+          << "case " << c << " edge " << k;
+    // Nothing beyond the case's edges: a shader that read one more would see edge 0.
+    if (3 * triangles < 15) {
+      ASSERT_EQ(packed >> (12 * triangles), 0u) << "case " << c;
     }
   }
 }
