@@ -2,7 +2,12 @@
 /// Static boundary particles sampling the domain walls, after Akinci, Ihmsen, Akinci, Solenthaler
 /// & Teschner 2012 ("Versatile rigid-fluid coupling for incompressible SPH"): a boundary particle
 /// b adds psi_b W_ib to a fluid particle's density and pushes it with the pressure term
-/// -psi_b (p_i/rho_i^2 + p_i/rho_i^2) grad W_ib (pressure mirrored from the fluid particle).
+/// -psi_b (p_i/rho_i^2 + p_b/rho_i^2) grad W_ib, where the wall pressure p_b is the fluid
+/// particle's extrapolated hydrostatically, p_b = max(0, p_i + rho_i g . (x_b - x_i)) (Adami, Hu &
+/// Adams 2012, "A generalized wall boundary condition for smoothed particle hydrodynamics"), not
+/// Akinci's mirror p_b = p_i: measured on a resting column (tests/sph/test_accuracy.cpp), the mirror
+/// leaves the wall layers short of vertical support, drives a slow circulation (column 1.4 % too
+/// tall, kinetic energy 4x) and steepens the interior pressure slope to 1.116 rho0 g.
 /// Akinci's psi_b = rho0 / sum_k W_bk is meant for one-layer sheets; we sample the walls as
 /// ceil(support/spacing) lattice layers continuing the fluid lattice, where that formula would
 /// count the wall twice, so psi_b = rho0 V_b with V_b the lattice volume (psi_b = fluid mass).

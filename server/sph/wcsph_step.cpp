@@ -245,6 +245,7 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
         const float vxi = in.vx[i], vyi = in.vy[i], vzi = in.vz[i];
         const float rhoi = in.rho[i];
         const float s_pressure = 2.0f * in.pressure_term[i];
+        const float inv_rhoi = rhoi > 0.0f ? 1.0f / rhoi : 0.0f;
         boundary_->grid().for_each_candidate_range(
             xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
               for (std::uint32_t j = begin; j < end; ++j) {
@@ -252,7 +253,12 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
                 const float r2 = dx * dx + dy * dy + dz * dz;
                 if (!(r2 < h2) || !(r2 > 0.0f)) continue;
                 const float r = std::sqrt(r2);
-                float s = s_pressure;
+                // Wall pressure extrapolated hydrostatically from the fluid particle (Adami, Hu &
+                // Adams 2012), p_b = max(0, p_i + rho_i g . (x_b - x_i)), instead of Akinci's mirror
+                // p_b = p_i, which leaves wall-adjacent particles short of support and stirs a
+                // resting column; s = (p_i + p_b) / rho_i^2.
+                const float hydrostatic = -(g.x * dx + g.y * dy + g.z * dz) * inv_rhoi;
+                float s = s_pressure + std::max(hydrostatic, -in.pressure_term[i]);
                 if (viscous) {
                   // The wall is at rest: v_ib = v_i; its density is taken as the fluid's.
                   const float v_dot_x = vxi * dx + vyi * dy + vzi * dz;
