@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sph/kernels.hpp"
 #include "sph/solver.hpp"
 #include "sph_test_scenes.hpp"
 
@@ -30,14 +31,30 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
   const double rho0 = solver.parameters().rest_density;
   const double g = 9.81;
   const double h = solver.parameters().support_radius;
-  // Least-squares slope of p(y) over particles away from the walls and the free surface.
-  const auto pressure_slope = [&](double column) {
+  const Kernels kernels(solver.parameters().support_radius);
+  // The SPH pressure field at particle i: the Shepard-normalised kernel interpolant
+  // sum_j V_j p_j W_ij / sum_j V_j W_ij, V_j = m / rho_j (all neighbours are fluid here).
+  const auto interpolated_pressure = [&](std::size_t i) {
+    double weighted = 0, weights = 0;
+    for (std::size_t j = 0; j < solver.size(); ++j) {
+      const float dx_ij = solver.x()[i] - solver.x()[j], dy_ij = solver.y()[i] - solver.y()[j],
+                  dz_ij = solver.z()[i] - solver.z()[j];
+      const double w = kernels.poly6(dx_ij * dx_ij + dy_ij * dy_ij + dz_ij * dz_ij) /
+                       solver.densities()[j];
+      weighted += w * solver.pressures()[j];
+      weights += w;
+    }
+    return weighted / weights;
+  };
+  // Least-squares slope of p(y) over particles away from the walls and the free surface, with
+  // the particles' own pressures or the interpolated field.
+  const auto pressure_slope = [&](double column, bool interpolated) {
     double syy = 0, sy = 0, sp = 0, syp = 0;
     int count = 0;
     for (std::size_t i = 0; i < solver.size(); ++i) {
       const double x = solver.x()[i], y = solver.y()[i], z = solver.z()[i];
       if (y > column - h || x < h || x > width - h || z < h || z > width - h || y < h) continue;
-      const double p = solver.pressures()[i];
+      const double p = interpolated ? interpolated_pressure(i) : solver.pressures()[i];
       sy += y;
       syy += y * y;
       sp += p;
@@ -48,7 +65,7 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
     return (count * syp - sy * sp) / (count * syy - sy * sy);
   };
   std::vector<double> kinetic;
-  double slope_sum = 0;
+  double slope_sum = 0, interpolated_slope_sum = 0;
   int slope_frames = 0;
   for (int frame = 0; frame < 45; ++frame) {
     solver.advance_frame();
@@ -61,7 +78,8 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
     // The column keeps a small acoustic oscillation (period 4 H / c = 0.04 s) whose
     // accelerations move the instantaneous gradient: average over the last 0.25 s.
     if (frame >= 30) {
-      slope_sum += pressure_slope(height);
+      slope_sum += pressure_slope(height, false);
+      interpolated_slope_sum += pressure_slope(height, true);
       ++slope_frames;
     }
   }
@@ -81,13 +99,19 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
   }
   ASSERT_GT(below_surface, 100);
   EXPECT_LE(density_error / below_surface, 0.01);
-  // Measured: 1.116 rho0 g at dx = 12.5 mm. The pressure operator itself is exact on the lattice
-  // (WcsphStep.HydrostaticPressureBalancesGravityOnTheLattice); the settled, slightly disordered
-  // particles carry their weight with an 11.6 % steeper gradient. The issue asks for 5 %: this
-  // bound (15 %) records the present state, see docs/performance/sph.md.
+  // Measured (docs/performance/sph.md, Accuracy): 1.059 rho0 g from the particles' pressures and
+  // 1.036 rho0 g from the interpolated field; 1.116 and 1.070 before the walls extrapolated their
+  // pressure hydrostatically. The particles' pressures carry a static, grid-scale noise (rows
+  // alternately 0.1 % denser, +-0.03 m of head) to which a least-squares fit over 12 rows is
+  // sensitive: the same run with alpha 0.4 to 0.6 or 0.25 s longer gives 1.00 to 1.06. The issue's
+  // 5 % is asserted on the interpolated field, the SPH pressure the force operator sees; the
+  // particle values keep the tightest bound that held over those variants (7 %).
   const double slope = slope_sum / slope_frames;
-  std::printf("pressure slope / (rho0 g) = %.4f over %d frames\n", -slope / (rho0 * g), slope_frames);
-  EXPECT_NEAR(-slope / (rho0 * g), 1.0, 0.15) << "dp/dy = " << slope;
+  const double interpolated_slope = interpolated_slope_sum / slope_frames;
+  std::printf("pressure slope / (rho0 g) = %.4f (particles), %.4f (interpolated) over %d frames\n",
+              -slope / (rho0 * g), -interpolated_slope / (rho0 * g), slope_frames);
+  EXPECT_NEAR(-interpolated_slope / (rho0 * g), 1.0, 0.05) << "dp/dy = " << interpolated_slope;
+  EXPECT_NEAR(-slope / (rho0 * g), 1.0, 0.07) << "dp/dy = " << slope;
   // Kinetic energy settles: far below its peak during the initial compression, and small against
   // the free-fall scale (r.m.s. speed below 1 % of sqrt(2 g H)).
   const double peak = *std::max_element(kinetic.begin(), kinetic.end());
