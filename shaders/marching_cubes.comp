@@ -7,7 +7,7 @@ layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer ActiveCells { uint active_cells[]; };
 layout(std430, binding = 1) readonly buffer FirstVertices { uint first_vertex[]; };
-layout(std430, binding = 2) writeonly buffer Vertices { float vertices[]; };
+layout(std430, binding = 2) writeonly buffer Vertices { vec2 vertices[]; };  // 3 per vertex
 
 uniform uint cell_count;
 uniform uint vertex_capacity;
@@ -37,12 +37,9 @@ void main() {
   for (int k = 0; k < edges; ++k) {
     vec3 position, normal;
     edge_vertex(edge_at(row, k), f, g, lattice_origin, base, lattice_spacing, position, normal);
-    uint at = 6u * (first + uint(k));
-    vertices[at] = position.x;
-    vertices[at + 1u] = position.y;
-    vertices[at + 2u] = position.z;
-    vertices[at + 3u] = normal.x;
-    vertices[at + 4u] = normal.y;
-    vertices[at + 5u] = normal.z;
+    uint at = 3u * (first + uint(k));
+    vertices[at] = position.xy;
+    vertices[at + 1u] = vec2(position.z, normal.x);
+    vertices[at + 2u] = normal.yz;
   }
 }
