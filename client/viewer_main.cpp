@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   fluidcast::client::FrameSourceOptions source_options;
   int grid = 80;
   std::string pipeline_name = "accelerated";
+  std::string field_pass_option = fluidcast::render::field_pass_name(fluidcast::render::RenderSettings{}.field_pass);
   std::string field_name;
   int frames = 0;
   std::string screenshot = "fluidcast-screenshot.png";
@@ -70,6 +71,8 @@ int main(int argc, char** argv) {
   fluidcast::client::add_frame_source_options(app, source_options);
   app.add_option("--grid", grid, "Marching-cubes cells along the domain's longest side")->check(CLI::Range(2, 1024));
   app.add_option("--pipeline", pipeline_name, "accelerated or seed")->check(CLI::IsMember({"accelerated", "seed"}));
+  app.add_option("--field-pass", field_pass_option, "The accelerated pipeline's field pass: cpu or compute (shaders)")
+      ->check(CLI::IsMember({"cpu", "compute"}))->capture_default_str();
   app.add_option("--field", field_name, "compact, inverse_square or inverse_linear (default: the scene's)")
       ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
   app.add_option("--frames", frames, "Exit after N rendered frames (0: run until closed)")->check(CLI::Range(0, 100'000'000));
@@ -169,6 +172,7 @@ int main(int argc, char** argv) {
           }
           renderer->settings().grid = grid;
           (void)fluidcast::render::parse_pipeline(pipeline_name, renderer->settings().pipeline);
+          (void)fluidcast::render::parse_field_pass(field_pass_option, renderer->settings().field_pass);
           const auto& d = scene.domain;
           camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
           have_scene = true;

@@ -30,3 +30,24 @@ void add_field(vec3 delta, float a, inout float value, inout vec3 gradient) {
     }
   }
 }
+
+// One ball's value at squared distance d2: FieldFunction::value, operation for operation
+// (`precise`: no fused multiply-adds, so the GPU field pass rounds like the CPU one).
+float field_value(float d2, float a) {
+  precise float support = field_support_scale * a;
+  precise float support_squared = support * support;
+  if (d2 >= support_squared) return 0.0;
+  if (field_kind == 0) {
+    precise float q = 1.0 - d2 / support_squared;
+    return q * q;
+  }
+  float min_d = kMinDistanceFraction * a;
+  precise float clamped = d2 > min_d * min_d ? d2 : min_d * min_d;
+  if (field_kind == 1) {
+    precise float a2 = a * a;
+    precise float value = a2 / clamped - a2 / support_squared;
+    return value;
+  }
+  precise float value = a / sqrt(clamped) - a / support;
+  return value;
+}

@@ -1,9 +1,11 @@
-// fluidcast-bench-render: ms per frame of the accelerated and seed pipelines for synthetic
-// frames, split into upload, field, active cells, marching cubes (geometry shader with the
-// rasterizer off) and shading (the rest of the full draw); medians over --frames frames.
+// fluidcast-bench-render: ms per frame of the accelerated pipeline (with each field pass: CPU or
+// compute shaders) and the seed pipeline for synthetic frames, split into upload, field, active
+// cells, marching cubes (geometry shader with the rasterizer off) and shading (the rest of the
+// full draw); medians over --frames frames.
 #include <algorithm>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -29,6 +31,7 @@ double median(std::vector<double> v) {
 
 struct Row {
   std::string pipeline;
+  std::string field_pass;
   std::uint32_t balls = 0;
   int grid = 0;
   double upload = 0, field = 0, cells = 0, marching_cubes = 0, shading = 0, total = 0;
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> balls{100, 1000, 10000, 100000};
   std::vector<int> grids{32, 64, 80, 128};
   std::vector<std::string> pipelines{"accelerated", "seed"};
+  std::vector<std::string> field_passes{"cpu", "compute"};
   int frames = 5;
   int width = 640, height = 480;
   double max_seed_evaluations = 1.5e9;
@@ -52,6 +56,8 @@ int main(int argc, char** argv) {
   app.add_option("--balls", balls, "Ball counts");
   app.add_option("--grids", grids, "Grid resolutions (cells along the box)");
   app.add_option("--pipelines", pipelines, "Pipelines")->check(CLI::IsMember({"accelerated", "seed"}));
+  app.add_option("--field-passes", field_passes, "The accelerated pipeline's field passes")
+      ->check(CLI::IsMember({"cpu", "compute"}));
   app.add_option("--frames", frames, "Measured frames per case (after one warm-up)")->check(CLI::Range(1, 1000));
   app.add_option("--width", width, "Image width");
   app.add_option("--height", height, "Image height");
@@ -76,12 +82,22 @@ int main(int argc, char** argv) {
   render::OrbitCamera camera;
   camera.frame_box({0, 0, 0}, {1, 1, 1});
   std::vector<Row> rows;
+  std::vector<std::pair<std::string, std::string>> variants;  // pipeline, field pass
   for (const std::string& pipeline_name : pipelines) {
+    if (pipeline_name == "seed") {
+      variants.emplace_back(pipeline_name, "-");
+    } else {
+      for (const std::string& pass : field_passes) variants.emplace_back(pipeline_name, pass);
+    }
+  }
+  for (const auto& [pipeline_name, field_pass_name] : variants) {
     for (std::uint32_t n : balls) {
       for (int grid : grids) {
-        Row row{pipeline_name, n, grid};
+        Row row{pipeline_name, field_pass_name, n, grid};
         render::Pipeline pipeline{};
         (void)render::parse_pipeline(pipeline_name, pipeline);
+        render::FieldPass field_pass = render::FieldPass::cpu;
+        (void)render::parse_field_pass(field_pass_name, field_pass);
         const double evaluations = 8.0 * grid * grid * grid * static_cast<double>(n);
         // llvmpipe caps shader loops at 65535 iterations: the seed pass is wrong beyond that.
         if (pipeline == render::Pipeline::seed &&
@@ -96,6 +112,7 @@ int main(int argc, char** argv) {
           const auto input = source.frame_at(static_cast<std::uint64_t>(f));
           renderer->set_scene(input.scene);
           renderer->settings().pipeline = pipeline;
+          renderer->settings().field_pass = field_pass;
           renderer->settings().grid = grid;
           renderer->update(*input.frame);
           target.bind();
@@ -122,7 +139,8 @@ int main(int argc, char** argv) {
         row.total = median(total);
         rows.push_back(row);
         if (!json) {
-          std::fprintf(stderr, "  %s %u balls grid %d: %.1f ms\n", pipeline_name.c_str(), n, grid, row.total);
+          std::fprintf(stderr, "  %s/%s %u balls grid %d: %.1f ms\n", pipeline_name.c_str(), field_pass_name.c_str(), n,
+                       grid, row.total);
         }
       }
     }
@@ -134,7 +152,7 @@ int main(int argc, char** argv) {
     out["height"] = height;
     out["frames"] = frames;
     for (const Row& r : rows) {
-      out["cases"].push_back({{"pipeline", r.pipeline}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
+      out["cases"].push_back({{"pipeline", r.pipeline}, {"field_pass", r.field_pass}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
                               {"upload_ms", r.upload}, {"field_ms", r.field}, {"cells_ms", r.cells},
                               {"marching_cubes_ms", r.marching_cubes}, {"shading_ms", r.shading},
                               {"total_ms", r.total}, {"fps", r.total > 0 ? 1000.0 / r.total : 0.0},
@@ -144,14 +162,16 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::printf("renderer: %s, %dx%d, median of %d frames (ms)\n", context->renderer_name().c_str(), width, height, frames);
-  std::printf("| pipeline | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| pipeline | field pass | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows) {
     if (r.skipped) {
-      std::printf("| %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) |||||||| \n", r.pipeline.c_str(), r.balls, r.grid);
+      std::printf("| %s | %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) |||||||| \n", r.pipeline.c_str(),
+                  r.field_pass.c_str(), r.balls, r.grid);
       continue;
     }
-    std::printf("| %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu |\n", r.pipeline.c_str(), r.balls,
+    std::printf("| %s | %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu |\n", r.pipeline.c_str(),
+                r.field_pass.c_str(), r.balls,
                 r.grid, r.upload, r.field, r.cells, r.marching_cubes, r.shading, r.total,
                 r.total > 0 ? 1000.0 / r.total : 0.0, r.triangles);
   }

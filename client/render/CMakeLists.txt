@@ -1,7 +1,7 @@
-# fluidcast::render — metaball texture, field lattice, active cells, marching-cubes geometry
+# fluidcast::render — metaball texture, field lattice (CPU or compute shaders), active cells, marching-cubes geometry
 # shader, Phong shading, camera, box outline; offscreen target and PNG output. No GLFW/EGL here.
 add_library(fluidcast_render STATIC
-  camera.cpp metaball_texture.cpp metaball_renderer.cpp offscreen_target.cpp png_writer.cpp
+  camera.cpp compute_field.cpp metaball_texture.cpp metaball_renderer.cpp offscreen_target.cpp png_writer.cpp
   synthetic_frame_source.cpp)
 add_library(fluidcast::render ALIAS fluidcast_render)
 target_include_directories(fluidcast_render PUBLIC "${PROJECT_SOURCE_DIR}/client")
@@ -9,7 +9,8 @@ target_link_libraries(fluidcast_render
   PUBLIC fluidcast::gl fluidcast::protocol fluidcast::surface glm::glm
   PRIVATE fluidcast::warnings PNG::PNG spdlog::spdlog OpenMP::OpenMP_CXX)
 foreach(shader field_functions marching_cubes surface_accelerated.vert surface_accelerated.geom
-               surface_seed.vert surface_seed.geom surface.frag box.vert box.frag)
+               surface_seed.vert surface_seed.geom surface.frag box.vert box.frag
+               field_value.comp field_gradient.comp active_cells.comp active_cells_scan.comp)
   string(REPLACE "." "_" _symbol "shader_${shader}")
   if(shader MATCHES "\\.")
     set(_file "${PROJECT_SOURCE_DIR}/shaders/${shader}")

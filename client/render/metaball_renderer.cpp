@@ -7,6 +7,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/compute_field.hpp"
 #include "surface/marching_cubes_table.hpp"
 
 namespace fluidcast::embedded {
@@ -58,6 +59,18 @@ bool parse_pipeline(const std::string& name, Pipeline& out) {
   return true;
 }
 
+bool parse_field_pass(const std::string& name, FieldPass& out) {
+  for (FieldPass pass : {FieldPass::cpu, FieldPass::compute}) {
+    if (name == field_pass_name(pass)) {
+      out = pass;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* field_pass_name(FieldPass pass) { return pass == FieldPass::compute ? "compute" : "cpu"; }
+
 std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
   using gl::ShaderStage;
   const std::string_view header = version_header();
@@ -90,12 +103,16 @@ std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
     error = box.error;
     return nullptr;
   }
-  return std::unique_ptr<MetaballRenderer>(
-      new MetaballRenderer(std::move(*accelerated.program), std::move(*seed.program), std::move(*box.program)));
+  auto compute = ComputeField::create(header, error);
+  if (!compute) return nullptr;
+  return std::unique_ptr<MetaballRenderer>(new MetaballRenderer(
+      std::move(*accelerated.program), std::move(*seed.program), std::move(*box.program), std::move(compute)));
 }
 
-MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box)
-    : accelerated_program_(std::move(accelerated)), seed_program_(std::move(seed)), box_program_(std::move(box)) {
+MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box,
+                                   std::unique_ptr<ComputeField> compute)
+    : accelerated_program_(std::move(accelerated)), seed_program_(std::move(seed)), box_program_(std::move(box)),
+      compute_field_(std::move(compute)) {
   const auto texels = surface::marching_cubes_table_texels();
   glTextureStorage2D(table_texture_.name(), 1, GL_R32I, surface::kTableRowLength, 256);
   glTextureSubImage2D(table_texture_.name(), 0, 0, 0, surface::kTableRowLength, 256, GL_RED_INTEGER, GL_INT, texels.data());
@@ -138,7 +155,9 @@ void MetaballRenderer::update(const wire::Frame& frame) {
 
 void MetaballRenderer::refresh() {
   if (!has_frame_) return;
-  if (settings_.pipeline == Pipeline::accelerated) {
+  if (settings_.pipeline == Pipeline::accelerated && settings_.field_pass == FieldPass::compute) {
+    compute_field_on_gpu();
+  } else if (settings_.pipeline == Pipeline::accelerated) {
     compute_field();
     upload_field();
   } else {
@@ -154,6 +173,8 @@ void MetaballRenderer::compute_field() {
                              {scene_.domain.max.x, scene_.domain.max.y, scene_.domain.max.z}};
   lattice_ = surface::FieldLattice::covering(metaballs_, settings_.field, domain, std::max(2, settings_.grid));
   lattice_.sample(metaballs_, settings_.field);
+  field_geometry_ = lattice_.geometry();
+  field_pass_in_use_ = FieldPass::cpu;
   // Value and gradient per lattice point (RGBA32F): the geometry shader then reads 8 texels per
   // cell instead of 8 + 48 for central differences of its own.
   {
@@ -230,6 +251,41 @@ void MetaballRenderer::compute_field() {
   stats_.cells_ms = ms_since(start);
 }
 
+void MetaballRenderer::compute_field_on_gpu() {
+  auto start = std::chrono::steady_clock::now();
+  const surface::Aabb domain{{scene_.domain.min.x, scene_.domain.min.y, scene_.domain.min.z},
+                             {scene_.domain.max.x, scene_.domain.max.y, scene_.domain.max.z}};
+  lattice_ = surface::FieldLattice();
+  active_cells_.clear();
+  field_geometry_ =
+      surface::FieldLattice::covering_geometry(metaballs_, settings_.field, domain, std::max(2, settings_.grid));
+  field_pass_in_use_ = FieldPass::compute;
+  const double upload_ms = compute_field_->evaluate(metaballs_, settings_.field, field_geometry_);
+  stats_.upload_ms += upload_ms;
+  stats_.field_ms = ms_since(start) - upload_ms;
+  start = std::chrono::steady_clock::now();
+  compute_field_->list_active_cells(settings_.iso_level);
+  stats_.active_cells = compute_field_->active_cells();
+  stats_.triangles = compute_field_->triangles();
+  stats_.cells_ms = ms_since(start);
+}
+
+std::vector<float> MetaballRenderer::read_field_texels() const {
+  const auto p = field_geometry_.points;
+  std::vector<float> texels;
+  if (!has_frame_ || field_geometry_.empty()) return texels;
+  texels.resize(4 * static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]) * static_cast<std::size_t>(p[2]));
+  const GLuint texture = field_pass_in_use_ == FieldPass::compute ? compute_field_->texture() : field_texture_.name();
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glGetTextureSubImage(texture, 0, 0, 0, 0, p[0], p[1], p[2], GL_RGBA, GL_FLOAT,
+                       static_cast<GLsizei>(texels.size() * sizeof(float)), texels.data());
+  return texels;
+}
+
+std::vector<std::uint32_t> MetaballRenderer::read_active_cells() const {
+  return field_pass_in_use_ == FieldPass::compute ? compute_field_->read_active_cells() : active_cells_;
+}
+
 void MetaballRenderer::upload_field() {
   const auto start = std::chrono::steady_clock::now();
   const auto p = lattice_.points();
@@ -266,13 +322,14 @@ void MetaballRenderer::bind_common(const gl::Program& program, const glm::mat4& 
   glBindTextureUnit(0, table_texture_.name());
   glUniform1i(program.uniform("triangle_table"), 0);
   if (&program == &accelerated_program_) {
-    glBindTextureUnit(1, field_texture_.name());
+    const bool compute = field_pass_in_use_ == FieldPass::compute;
+    glBindTextureUnit(1, compute ? compute_field_->texture() : field_texture_.name());
     glUniform1i(program.uniform("field_texture"), 1);
-    const auto p = lattice_.points();
-    const auto o = lattice_.origin();
+    const auto p = field_geometry_.points;
+    const auto o = field_geometry_.origin;
     glUniform3i(program.uniform("lattice_points"), p[0], p[1], p[2]);
     glUniform3f(program.uniform("lattice_origin"), o[0], o[1], o[2]);
-    glUniform1f(program.uniform("lattice_spacing"), lattice_.spacing());
+    glUniform1f(program.uniform("lattice_spacing"), field_geometry_.spacing);
   } else {
     const auto cells = seed_cells();
     const Box3f& d = scene_.domain;
@@ -295,7 +352,9 @@ void MetaballRenderer::bind_common(const gl::Program& program, const glm::mat4& 
 }
 
 void MetaballRenderer::draw_surface_geometry() {
-  if (settings_.pipeline == Pipeline::accelerated) {
+  if (settings_.pipeline == Pipeline::accelerated && field_pass_in_use_ == FieldPass::compute) {
+    compute_field_->draw_active_cells();  // the count is the GPU's (glDrawArraysIndirect)
+  } else if (settings_.pipeline == Pipeline::accelerated) {
     if (active_cells_.empty()) return;
     glBindVertexArray(cell_vao_.name());
     glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(active_cells_.size()));

@@ -1,9 +1,11 @@
 #pragma once
 /// Draws a frame's particles as a metaball surface. Two pipelines:
 ///  - accelerated (default): the field is evaluated once per lattice point over the particles'
-///    bounding box (CPU, OpenMP, compact support; surface::FieldLattice) with its gradient, uploaded as an
-///    RGBA32F 3D texture; the active cells (sign change) are listed on the CPU and only they are drawn, as
-///    GL_POINTS, through the marching-cubes geometry shader (gradient normals);
+///    bounding box (compact support) with its gradient into an RGBA32F 3D texture, and only the
+///    active cells (sign change) are drawn, as GL_POINTS, through the marching-cubes geometry
+///    shader (gradient normals). The field pass runs on the CPU (OpenMP; surface::FieldLattice,
+///    uploaded, cells listed on the CPU) or in compute shaders (ComputeField: bins from the CPU,
+///    field, gradient and cell compaction on the GPU, drawn with glDrawArraysIndirect);
 ///  - seed (the report's single pass): one point per cell of the whole grid, the geometry shader
 ///    sums the field of every particle (from the metaball texture) at each of the 8 corners.
 /// Both shade with Phong and draw the domain's box outline. Needs a current GL 4.5 context;
@@ -33,6 +35,16 @@ enum class Pipeline { accelerated, seed };
 /// Parses "accelerated" or "seed"; false when unknown.
 [[nodiscard]] bool parse_pipeline(const std::string& name, Pipeline& out);
 
+/// Where the accelerated pipeline evaluates its field and lists its active cells.
+enum class FieldPass { cpu, compute };
+
+/// Parses "cpu" or "compute"; false when unknown.
+[[nodiscard]] bool parse_field_pass(const std::string& name, FieldPass& out);
+/// The name parse_field_pass accepts.
+[[nodiscard]] const char* field_pass_name(FieldPass pass);
+
+class ComputeField;
+
 /// Surface material for Phong shading.
 struct Material {
   glm::vec3 colour{0.16f, 0.46f, 0.86f};
@@ -44,6 +56,8 @@ struct Material {
 /// What the user may change while running.
 struct RenderSettings {
   Pipeline pipeline = Pipeline::accelerated;
+  /// The accelerated pipeline's field pass (the faster one on llvmpipe: docs/performance/render.md).
+  FieldPass field_pass = FieldPass::cpu;
   /// Cells along the domain's longest side.
   int grid = 80;
   float iso_level = 0.25f;
@@ -97,14 +111,21 @@ class MetaballRenderer {
   [[nodiscard]] std::vector<CapturedVertex> capture_triangles();
 
   [[nodiscard]] const FrameStats& stats() const { return stats_; }
-  /// The accelerated pipeline's lattice of the current frame.
+  /// The CPU field pass's lattice of the current frame (empty after the compute pass).
   [[nodiscard]] const surface::FieldLattice& lattice() const { return lattice_; }
+  /// Where the current frame's field lattice lies (either field pass).
+  [[nodiscard]] const surface::LatticeGeometry& field_geometry() const { return field_geometry_; }
+  /// The field texture's texels of the current lattice (value, gradient; x fastest), read back.
+  [[nodiscard]] std::vector<float> read_field_texels() const;
+  /// The active cells' linear indices of the current frame (read back after the compute pass).
+  [[nodiscard]] std::vector<std::uint32_t> read_active_cells() const;
   /// The last frame's particles as metaballs (dequantised when q16).
   [[nodiscard]] const std::vector<surface::Metaball>& metaballs() const { return metaballs_; }
 
  private:
-  MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box);
+  MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box, std::unique_ptr<ComputeField> compute);
   void compute_field();
+  void compute_field_on_gpu();
   void upload_field();
   void bind_common(const gl::Program& program, const glm::mat4& view_projection);
   void draw_surface_geometry();
@@ -125,12 +146,16 @@ class MetaballRenderer {
   gl::Renderbuffer capture_colour_;
   gl::PrimitivesQuery primitives_query_;
   MetaballTexture metaball_texture_;
+  std::unique_ptr<ComputeField> compute_field_;
 
   RenderSettings settings_;
   SceneInfoData scene_;
   std::vector<wire::Particle> particles_;
   std::vector<surface::Metaball> metaballs_;
   surface::FieldLattice lattice_;
+  surface::LatticeGeometry field_geometry_;
+  // The pass that made the current field (settings may change before the next refresh).
+  FieldPass field_pass_in_use_ = FieldPass::cpu;
   std::vector<std::uint32_t> active_cells_;
   std::vector<float> field_texels_;
   std::vector<std::uint8_t> inside_;

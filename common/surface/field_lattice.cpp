@@ -13,6 +13,13 @@ FieldLattice::FieldLattice(std::array<float, 3> origin, float spacing, std::arra
 
 FieldLattice FieldLattice::covering(std::span<const Metaball> balls, const FieldFunction& field,
                                     const Aabb& domain, int cells_per_axis) {
+  const LatticeGeometry g = covering_geometry(balls, field, domain, cells_per_axis);
+  if (g.empty()) return {};
+  return FieldLattice(g.origin, g.spacing, g.points);
+}
+
+LatticeGeometry FieldLattice::covering_geometry(std::span<const Metaball> balls, const FieldFunction& field,
+                                                const Aabb& domain, int cells_per_axis) {
   if (balls.empty() || cells_per_axis < 1) return {};
   float longest = 0;
   for (int a = 0; a < 3; ++a) longest = std::max(longest, domain.max[static_cast<std::size_t>(a)] - domain.min[static_cast<std::size_t>(a)]);
@@ -40,7 +47,7 @@ FieldLattice FieldLattice::covering(std::span<const Metaball> balls, const Field
     origin[a] = domain.min[a] + static_cast<float>(i0) * h;
     points[a] = i1 - i0 + 1;
   }
-  return FieldLattice(origin, h, points);
+  return LatticeGeometry{origin, h, points};
 }
 
 namespace {

@@ -18,6 +18,15 @@ struct Aabb {
   std::array<float, 3> max{1, 1, 1};
 };
 
+/// Where a lattice's points are: origin + (i, j, k) * spacing for 0 <= i < points[0], ...
+struct LatticeGeometry {
+  std::array<float, 3> origin{0, 0, 0};
+  float spacing = 1.0f;
+  std::array<int, 3> points{0, 0, 0};
+  /// True when the lattice has no points.
+  [[nodiscard]] bool empty() const { return points[0] <= 0 || points[1] <= 0 || points[2] <= 0; }
+};
+
 /// Field values at the points origin + (i, j, k) * spacing, x fastest.
 class FieldLattice {
  public:
@@ -32,6 +41,10 @@ class FieldLattice {
   [[nodiscard]] static FieldLattice covering(std::span<const Metaball> balls,
                                              const FieldFunction& field, const Aabb& domain,
                                              int cells_per_axis);
+  /// Where covering() puts its points, without allocating the values (the GPU field pass).
+  [[nodiscard]] static LatticeGeometry covering_geometry(std::span<const Metaball> balls,
+                                                         const FieldFunction& field, const Aabb& domain,
+                                                         int cells_per_axis);
 
   /// Sums every ball's field into the lattice (splatting onto the points inside its support,
   /// OpenMP over z planes). With `close_boundary` the outermost layer of points is set to zero so
@@ -42,6 +55,7 @@ class FieldLattice {
   [[nodiscard]] std::array<int, 3> points() const { return points_; }
   [[nodiscard]] std::array<float, 3> origin() const { return origin_; }
   [[nodiscard]] float spacing() const { return spacing_; }
+  [[nodiscard]] LatticeGeometry geometry() const { return {origin_, spacing_, points_}; }
   [[nodiscard]] bool empty() const { return values_.empty(); }
   [[nodiscard]] std::size_t index(int i, int j, int k) const {
     return static_cast<std::size_t>(i) +

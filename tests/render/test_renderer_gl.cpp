@@ -1,13 +1,18 @@
 // The renderer on a real GL context: the geometry shader's triangles (transform feedback) equal
-// the CPU reference, the seed pipeline agrees with the accelerated one, images are not blank.
+// the CPU reference, the seed pipeline agrees with the accelerated one, the compute-shader field
+// pass gives the CPU pass's field and surface, images are not blank.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <random>
 
 #include "platform/egl_context.hpp"
 #include "render/metaball_renderer.hpp"
 #include "render/offscreen_target.hpp"
+#include "protocol/message_parser.hpp"
 #include "render/synthetic_frame_source.hpp"
 #include "surface/marching_cubes.hpp"
 
@@ -35,10 +40,11 @@ class RendererGl : public ::testing::Test {
   }
   static MetaballRenderer& renderer() { return *renderer_; }
 
-  static void load(const FrameInput& input, Pipeline pipeline, int grid) {
+  static void load(const FrameInput& input, Pipeline pipeline, int grid, FieldPass field_pass = FieldPass::cpu) {
     ASSERT_NE(input.frame, nullptr);
     renderer().set_scene(input.scene);
     renderer().settings().pipeline = pipeline;
+    renderer().settings().field_pass = field_pass;
     renderer().settings().grid = grid;
     renderer().update(*input.frame);
   }
@@ -107,6 +113,164 @@ TEST_F(RendererGl, MoreParticlesThanTheTextureWidthAreAllSeen) {
   const std::size_t seed = renderer().capture_triangles().size() / 3;
   ASSERT_GT(accelerated, 0u);
   EXPECT_EQ(seed, accelerated);
+}
+
+// `count` balls of radius 0.01..0.06 in and around the unit domain: a quarter centred exactly on
+// points of the grid of spacing 1/grid, some of those on the domain's faces (the lattice's
+// boundary), some centres outside the domain (their supports reach in), the rest anywhere.
+FrameInput random_balls(std::uint32_t count, std::uint32_t seed, int grid) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<float> anywhere(-0.05f, 1.05f), radius(0.01f, 0.06f);
+  std::uniform_int_distribution<int> lattice_index(0, grid);
+  const float h = 1.0f / static_cast<float>(grid);
+  std::vector<wire::Particle> particles;
+  for (std::uint32_t n = 0; n < count; ++n) {
+    std::array<float, 3> c{anywhere(random), anywhere(random), anywhere(random)};
+    if (n % 4 == 0) {
+      for (float& x : c) x = static_cast<float>(lattice_index(random)) * h;
+    }
+    if (n % 8 == 0) c[n % 3] = (n / 8) % 2 == 0 ? 0.0f : 1.0f;
+    particles.emplace_back(c[0], c[1], c[2], radius(random));
+  }
+  FrameInput input;
+  input.scene.particle_count = count;
+  input.bytes = encode_frame(FrameHeader{seed, 0.0, 0}, particles);
+  if (verify_message(input.bytes->bytes(), ParserLimits{kMaxServerMessageBytes, 64, 1u << 20}).status == ParseStatus::good) {
+    input.frame = message_root(input.bytes->bytes())->payload_as_Frame();
+  }
+  return input;
+}
+
+// The bound: |gpu - cpu| <= 1e-6 max(|cpu|, 1) for values, 1 being the field's scale (a
+// compact ball is 1 at its centre; the iso levels are 0.2..0.8). Both passes add the same terms in
+// the same order with the same float operations, so on an IEEE device they agree bit for bit; a
+// GPU whose division or square root is off by a few ulps moves each term by ~1e-7 of itself, and
+// the terms are all positive, so the sum stays within a few 1e-7 of the scale. A gradient is a
+// difference of two such values over a run >= h, so it may move by 2e-6 of the local value scale
+// over h: |gpu - cpu| <= 1e-6 max(|g_cpu|, 2 max(1, |v| at the point and its 6 neighbours) / h).
+TEST_F(RendererGl, ComputeFieldEqualsTheCpuFieldAtEveryLatticePoint) {
+  const int grid = 40;
+  const FrameInput input = random_balls(300, 7, grid);
+  ASSERT_NE(input.frame, nullptr);
+  for (surface::FieldKind kind :
+       {surface::FieldKind::compact, surface::FieldKind::inverse_square, surface::FieldKind::inverse_linear}) {
+    SCOPED_TRACE(surface::field_kind_name(kind));
+    renderer().set_scene(input.scene);
+    renderer().settings().field.kind = kind;
+    renderer().settings().grid = grid;
+    renderer().settings().field_pass = FieldPass::cpu;
+    renderer().update(*input.frame);
+    const surface::LatticeGeometry geometry = renderer().field_geometry();
+    const std::vector<float> cpu = renderer().read_field_texels();
+    const std::vector<std::uint32_t> cpu_cells = renderer().read_active_cells();
+    renderer().settings().field_pass = FieldPass::compute;
+    renderer().refresh();
+    const std::vector<float> gpu = renderer().read_field_texels();
+    ASSERT_EQ(renderer().field_geometry().points, geometry.points);
+    ASSERT_EQ(renderer().field_geometry().origin, geometry.origin);
+    ASSERT_EQ(renderer().field_geometry().spacing, geometry.spacing);
+    ASSERT_EQ(gpu.size(), cpu.size());
+    const auto p = geometry.points;
+    ASSERT_GT(p[0] * p[1] * p[2], 30 * 30 * 30);  // the balls outside widen it to the whole domain
+    const auto at = [&](int i, int j, int k) {
+      return 4 * (static_cast<std::size_t>(i) +
+                  static_cast<std::size_t>(p[0]) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(p[1]) * static_cast<std::size_t>(k)));
+    };
+    std::size_t value_failures = 0, gradient_failures = 0, inside = 0;
+    double worst_value = 0, worst_gradient = 0;
+    for (int k = 0; k < p[2]; ++k) {
+      for (int j = 0; j < p[1]; ++j) {
+        for (int i = 0; i < p[0]; ++i) {
+          const std::size_t t = at(i, j, k);
+          const double v = cpu[t];
+          inside += v >= renderer().settings().iso_level ? 1 : 0;
+          const double value_error = std::abs(static_cast<double>(gpu[t]) - v);
+          worst_value = std::max(worst_value, value_error / std::max(std::abs(v), 1.0));
+          value_failures += value_error <= 1e-6 * std::max(std::abs(v), 1.0) ? 0 : 1;
+          double local = std::max(1.0, std::abs(v));
+          for (int a = 0; a < 3; ++a) {
+            for (int step : {-1, 1}) {
+              std::array<int, 3> q{i, j, k};
+              q[static_cast<std::size_t>(a)] = std::clamp(q[static_cast<std::size_t>(a)] + step, 0, p[static_cast<std::size_t>(a)] - 1);
+              local = std::max(local, static_cast<double>(std::abs(cpu[at(q[0], q[1], q[2])])));
+            }
+          }
+          for (std::size_t c = 1; c < 4; ++c) {
+            const double g = cpu[t + c];
+            const double scale = std::max(std::abs(g), 2.0 * local / static_cast<double>(geometry.spacing));
+            const double error = std::abs(static_cast<double>(gpu[t + c]) - g);
+            worst_gradient = std::max(worst_gradient, error / scale);
+            gradient_failures += error <= 1e-6 * scale ? 0 : 1;
+          }
+        }
+      }
+    }
+    EXPECT_GT(inside, 1000u);  // the field crosses the iso level: a real surface
+    EXPECT_EQ(value_failures, 0u) << "worst relative value error " << worst_value;
+    EXPECT_EQ(gradient_failures, 0u) << "worst relative gradient error " << worst_gradient;
+    char worst[96];
+    std::snprintf(worst, sizeof worst, "value %.3g, gradient %.3g (relative to the bounds' scales)", worst_value, worst_gradient);
+    RecordProperty(std::string("worst_error_") + surface::field_kind_name(kind), worst);
+    // The GPU's compaction lists the same cells in the same (ascending) order.
+    EXPECT_EQ(renderer().read_active_cells(), cpu_cells);
+    EXPECT_EQ(renderer().stats().active_cells, cpu_cells.size());
+  }
+}
+
+TEST_F(RendererGl, ComputeFieldPassTrianglesEqualTheCpuReference) {
+  const SyntheticFrameSource source(40);
+  const FrameInput input = source.frame_at(5);
+  load(input, Pipeline::accelerated, 48, FieldPass::cpu);
+  const surface::FieldLattice lattice = renderer().lattice();
+  const surface::TriangleMesh reference = surface::extract_isosurface(lattice, renderer().settings().iso_level);
+  ASSERT_GT(reference.triangle_count(), 1000u);
+  load(input, Pipeline::accelerated, 48, FieldPass::compute);
+  EXPECT_TRUE(renderer().lattice().empty());  // the CPU never held this field
+  const auto captured = renderer().capture_triangles();
+  ASSERT_EQ(captured.size(), reference.indices.size());
+  EXPECT_EQ(renderer().stats().triangles, reference.triangle_count());
+  double worst_position = 0, worst_normal = 0;
+  for (std::size_t i = 0; i < captured.size(); ++i) {
+    const auto& p = reference.vertices[reference.indices[i]];
+    const auto& n = reference.normals[reference.indices[i]];
+    for (std::size_t a = 0; a < 3; ++a) {
+      worst_position = std::max(worst_position, static_cast<double>(std::abs(captured[i].position[a] - p[a])));
+      worst_normal = std::max(worst_normal, static_cast<double>(std::abs(captured[i].normal[a] - n[a])));
+    }
+  }
+  EXPECT_LE(worst_position, 1e-5);  // the unit box
+  EXPECT_LE(worst_normal, 1e-3);
+  // A frame without balls (no lattice at all) draws nothing; one tiny ball as many cells as the CPU.
+  const SyntheticFrameSource empty(0);
+  load(empty.frame_at(0), Pipeline::accelerated, 40, FieldPass::compute);
+  EXPECT_TRUE(renderer().field_geometry().empty());
+  EXPECT_EQ(renderer().stats().active_cells, 0u);
+  EXPECT_EQ(renderer().stats().triangles, 0u);
+  EXPECT_TRUE(renderer().capture_triangles().empty());
+  const SyntheticFrameSource tiny(1, 0.0005f);
+  load(tiny.frame_at(0), Pipeline::accelerated, 40, FieldPass::cpu);
+  const FrameStats cpu = renderer().stats();
+  load(tiny.frame_at(0), Pipeline::accelerated, 40, FieldPass::compute);
+  EXPECT_EQ(renderer().stats().active_cells, cpu.active_cells);
+  EXPECT_EQ(renderer().stats().triangles, cpu.triangles);
+  EXPECT_EQ(renderer().capture_triangles().size(), 3 * cpu.triangles);
+}
+
+TEST_F(RendererGl, ComputeFieldPassDrawsTheSameImage) {
+  SyntheticFrameSource source(100);
+  OffscreenTarget target(320, 240);
+  ASSERT_TRUE(target.complete());
+  OrbitCamera camera;
+  camera.frame_box({0, 0, 0}, {1, 1, 1});
+  const FrameInput input = source.frame_at(30);
+  load(input, Pipeline::accelerated, 40, FieldPass::cpu);
+  target.bind();
+  renderer().draw(camera, 320, 240);
+  const auto cpu = target.read_rgba();
+  load(input, Pipeline::accelerated, 40, FieldPass::compute);
+  target.bind();
+  renderer().draw(camera, 320, 240);
+  EXPECT_EQ(target.read_rgba(), cpu);
 }
 
 double fluid_coverage(const std::vector<std::uint8_t>& rgba) {
