@@ -5,7 +5,7 @@
 // ascending order, as the CPU lists it.
 layout(local_size_x = 64, local_size_y = 1, local_size_z = 1) in;
 
-layout(std430, binding = 3) readonly buffer Values { float values[]; };
+uniform samplerBuffer value_texture;  // R32F over the value buffer (see field_value.comp)
 layout(std430, binding = 4) buffer RowCells { uint row_cells[]; };  // counts, then offsets
 layout(std430, binding = 5) writeonly buffer Cells { uint cells[]; };
 layout(std430, binding = 6) readonly buffer TriangleCounts { uint triangle_count[256]; };
@@ -21,7 +21,7 @@ uniform ivec3 lattice_points;
 uniform float iso_level;
 
 int inside(int i, int j, int k) {
-  float v = values[uint(i) + uint(lattice_points.x) * (uint(j) + uint(lattice_points.y) * uint(k))];
+  float v = texelFetch(value_texture, i + lattice_points.x * (j + lattice_points.y * k)).r;
   return v >= iso_level ? 1 : 0;
 }
 

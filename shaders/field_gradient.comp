@@ -3,14 +3,14 @@
 // one-sided on the faces, zero along an axis of one point.
 layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
 
-layout(std430, binding = 3) readonly buffer Values { float values[]; };
+uniform samplerBuffer value_texture;  // R32F over the value buffer (see field_value.comp)
 layout(rgba32f, binding = 0) uniform writeonly image3D field_image;
 
 uniform ivec3 lattice_points;
 uniform float lattice_spacing;
 
 float value_at(ivec3 p) {
-  return values[uint(p.x) + uint(lattice_points.x) * (uint(p.y) + uint(lattice_points.y) * uint(p.z))];
+  return texelFetch(value_texture, p.x + lattice_points.x * (p.y + lattice_points.y * p.z)).r;
 }
 
 void main() {

@@ -6,9 +6,11 @@
 // The outermost layer is zero (the surface closes at the lattice's faces), as on the CPU.
 layout(local_size_x = FIELD_SEGMENT, local_size_y = FIELD_ROWS_PER_GROUP, local_size_z = 1) in;
 
-layout(std430, binding = 0) readonly buffer Balls { vec4 balls[]; };          // x, y, z, a
-layout(std430, binding = 1) readonly buffer BinStarts { uint bin_start[]; };  // bins + 1
-layout(std430, binding = 2) readonly buffer BinBalls { uint bin_ball[]; };
+// Read through buffer textures, not SSBOs: llvmpipe fetches texels for 8 lanes at once but loads
+// SSBO words lane by lane (measured: docs/performance/render.md).
+uniform samplerBuffer ball_texture;       // RGBA32F: x, y, z, a
+uniform usamplerBuffer bin_start_texture;  // R32UI: bins + 1
+uniform usamplerBuffer bin_ball_texture;   // R32UI: ball indices, bin after bin
 layout(std430, binding = 3) writeonly buffer Values { float values[]; };
 
 uniform ivec3 lattice_points;
@@ -30,10 +32,10 @@ void main() {
   precise float y = lattice_origin.y + float(p.y) * h;
   precise float z = lattice_origin.z + float(p.z) * h;
   uint bin = uint(p.x / FIELD_SEGMENT) + uint(segments_per_row) * (uint(p.y) + uint(lattice_points.y) * uint(p.z));
-  uint end = bin_start[bin + 1u];
+  uint end = texelFetch(bin_start_texture, int(bin + 1u)).r;
   precise float sum = 0.0;
-  for (uint n = bin_start[bin]; n < end; ++n) {
-    vec4 b = balls[bin_ball[n]];
+  for (uint n = texelFetch(bin_start_texture, int(bin)).r; n < end; ++n) {
+    vec4 b = texelFetch(ball_texture, int(texelFetch(bin_ball_texture, int(n)).r));
     // The ball's points along the row, as splat_plane computes them.
     precise float r = field_support_scale * b.w;
     precise float lo = (b.x - r - lattice_origin.x) / h;

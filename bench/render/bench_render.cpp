@@ -90,9 +90,11 @@ int main(int argc, char** argv) {
       for (const std::string& pass : field_passes) variants.emplace_back(pipeline_name, pass);
     }
   }
-  for (const auto& [pipeline_name, field_pass_name] : variants) {
-    for (std::uint32_t n : balls) {
-      for (int grid : grids) {
+  // Cases outside, variants inside: on a shared machine the variants of one case run back to
+  // back under the same load. The table lists them variant by variant.
+  for (std::uint32_t n : balls) {
+    for (int grid : grids) {
+      for (const auto& [pipeline_name, field_pass_name] : variants) {
         Row row{pipeline_name, field_pass_name, n, grid};
         render::Pipeline pipeline{};
         (void)render::parse_pipeline(pipeline_name, pipeline);
@@ -145,6 +147,12 @@ int main(int argc, char** argv) {
       }
     }
   }
+  std::stable_sort(rows.begin(), rows.end(), [&](const Row& a, const Row& b) {
+    const auto rank = [&](const Row& r) {
+      return std::find(variants.begin(), variants.end(), std::pair{r.pipeline, r.field_pass}) - variants.begin();
+    };
+    return rank(a) < rank(b);
+  });
   if (json) {
     nlohmann::json out;
     out["renderer"] = context->renderer_name();

@@ -84,6 +84,9 @@ ComputeField::ComputeField(gl::Program value, gl::Program gradient, gl::Program 
   glNamedBufferStorage(draw_command_buffer_.name(), sizeof kEmptyDrawCommand, kEmptyDrawCommand.data(),
                        GL_DYNAMIC_STORAGE_BIT);
   glNamedBufferData(cell_buffer_.name(), 4, nullptr, GL_DYNAMIC_COPY);
+  glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &max_storage_block_bytes_);
+  glGetInteger64v(GL_MAX_TEXTURE_BUFFER_SIZE, &max_texture_buffer_texels_);
+  glGetInteger64v(GL_MAX_3D_TEXTURE_SIZE, &max_3d_texture_size_);
   glVertexArrayVertexBuffer(cell_vao_.name(), 0, cell_buffer_.name(), 0, sizeof(std::uint32_t));
   glVertexArrayAttribIFormat(cell_vao_.name(), 0, 1, GL_UNSIGNED_INT, 0);
   glVertexArrayAttribBinding(cell_vao_.name(), 0, 0);
@@ -143,14 +146,28 @@ void ComputeField::build_bins(std::span<const surface::Metaball> balls, const su
   for (int k = 0; k < nz; ++k) for_each_bin(k, [&](std::size_t bin, std::uint32_t bi) { bin_ball_[cursor[bin]++] = bi; });
 }
 
-double ComputeField::evaluate(std::span<const surface::Metaball> balls, const surface::FieldFunction& field,
-                              const surface::LatticeGeometry& geometry) {
-  geometry_ = geometry;
+bool ComputeField::fits(const surface::LatticeGeometry& geometry) const {
+  const auto p = geometry.points;
+  const auto points = static_cast<GLint64>(p[0]) * p[1] * p[2];
+  return points <= max_texture_buffer_texels_ && points * 4 <= max_storage_block_bytes_ &&
+         std::max({p[0], p[1], p[2]}) <= max_3d_texture_size_;
+}
+
+bool ComputeField::evaluate(std::span<const surface::Metaball> balls, const surface::FieldFunction& field,
+                            const surface::LatticeGeometry& geometry, double& upload_ms) {
+  upload_ms = 0;
   active_cells_ = 0;
   triangles_ = 0;
-  if (geometry_.empty()) return 0;
+  if (!fits(geometry) || static_cast<GLint64>(balls.size()) > max_texture_buffer_texels_) return false;
+  geometry_ = geometry;
+  if (geometry_.empty()) return true;
   const auto p = geometry_.points;
   build_bins(balls, field);
+  if (static_cast<GLint64>(bin_start_.size()) > max_texture_buffer_texels_ ||
+      static_cast<GLint64>(bin_ball_.size()) > max_texture_buffer_texels_) {
+    geometry_ = {};
+    return false;
+  }
 
   const auto upload_start = std::chrono::steady_clock::now();
   const auto ball_bytes = static_cast<GLsizeiptr>(balls.size_bytes());
@@ -158,8 +175,7 @@ double ComputeField::evaluate(std::span<const surface::Metaball> balls, const su
   if (ball_bytes > 0) glNamedBufferSubData(ball_buffer_.name(), 0, ball_bytes, balls.data());
   upload(bin_start_buffer_, bin_start_);
   upload(bin_ball_buffer_, bin_ball_);
-  const double upload_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - upload_start).count();
+  upload_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - upload_start).count();
 
   const std::size_t points = static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]) * static_cast<std::size_t>(p[2]);
   if (points > value_capacity_) {
@@ -175,11 +191,19 @@ double ComputeField::evaluate(std::span<const surface::Metaball> balls, const su
     glTextureParameteri(field_texture_.name(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   }
 
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, ball_buffer_.name());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, bin_start_buffer_.name());
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, bin_ball_buffer_.name());
+  glTextureBuffer(ball_texture_.name(), GL_RGBA32F, ball_buffer_.name());
+  glTextureBuffer(bin_start_texture_.name(), GL_R32UI, bin_start_buffer_.name());
+  glTextureBuffer(bin_ball_texture_.name(), GL_R32UI, bin_ball_buffer_.name());
+  glTextureBuffer(value_texture_.name(), GL_R32F, value_buffer_.name());
+  glBindTextureUnit(0, value_texture_.name());
+  glBindTextureUnit(1, ball_texture_.name());
+  glBindTextureUnit(2, bin_start_texture_.name());
+  glBindTextureUnit(3, bin_ball_texture_.name());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, value_buffer_.name());
   value_program_.use();
+  glUniform1i(value_program_.uniform("ball_texture"), 1);
+  glUniform1i(value_program_.uniform("bin_start_texture"), 2);
+  glUniform1i(value_program_.uniform("bin_ball_texture"), 3);
   glUniform3i(value_program_.uniform("lattice_points"), p[0], p[1], p[2]);
   glUniform3f(value_program_.uniform("lattice_origin"), geometry_.origin[0], geometry_.origin[1], geometry_.origin[2]);
   glUniform1f(value_program_.uniform("lattice_spacing"), geometry_.spacing);
@@ -190,6 +214,7 @@ double ComputeField::evaluate(std::span<const surface::Metaball> balls, const su
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
 
   gradient_program_.use();
+  glUniform1i(gradient_program_.uniform("value_texture"), 0);
   glUniform3i(gradient_program_.uniform("lattice_points"), p[0], p[1], p[2]);
   glUniform1f(gradient_program_.uniform("lattice_spacing"), geometry_.spacing);
   glBindImageTexture(0, field_texture_.name(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_RGBA32F);
@@ -198,7 +223,7 @@ double ComputeField::evaluate(std::span<const surface::Metaball> balls, const su
   glBindImageTexture(0, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glUseProgram(0);
   glFinish();
-  return upload_ms;
+  return true;
 }
 
 void ComputeField::list_active_cells(float iso_level) {
@@ -219,7 +244,7 @@ void ComputeField::list_active_cells(float iso_level) {
     glNamedBufferData(row_cells_buffer_.name(), static_cast<GLsizeiptr>(row_capacity_ * sizeof(std::uint32_t)), nullptr,
                       GL_DYNAMIC_COPY);
   }
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, value_buffer_.name());
+  glBindTextureUnit(0, value_texture_.name());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, row_cells_buffer_.name());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, cell_buffer_.name());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, triangle_count_buffer_.name());
@@ -228,6 +253,7 @@ void ComputeField::list_active_cells(float iso_level) {
     program->use();
     glUniform3i(program->uniform("lattice_points"), p[0], p[1], p[2]);
     glUniform1f(program->uniform("iso_level"), iso_level);
+    glUniform1i(program->uniform("value_texture"), 0);
   }
   count_program_.use();
   glDispatchCompute(groups(rows, kCellRowsPerGroup), 1, 1);

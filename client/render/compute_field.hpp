@@ -5,7 +5,8 @@
 ///
 ///  1. CPU: bins. A bin is a segment of kSegmentPoints points of one lattice row (j, k); it lists,
 ///     ascending, the balls whose support reaches the row there (a counting sort, OpenMP over z
-///     planes). Uploaded with the balls as SSBOs.
+///     planes). Uploaded with the balls; the shaders read them, and the values, through buffer
+///     textures (llvmpipe gathers texels 8 lanes at a time but loads SSBO words lane by lane).
 ///  2. field_value.comp: each point sums its bin's balls in that order — the terms and the order
 ///     of FieldLattice::sample's splatting — into an SSBO of values (outer layer zero).
 ///  3. field_gradient.comp: value + FieldLattice::gradient's differences into the RGBA32F 3D
@@ -40,11 +41,15 @@ class ComputeField {
   /// `version_header` is the renderer's `#version` line and defines.
   [[nodiscard]] static std::unique_ptr<ComputeField> create(std::string_view version_header, std::string& error);
 
-  /// Evaluates the field of `balls` at the points of `geometry` into texture(); returns the
-  /// milliseconds of it spent uploading balls and bins (the rest is binning and the dispatches).
-  /// Waits for the GPU to finish, so the caller's timing is the pass's.
-  double evaluate(std::span<const surface::Metaball> balls, const surface::FieldFunction& field,
-                  const surface::LatticeGeometry& geometry);
+  /// Whether the device's buffer and texture limits hold a lattice of `geometry` (llvmpipe:
+  /// 128 MiB per SSBO, i.e. 32 M points, about a 320^3 lattice).
+  [[nodiscard]] bool fits(const surface::LatticeGeometry& geometry) const;
+  /// Evaluates the field of `balls` at the points of `geometry` into texture(); `upload_ms` is
+  /// the part spent uploading balls and bins (the rest: binning and the dispatches). Waits for
+  /// the GPU to finish, so the caller's timing is the pass's. False, with nothing done, when the
+  /// lattice or the bins exceed the device's limits (the caller falls back to the CPU pass).
+  [[nodiscard]] bool evaluate(std::span<const surface::Metaball> balls, const surface::FieldFunction& field,
+                              const surface::LatticeGeometry& geometry, double& upload_ms);
   /// Lists the active cells of the evaluated field at `iso_level` for draw_active_cells() and
   /// reads back their count and the triangles they make.
   void list_active_cells(float iso_level);
@@ -78,6 +83,13 @@ class ComputeField {
   gl::Buffer draw_command_buffer_;
   gl::VertexArray cell_vao_;
   gl::Texture field_texture_{GL_TEXTURE_3D};
+  gl::Texture ball_texture_{GL_TEXTURE_BUFFER};
+  gl::Texture bin_start_texture_{GL_TEXTURE_BUFFER};
+  gl::Texture bin_ball_texture_{GL_TEXTURE_BUFFER};
+  gl::Texture value_texture_{GL_TEXTURE_BUFFER};
+  GLint64 max_storage_block_bytes_ = 0;
+  GLint64 max_texture_buffer_texels_ = 0;
+  GLint64 max_3d_texture_size_ = 0;
   std::array<int, 3> texture_capacity_{0, 0, 0};
   std::size_t value_capacity_ = 0;
   std::size_t cell_capacity_ = 0;

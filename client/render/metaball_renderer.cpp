@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include <glm/gtc/type_ptr.hpp>
+#include <spdlog/spdlog.h>
 
 #include "render/compute_field.hpp"
 #include "surface/marching_cubes_table.hpp"
@@ -259,8 +260,18 @@ void MetaballRenderer::compute_field_on_gpu() {
   active_cells_.clear();
   field_geometry_ =
       surface::FieldLattice::covering_geometry(metaballs_, settings_.field, domain, std::max(2, settings_.grid));
+  double upload_ms = 0;
+  if (!compute_field_->evaluate(metaballs_, settings_.field, field_geometry_, upload_ms)) {
+    if (!warned_compute_limits_) {
+      spdlog::warn("the compute field pass exceeds this GL's buffer limits at {}x{}x{} points; using the CPU pass",
+                   field_geometry_.points[0], field_geometry_.points[1], field_geometry_.points[2]);
+      warned_compute_limits_ = true;
+    }
+    compute_field();
+    upload_field();
+    return;
+  }
   field_pass_in_use_ = FieldPass::compute;
-  const double upload_ms = compute_field_->evaluate(metaballs_, settings_.field, field_geometry_);
   stats_.upload_ms += upload_ms;
   stats_.field_ms = ms_since(start) - upload_ms;
   start = std::chrono::steady_clock::now();

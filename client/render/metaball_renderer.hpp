@@ -156,6 +156,7 @@ class MetaballRenderer {
   surface::LatticeGeometry field_geometry_;
   // The pass that made the current field (settings may change before the next refresh).
   FieldPass field_pass_in_use_ = FieldPass::cpu;
+  bool warned_compute_limits_ = false;
   std::vector<std::uint32_t> active_cells_;
   std::vector<float> field_texels_;
   std::vector<std::uint8_t> inside_;
