@@ -211,7 +211,7 @@ bool ComputeField::evaluate(std::span<const surface::Metaball> balls, const surf
   glUniform1i(value_program_.uniform("field_kind"), static_cast<GLint>(field.kind));
   glUniform1f(value_program_.uniform("field_support_scale"), field.support_radius(1.0f));
   glDispatchCompute(static_cast<GLuint>(segments_per_row_), groups(p[1], kRowsPerGroup), static_cast<GLuint>(p[2]));
-  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);  // SSBO writes, read back through the buffer texture
 
   gradient_program_.use();
   glUniform1i(gradient_program_.uniform("value_texture"), 0);
