@@ -22,7 +22,7 @@
 namespace {
 
 constexpr const char* kHelp =
-    "keys: space pause | +/- iso level | [ ] grid | W wireframe | O orbit | R reset camera | "
+    "keys: space pause | +/- iso level | [ ] grid | F field pass (cpu/compute) | W wireframe | O orbit | R reset camera | "
     "S screenshot | left/right seek (replays) | H help | Esc quit; mouse: drag orbit, scroll zoom";
 
 bool save_screenshot(const std::string& path, int width, int height) {
@@ -141,6 +141,12 @@ int main(int argc, char** argv) {
       case GLFW_KEY_KP_SUBTRACT: settings.iso_level /= 1.1f; refresh = true; break;
       case GLFW_KEY_LEFT_BRACKET: settings.grid = std::max(8, settings.grid - 8); refresh = true; break;
       case GLFW_KEY_RIGHT_BRACKET: settings.grid = std::min(512, settings.grid + 8); refresh = true; break;
+      case GLFW_KEY_F:
+        settings.field_pass = settings.field_pass == fluidcast::render::FieldPass::cpu ? fluidcast::render::FieldPass::compute
+                                                                                       : fluidcast::render::FieldPass::cpu;
+        spdlog::info("field pass: {}", fluidcast::render::field_pass_name(settings.field_pass));
+        refresh = true;
+        break;
       case GLFW_KEY_W: settings.wireframe = !settings.wireframe; break;
       case GLFW_KEY_O: camera.orbiting = !camera.orbiting; break;
       case GLFW_KEY_R: camera.reset(); break;

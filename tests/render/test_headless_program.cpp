@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace {
@@ -36,10 +37,33 @@ TEST(HeadlessProgram, WritesPngsStatsAndMeshesForSyntheticFrames) {
   EXPECT_EQ(lines, 4);
 }
 
+std::string file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(HeadlessProgram, BothFieldPassesWriteTheSameImagesAndMeshes) {
+  const auto root = std::filesystem::path(FLUIDCAST_BINARY_DIR) / "test-output" / "headless-field-pass";
+  std::filesystem::remove_all(root);
+  for (const char* pass : {"cpu", "compute"}) {
+    const auto dir = root / pass;
+    ASSERT_EQ(run(std::string("--synthetic 30 --frames 2 --width 160 --height 120 --grid 32 --field-pass ") + pass +
+                  " --png-dir " + dir.string() + " --mesh-out " + (dir / "mesh").string()),
+              0)
+        << pass;
+  }
+  for (const char* file : {"frame_000001.png", "mesh/mesh_000001.ply"}) {
+    const std::string cpu = file_bytes(root / "cpu" / file);
+    EXPECT_GT(cpu.size(), 1000u) << file;
+    EXPECT_EQ(file_bytes(root / "compute" / file), cpu) << file;
+  }
+}
+
 TEST(HeadlessProgram, FailsClearlyWithoutAFrameSourceOrWithBadFlags) {
   EXPECT_NE(run("--frames 1"), 0);
   EXPECT_NE(run("--synthetic 10 --grid 0"), 0);
   EXPECT_NE(run("--synthetic 10 --pipeline fastest"), 0);
+  EXPECT_NE(run("--synthetic 10 --field-pass gpu"), 0);
   EXPECT_NE(run("--synthetic 10 --png-dir /proc/forbidden/dir"), 0);
 }
 
