@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   int grid = 80;
   std::string pipeline_name = "accelerated";
   std::string marching_cubes_name = "auto";
+  std::string field_pass_option = fluidcast::render::field_pass_name(fluidcast::render::RenderSettings{}.field_pass);
   std::string field_name;
   float iso_level = -1;
   std::string stats_json;
@@ -98,6 +99,8 @@ int main(int argc, char** argv) {
                  "Where the accelerated pipeline runs marching cubes: geometry (shader, every draw), compute (shader, once "
                  "per frame) or auto (compute on llvmpipe, where it is faster; geometry elsewhere)")
       ->check(CLI::IsMember({"auto", "geometry", "compute"}));
+  app.add_option("--field-pass", field_pass_option, "The accelerated pipeline's field pass: cpu or compute (shaders)")
+      ->check(CLI::IsMember({"cpu", "compute"}))->capture_default_str();
   app.add_option("--field", field_name, "compact, inverse_square or inverse_linear (default: the scene's)")
       ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
   app.add_option("--iso", iso_level, "Iso level (default: the scene's)");
@@ -189,6 +192,7 @@ int main(int argc, char** argv) {
       renderer->settings().grid = grid;
       (void)fluidcast::render::parse_pipeline(pipeline_name, renderer->settings().pipeline);
       (void)fluidcast::render::parse_marching_cubes_stage(marching_cubes_name, renderer->settings().marching_cubes);
+      (void)fluidcast::render::parse_field_pass(field_pass_option, renderer->settings().field_pass);
       const auto& d = scene.domain;
       camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
       have_scene = true;

@@ -22,7 +22,7 @@
 namespace {
 
 constexpr const char* kHelp =
-    "keys: space pause | +/- iso level | [ ] grid | W wireframe | O orbit | R reset camera | "
+    "keys: space pause | +/- iso level | [ ] grid | F field pass (cpu/compute) | W wireframe | O orbit | R reset camera | "
     "S screenshot | left/right seek (replays) | H help | Esc quit; mouse: drag orbit, scroll zoom";
 
 bool save_screenshot(const std::string& path, int width, int height) {
@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   int grid = 80;
   std::string pipeline_name = "accelerated";
   std::string marching_cubes_name = "auto";
+  std::string field_pass_option = fluidcast::render::field_pass_name(fluidcast::render::RenderSettings{}.field_pass);
   std::string field_name;
   int frames = 0;
   std::string screenshot = "fluidcast-screenshot.png";
@@ -75,6 +76,8 @@ int main(int argc, char** argv) {
                  "Where the accelerated pipeline runs marching cubes: geometry (shader, every draw), compute (shader, once "
                  "per frame) or auto (compute on llvmpipe, where it is faster; geometry elsewhere)")
       ->check(CLI::IsMember({"auto", "geometry", "compute"}));
+  app.add_option("--field-pass", field_pass_option, "The accelerated pipeline's field pass: cpu or compute (shaders)")
+      ->check(CLI::IsMember({"cpu", "compute"}))->capture_default_str();
   app.add_option("--field", field_name, "compact, inverse_square or inverse_linear (default: the scene's)")
       ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
   app.add_option("--frames", frames, "Exit after N rendered frames (0: run until closed)")->check(CLI::Range(0, 100'000'000));
@@ -143,6 +146,12 @@ int main(int argc, char** argv) {
       case GLFW_KEY_KP_SUBTRACT: settings.iso_level /= 1.1f; refresh = true; break;
       case GLFW_KEY_LEFT_BRACKET: settings.grid = std::max(8, settings.grid - 8); refresh = true; break;
       case GLFW_KEY_RIGHT_BRACKET: settings.grid = std::min(512, settings.grid + 8); refresh = true; break;
+      case GLFW_KEY_F:
+        settings.field_pass = settings.field_pass == fluidcast::render::FieldPass::cpu ? fluidcast::render::FieldPass::compute
+                                                                                       : fluidcast::render::FieldPass::cpu;
+        spdlog::info("field pass: {}", fluidcast::render::field_pass_name(settings.field_pass));
+        refresh = true;
+        break;
       case GLFW_KEY_W: settings.wireframe = !settings.wireframe; break;
       case GLFW_KEY_O: camera.orbiting = !camera.orbiting; break;
       case GLFW_KEY_R: camera.reset(); break;
@@ -175,6 +184,7 @@ int main(int argc, char** argv) {
           renderer->settings().grid = grid;
           (void)fluidcast::render::parse_pipeline(pipeline_name, renderer->settings().pipeline);
           (void)fluidcast::render::parse_marching_cubes_stage(marching_cubes_name, renderer->settings().marching_cubes);
+          (void)fluidcast::render::parse_field_pass(field_pass_option, renderer->settings().field_pass);
           const auto& d = scene.domain;
           camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
           have_scene = true;

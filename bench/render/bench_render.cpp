@@ -1,14 +1,18 @@
-// fluidcast-bench-render: ms per frame of the accelerated and seed pipelines for synthetic
-// frames, split into upload, field, active cells, marching cubes (geometry shader with the
-// rasterizer off) and shading (the rest of the full draw); medians over --frames frames. The CPU
-// columns are load-independent measures of work: the calling thread's CPU time in the full draw
-// (llvmpipe's vertex, geometry and setup stages run there, serially) and the whole process's CPU
-// time for the frame (update and full draw, every thread).
+// fluidcast-bench-render: ms per frame of the accelerated pipeline (with each field pass: CPU or
+// compute shaders, and each marching-cubes stage: geometry or compute shader) and the seed
+// pipeline for synthetic frames, split into upload, field, active cells, marching cubes (the
+// geometry shader with the rasterizer off, or the compute stage's dispatch) and shading (the rest
+// of the full draw); medians over --frames frames. The CPU columns are load-independent measures
+// of work: the calling thread's CPU time in the full draw (llvmpipe's vertex, geometry and setup
+// stages run there, serially) and the whole process's CPU time for the frame (update and full
+// draw, every thread; run with OMP_WAIT_POLICY=passive so that idle OpenMP threads do not spin).
 #include <time.h>
 
 #include <algorithm>
+#include <tuple>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -40,6 +44,7 @@ double median(std::vector<double> v) {
 
 struct Row {
   std::string pipeline;
+  std::string field_pass;
   std::string stage;
   std::uint32_t balls = 0;
   int grid = 0;
@@ -57,6 +62,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> balls{100, 1000, 10000, 100000};
   std::vector<int> grids{32, 64, 80, 128};
   std::vector<std::string> pipelines{"accelerated", "seed"};
+  std::vector<std::string> field_passes{"cpu", "compute"};
   std::vector<std::string> stages{"geometry", "compute"};
   int frames = 5;
   int width = 640, height = 480;
@@ -66,8 +72,10 @@ int main(int argc, char** argv) {
   app.add_option("--balls", balls, "Ball counts");
   app.add_option("--grids", grids, "Grid resolutions (cells along the box)");
   app.add_option("--pipelines", pipelines, "Pipelines")->check(CLI::IsMember({"accelerated", "seed"}));
+  app.add_option("--field-passes", field_passes, "The accelerated pipeline's field passes")
+      ->check(CLI::IsMember({"cpu", "compute"}));
   app.add_option("--marching-cubes", stages,
-                 "Marching-cubes stages of the accelerated pipeline: geometry (shader, every draw), compute (shader, once per frame)")
+                 "The accelerated pipeline's marching-cubes stages: geometry (shader, every draw), compute (shader, once per frame)")
       ->check(CLI::IsMember({"geometry", "compute"}));
   app.add_option("--frames", frames, "Measured frames per case (after one warm-up)")->check(CLI::Range(1, 1000));
   app.add_option("--width", width, "Image width");
@@ -93,21 +101,26 @@ int main(int argc, char** argv) {
   render::OrbitCamera camera;
   camera.frame_box({0, 0, 0}, {1, 1, 1});
   std::vector<Row> rows;
-  // (pipeline, marching-cubes stage): the seed pipeline has its own single geometry pass.
-  std::vector<std::pair<std::string, std::string>> variants;
+  using Variant = std::tuple<std::string, std::string, std::string>;  // pipeline, field pass, stage
+  std::vector<Variant> variants;
   for (const std::string& pipeline_name : pipelines) {
     if (pipeline_name == "seed") {
-      variants.emplace_back(pipeline_name, "geometry");
+      variants.emplace_back(pipeline_name, "-", "geometry");
     } else {
-      for (const std::string& stage : stages) variants.emplace_back(pipeline_name, stage);
+      for (const std::string& pass : field_passes)
+        for (const std::string& stage : stages) variants.emplace_back(pipeline_name, pass, stage);
     }
   }
-  for (const auto& [pipeline_name, stage_name] : variants) {
-    for (std::uint32_t n : balls) {
-      for (int grid : grids) {
-        Row row{pipeline_name, stage_name, n, grid};
+  // Cases outside, variants inside: on a shared machine the variants of one case run back to
+  // back under the same load. The table lists them variant by variant.
+  for (std::uint32_t n : balls) {
+    for (int grid : grids) {
+      for (const auto& [pipeline_name, field_pass_name, stage_name] : variants) {
+        Row row{pipeline_name, field_pass_name, stage_name, n, grid};
         render::Pipeline pipeline{};
         (void)render::parse_pipeline(pipeline_name, pipeline);
+        render::FieldPass field_pass = render::FieldPass::cpu;
+        (void)render::parse_field_pass(field_pass_name, field_pass);
         render::MarchingCubesStage stage{};
         (void)render::parse_marching_cubes_stage(stage_name, stage);
         const double evaluations = 8.0 * grid * grid * grid * static_cast<double>(n);
@@ -124,6 +137,7 @@ int main(int argc, char** argv) {
           const auto input = source.frame_at(static_cast<std::uint64_t>(f));
           renderer->set_scene(input.scene);
           renderer->settings().pipeline = pipeline;
+          renderer->settings().field_pass = field_pass;
           renderer->settings().marching_cubes = stage;
           renderer->settings().grid = grid;
           const double process_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
@@ -163,12 +177,18 @@ int main(int argc, char** argv) {
         row.frame_cpu = median(frame_cpu);
         rows.push_back(row);
         if (!json) {
-          std::fprintf(stderr, "  %s (%s) %u balls grid %d: %.1f ms\n", pipeline_name.c_str(), stage_name.c_str(), n, grid,
-                       row.total);
+          std::fprintf(stderr, "  %s/%s/%s %u balls grid %d: %.1f ms\n", pipeline_name.c_str(), field_pass_name.c_str(),
+                       stage_name.c_str(), n, grid, row.total);
         }
       }
     }
   }
+  std::stable_sort(rows.begin(), rows.end(), [&](const Row& a, const Row& b) {
+    const auto rank = [&](const Row& r) {
+      return std::find(variants.begin(), variants.end(), Variant{r.pipeline, r.field_pass, r.stage}) - variants.begin();
+    };
+    return rank(a) < rank(b);
+  });
   if (json) {
     nlohmann::json out;
     out["renderer"] = context->renderer_name();
@@ -176,7 +196,7 @@ int main(int argc, char** argv) {
     out["height"] = height;
     out["frames"] = frames;
     for (const Row& r : rows) {
-      out["cases"].push_back({{"pipeline", r.pipeline}, {"marching_cubes_stage", r.stage}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
+      out["cases"].push_back({{"pipeline", r.pipeline}, {"field_pass", r.field_pass}, {"marching_cubes_stage", r.stage}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
                               {"upload_ms", r.upload}, {"field_ms", r.field}, {"cells_ms", r.cells},
                               {"marching_cubes_ms", r.marching_cubes}, {"shading_ms", r.shading},
                               {"total_ms", r.total}, {"fps", r.total > 0 ? 1000.0 / r.total : 0.0},
@@ -187,17 +207,18 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::printf("renderer: %s, %dx%d, median of %d frames (ms)\n", context->renderer_name().c_str(), width, height, frames);
-  std::printf("| pipeline | marching cubes in | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles | draw cpu, main thread | frame cpu, all threads |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| pipeline | field pass | marching cubes in | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles | draw cpu, main thread | frame cpu, all threads |\n");
+  std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows) {
     if (r.skipped) {
-      std::printf("| %s | %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) |||||||||| \n", r.pipeline.c_str(),
-                  r.stage.c_str(), r.balls, r.grid);
+      std::printf("| %s | %s | %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) |||||||||| \n",
+                  r.pipeline.c_str(), r.field_pass.c_str(), r.stage.c_str(), r.balls, r.grid);
       continue;
     }
-    std::printf("| %s | %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu | %.2f | %.2f |\n",
-                r.pipeline.c_str(), r.stage.c_str(), r.balls, r.grid, r.upload, r.field, r.cells, r.marching_cubes, r.shading, r.total,
-                r.total > 0 ? 1000.0 / r.total : 0.0, r.triangles, r.draw_cpu_main, r.frame_cpu);
+    std::printf("| %s | %s | %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu | %.2f | %.2f |\n",
+                r.pipeline.c_str(), r.field_pass.c_str(), r.stage.c_str(), r.balls, r.grid, r.upload, r.field, r.cells,
+                r.marching_cubes, r.shading, r.total, r.total > 0 ? 1000.0 / r.total : 0.0, r.triangles, r.draw_cpu_main,
+                r.frame_cpu);
   }
   return 0;
 }

@@ -6,7 +6,9 @@
 #include <string_view>
 
 #include <glm/gtc/type_ptr.hpp>
+#include <spdlog/spdlog.h>
 
+#include "render/compute_field.hpp"
 #include "surface/marching_cubes_table.hpp"
 
 namespace fluidcast::embedded {
@@ -74,6 +76,18 @@ bool parse_marching_cubes_stage(const std::string& name, MarchingCubesStage& out
   return true;
 }
 
+bool parse_field_pass(const std::string& name, FieldPass& out) {
+  for (FieldPass pass : {FieldPass::cpu, FieldPass::compute}) {
+    if (name == field_pass_name(pass)) {
+      out = pass;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* field_pass_name(FieldPass pass) { return pass == FieldPass::compute ? "compute" : "cpu"; }
+
 std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
   using gl::ShaderStage;
   const std::string_view header = version_header();
@@ -121,22 +135,26 @@ std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
     error = mesh.error;
     return nullptr;
   }
+  auto compute = ComputeField::create(header, error);
+  if (!compute) return nullptr;
   const auto* renderer_name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const std::string_view name = renderer_name != nullptr ? renderer_name : "";
   const bool software = name.find("llvmpipe") != std::string_view::npos || name.find("softpipe") != std::string_view::npos;
   return std::unique_ptr<MetaballRenderer>(new MetaballRenderer(
       std::move(*accelerated.program), std::move(*seed.program), std::move(*box.program),
-      std::move(*marching_cubes.program), std::move(*mesh.program), software));
+      std::move(*marching_cubes.program), std::move(*mesh.program), software, std::move(compute)));
 }
 
 MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box,
-                                   gl::Program marching_cubes, gl::Program mesh, bool software_renderer)
+                                   gl::Program marching_cubes, gl::Program mesh, bool software_renderer,
+                                   std::unique_ptr<ComputeField> compute)
     : accelerated_program_(std::move(accelerated)),
       seed_program_(std::move(seed)),
       box_program_(std::move(box)),
       marching_cubes_program_(std::move(marching_cubes)),
       mesh_program_(std::move(mesh)),
-      software_renderer_(software_renderer) {
+      software_renderer_(software_renderer),
+      compute_field_(std::move(compute)) {
   const auto texels = surface::marching_cubes_table_texels();
   glTextureStorage2D(table_texture_.name(), 1, GL_RG32UI, 256, 1);
   glTextureSubImage2D(table_texture_.name(), 0, 0, 0, 256, 1, GL_RG_INTEGER, GL_UNSIGNED_INT, texels.data());
@@ -188,14 +206,19 @@ MarchingCubesStage MetaballRenderer::marching_cubes_stage() const {
 }
 
 bool MetaballRenderer::uses_compute_stage() const {
-  return settings_.pipeline == Pipeline::accelerated && marching_cubes_stage() == MarchingCubesStage::compute_shader;
+  // The compute stage places each cell's triangles with the CPU's per-cell counts, so it needs the
+  // CPU field pass; after the compute field pass the geometry shader draws the GPU's cell list.
+  return settings_.pipeline == Pipeline::accelerated && field_pass_in_use_ == FieldPass::cpu &&
+         marching_cubes_stage() == MarchingCubesStage::compute_shader;
 }
 
 void MetaballRenderer::refresh() {
   if (!has_frame_) return;
   mesh_current_ = false;
   stats_.marching_cubes_ms = 0;
-  if (settings_.pipeline == Pipeline::accelerated) {
+  if (settings_.pipeline == Pipeline::accelerated && settings_.field_pass == FieldPass::compute) {
+    compute_field_on_gpu();
+  } else if (settings_.pipeline == Pipeline::accelerated) {
     compute_field();
     upload_field();
     if (uses_compute_stage()) run_marching_cubes();
@@ -261,6 +284,8 @@ void MetaballRenderer::compute_field() {
                              {scene_.domain.max.x, scene_.domain.max.y, scene_.domain.max.z}};
   lattice_ = surface::FieldLattice::covering(metaballs_, settings_.field, domain, std::max(2, settings_.grid));
   lattice_.sample(metaballs_, settings_.field);
+  field_geometry_ = lattice_.geometry();
+  field_pass_in_use_ = FieldPass::cpu;
   // Value and gradient per lattice point (RGBA32F): the geometry shader then reads 8 texels per
   // cell instead of 8 + 48 for central differences of its own.
   {
@@ -344,6 +369,51 @@ void MetaballRenderer::compute_field() {
   stats_.cells_ms = ms_since(start);
 }
 
+void MetaballRenderer::compute_field_on_gpu() {
+  auto start = std::chrono::steady_clock::now();
+  const surface::Aabb domain{{scene_.domain.min.x, scene_.domain.min.y, scene_.domain.min.z},
+                             {scene_.domain.max.x, scene_.domain.max.y, scene_.domain.max.z}};
+  lattice_ = surface::FieldLattice();
+  active_cells_.clear();
+  field_geometry_ =
+      surface::FieldLattice::covering_geometry(metaballs_, settings_.field, domain, std::max(2, settings_.grid));
+  double upload_ms = 0;
+  if (!compute_field_->evaluate(metaballs_, settings_.field, field_geometry_, upload_ms)) {
+    if (!warned_compute_limits_) {
+      spdlog::warn("the compute field pass exceeds this GL's buffer limits at {}x{}x{} points; using the CPU pass",
+                   field_geometry_.points[0], field_geometry_.points[1], field_geometry_.points[2]);
+      warned_compute_limits_ = true;
+    }
+    compute_field();
+    upload_field();
+    return;
+  }
+  field_pass_in_use_ = FieldPass::compute;
+  stats_.upload_ms += upload_ms;
+  stats_.field_ms = ms_since(start) - upload_ms;
+  start = std::chrono::steady_clock::now();
+  compute_field_->list_active_cells(settings_.iso_level);
+  stats_.active_cells = compute_field_->active_cells();
+  stats_.triangles = compute_field_->triangles();
+  stats_.cells_ms = ms_since(start);
+}
+
+std::vector<float> MetaballRenderer::read_field_texels() const {
+  const auto p = field_geometry_.points;
+  std::vector<float> texels;
+  if (!has_frame_ || field_geometry_.empty()) return texels;
+  texels.resize(4 * static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]) * static_cast<std::size_t>(p[2]));
+  const GLuint texture = field_pass_in_use_ == FieldPass::compute ? compute_field_->texture() : field_texture_.name();
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glGetTextureSubImage(texture, 0, 0, 0, 0, p[0], p[1], p[2], GL_RGBA, GL_FLOAT,
+                       static_cast<GLsizei>(texels.size() * sizeof(float)), texels.data());
+  return texels;
+}
+
+std::vector<std::uint32_t> MetaballRenderer::read_active_cells() const {
+  return field_pass_in_use_ == FieldPass::compute ? compute_field_->read_active_cells() : active_cells_;
+}
+
 void MetaballRenderer::upload_field() {
   const auto start = std::chrono::steady_clock::now();
   const auto p = lattice_.points();
@@ -381,13 +451,14 @@ void MetaballRenderer::bind_common(const gl::Program& program, const glm::mat4& 
   glUniform1i(program.uniform("triangle_table"), 0);
   if (&program == &mesh_program_) return;
   if (&program == &accelerated_program_) {
-    glBindTextureUnit(1, field_texture_.name());
+    const bool compute = field_pass_in_use_ == FieldPass::compute;
+    glBindTextureUnit(1, compute ? compute_field_->texture() : field_texture_.name());
     glUniform1i(program.uniform("field_texture"), 1);
-    const auto p = lattice_.points();
-    const auto o = lattice_.origin();
+    const auto p = field_geometry_.points;
+    const auto o = field_geometry_.origin;
     glUniform3i(program.uniform("lattice_points"), p[0], p[1], p[2]);
     glUniform3f(program.uniform("lattice_origin"), o[0], o[1], o[2]);
-    glUniform1f(program.uniform("lattice_spacing"), lattice_.spacing());
+    glUniform1f(program.uniform("lattice_spacing"), field_geometry_.spacing);
   } else {
     const auto cells = seed_cells();
     const Box3f& d = scene_.domain;
@@ -415,6 +486,8 @@ void MetaballRenderer::draw_surface_geometry() {
     if (mesh_vertices_ == 0) return;
     glBindVertexArray(mesh_vao_.name());
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(mesh_vertices_));
+  } else if (settings_.pipeline == Pipeline::accelerated && field_pass_in_use_ == FieldPass::compute) {
+    compute_field_->draw_active_cells();  // the count is the GPU's (glDrawArraysIndirect)
   } else if (settings_.pipeline == Pipeline::accelerated) {
     if (active_cells_.empty()) return;
     glBindVertexArray(cell_vao_.name());
