@@ -34,6 +34,15 @@ namespace {
 /// neighbour order, never on addresses, alignment or the thread count.
 constexpr std::size_t kLanes = 8;
 
+/// The lane loops below vectorise 8 wide with AVX2 and 4 wide with the baseline SSE; a clone per
+/// instruction set, picked at load time, runs the same per-lane arithmetic (no FMA contraction:
+/// "avx2" does not enable FMA), so results are bit-identical on every x86-64 machine.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define FLUIDCAST_SIMD_CLONES [[gnu::target_clones("avx2", "default")]]
+#else
+#define FLUIDCAST_SIMD_CLONES
+#endif
+
 /// Per-thread scratch: candidate distances and compacted neighbour indices.
 struct NeighbourScratch {
   std::vector<float> r2;
@@ -67,7 +76,7 @@ std::size_t candidate_distances(const Grid& grid, const float* px, const float* 
 }
 
 /// sum over candidates of (h^2 - r^2)^3 for r^2 < h^2 (the poly6 sum without its constant).
-float poly6_sum(const float* r2, std::size_t count, float h2) {
+FLUIDCAST_SIMD_CLONES float poly6_sum(const float* r2, std::size_t count, float h2) {
   float lanes[kLanes] = {};
   const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
   for (std::size_t k = 0; k < padded; k += kLanes) {
@@ -228,7 +237,7 @@ struct ForceSums {
 /// Pressure, viscosity and XSPH sums over the compacted neighbours of particle i (padded with i
 /// itself, which contributes nothing since r = 0).
 template <bool kViscous, bool kXsph>
-ForceSums fluid_forces(const ForceInputs& in, std::size_t i, const std::uint32_t* neighbours,
+FLUIDCAST_SIMD_CLONES ForceSums fluid_forces(const ForceInputs& in, std::size_t i, const std::uint32_t* neighbours,
                        std::size_t count) {
   float ax[kLanes] = {}, ay[kLanes] = {}, az[kLanes] = {};
   float cx[kLanes] = {}, cy[kLanes] = {}, cz[kLanes] = {};
