@@ -107,8 +107,13 @@ int main(int argc, char** argv) {
     if (pipeline_name == "seed") {
       variants.emplace_back(pipeline_name, "-", "geometry");
     } else {
-      for (const std::string& pass : field_passes)
-        for (const std::string& stage : stages) variants.emplace_back(pipeline_name, pass, stage);
+      for (const std::string& pass : field_passes) {
+        for (const std::string& stage : stages) {
+          // The compute stage needs the CPU field pass (the renderer would use the geometry shader).
+          if (pass == "compute" && stage == "compute") continue;
+          variants.emplace_back(pipeline_name, pass, stage);
+        }
+      }
     }
   }
   // Cases outside, variants inside: on a shared machine the variants of one case run back to
