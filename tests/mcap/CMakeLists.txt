@@ -3,7 +3,7 @@ add_executable(fluidcast-test-recorder recorder_main.cpp)
 target_link_libraries(fluidcast-test-recorder PRIVATE fluidcast::recording CLI11::CLI11 fmt::fmt fluidcast::warnings)
 
 fluidcast_test(test_frame_recorder SOURCES test_frame_recorder.cpp LIBS fluidcast::recording LABELS mcap)
-fluidcast_test(test_rec_cli SOURCES test_rec_cli.cpp LIBS fluidcast::mcap LABELS mcap)
+fluidcast_test(test_rec_cli SOURCES test_rec_cli.cpp LIBS fluidcast::mcap fluidcast::test_support LABELS mcap)
 add_dependencies(test_rec_cli fluidcast-rec fluidcast-test-recorder)
 
 # The independent reader (@mcap/core from npm, see tests/js) reads a recording this project wrote.

@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,11 +13,13 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "mcap/mcap_error.hpp"
 #include "mcap/mcap_reader.hpp"
 #include "mcap/recording_reader.hpp"
 #include "protocol/message_parser.hpp"
+#include "child_process.hpp"
 
 namespace fluidcast {
 namespace {
@@ -40,16 +40,10 @@ struct ProcessResult {
   std::string output;
 };
 
-ProcessResult run(const std::string& command) {
-  ProcessResult r;
-  std::FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+/// Runs a program to completion (no shell; killed after two minutes so a hang fails the test).
+ProcessResult run(const std::string& program, std::vector<std::string> args) {
+  const auto r = testing::run_program(program, std::move(args), std::chrono::minutes(2));
+  return {r.exit_code, r.output};
 }
 
 std::uint64_t frame_sequence(const mcap::RecordedFrame& f) {
@@ -59,13 +53,8 @@ std::uint64_t frame_sequence(const mcap::RecordedFrame& f) {
 /// Starts the recorder process, waits until it has finished `chunks` chunks, kills it.
 std::filesystem::path killed_recording(const std::string& compression, std::size_t chunks) {
   const auto path = scratch("killed_" + compression + ".mcap");
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execl(kRecorder.c_str(), kRecorder.c_str(), path.c_str(), "--frames", "0", "--keep-going", "--particles", "2000",
-            "--chunk-bytes", "65536", "--compression", compression.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  EXPECT_GT(pid, 0);
+  testing::ChildProcess recorder(kRecorder, {path.string(), "--frames", "0", "--keep-going", "--particles", "2000",
+                                             "--chunk-bytes", "65536", "--compression", compression});
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   std::size_t seen = 0;
   while (std::chrono::steady_clock::now() < deadline) {
@@ -77,10 +66,9 @@ std::filesystem::path killed_recording(const std::string& compression, std::size
     }
     if (seen >= chunks) break;
   }
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the recorder ended before it was killed";
+  recorder.signal(SIGKILL);
+  EXPECT_EQ(recorder.wait_exit(std::chrono::seconds(10)), -SIGKILL)
+      << "the recorder ended before it was killed: " << recorder.output();
   EXPECT_GE(seen, chunks) << "the recorder did not write " << chunks << " chunks in time";
   return path;
 }
@@ -95,17 +83,17 @@ TEST_P(KilledRecorder, RecoverKeepsEveryCompleteFrameAndVerifyAcceptsIt) {
   ASSERT_GE(n, 6u);  // 4 chunks of ~2 frames of 32 KB
   for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(frame_sequence(damaged.read_frame(i)), i) << "a complete frame was lost";
 
-  const ProcessResult verify_killed = run(kRec + " verify " + killed.string());
+  const ProcessResult verify_killed = run(kRec, {"verify", killed.string()});
   EXPECT_EQ(verify_killed.status, 1) << verify_killed.output;
   EXPECT_NE(verify_killed.output.find("not closed"), std::string::npos) << verify_killed.output;
-  const ProcessResult info = run(kRec + " info " + killed.string());
+  const ProcessResult info = run(kRec, {"info", killed.string()});
   EXPECT_EQ(info.status, 0) << info.output;
   EXPECT_NE(info.output.find("NOT closed"), std::string::npos) << info.output;
 
   const auto recovered = scratch("recovered.mcap");
-  const ProcessResult recover = run(kRec + " recover " + killed.string() + " " + recovered.string());
+  const ProcessResult recover = run(kRec, {"recover", killed.string(), recovered.string()});
   ASSERT_EQ(recover.status, 0) << recover.output;
-  const ProcessResult verify = run(kRec + " verify " + recovered.string());
+  const ProcessResult verify = run(kRec, {"verify", recovered.string()});
   EXPECT_EQ(verify.status, 0) << verify.output;
   EXPECT_NE(verify.output.find("OK"), std::string::npos);
 
@@ -126,14 +114,14 @@ INSTANTIATE_TEST_SUITE_P(Compressions, KilledRecorder, ::testing::Values("none",
 
 std::filesystem::path complete_recording(const std::string& name, std::size_t frames) {
   const auto path = scratch(name);
-  const ProcessResult r = run(kRecorder + " " + path.string() + " --frames " + std::to_string(frames) + " --particles 1000 --chunk-bytes 40000");
+  const ProcessResult r = run(kRecorder, {path.string(), "--frames", std::to_string(frames), "--particles", "1000", "--chunk-bytes", "40000"});
   EXPECT_EQ(r.status, 0) << r.output;
   return path;
 }
 
 TEST(RecCli, FlippedByteIsLocatedByVerifyAndInfoStillWorks) {
   const auto path = complete_recording("flip.mcap", 20);
-  EXPECT_EQ(run(kRec + " verify " + path.string()).status, 0);
+  EXPECT_EQ(run(kRec, {"verify", path.string()}).status, 0);
   const mcap::ChunkIndex victim = mcap::McapReader(path).chunk_indexes().at(2);
   {
     std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
@@ -144,10 +132,10 @@ TEST(RecCli, FlippedByteIsLocatedByVerifyAndInfoStillWorks) {
     f.seekp(static_cast<std::streamoff>(victim.chunk_start_offset + victim.chunk_length / 2));
     f.write(&c, 1);
   }
-  const ProcessResult verify = run(kRec + " verify " + path.string());
+  const ProcessResult verify = run(kRec, {"verify", path.string()});
   EXPECT_EQ(verify.status, 1);
   EXPECT_NE(verify.output.find("Chunk at offset " + std::to_string(victim.chunk_start_offset)), std::string::npos) << verify.output;
-  const ProcessResult info = run(kRec + " info " + path.string());
+  const ProcessResult info = run(kRec, {"info", path.string()});
   EXPECT_EQ(info.status, 0) << info.output;
   EXPECT_NE(info.output.find("frames:      20"), std::string::npos) << info.output;
 }
@@ -155,7 +143,7 @@ TEST(RecCli, FlippedByteIsLocatedByVerifyAndInfoStillWorks) {
 TEST(RecCli, CutKeepsExactlyTheFramesInTheRange) {
   const auto path = complete_recording("full.mcap", 30);  // frame i at i/60 s
   const auto cut = scratch("cut.mcap");
-  const ProcessResult r = run(kRec + " cut " + path.string() + " " + cut.string() + " --start 0.1 --end 0.25 --compression lz4");
+  const ProcessResult r = run(kRec, {"cut", path.string(), cut.string(), "--start", "0.1", "--end", "0.25", "--compression", "lz4"});
   ASSERT_EQ(r.status, 0) << r.output;
   mcap::RecordingReader reader(cut);
   // 0.1 s = frame 6, 0.25 s = frame 15
@@ -163,20 +151,20 @@ TEST(RecCli, CutKeepsExactlyTheFramesInTheRange) {
   EXPECT_EQ(frame_sequence(reader.read_frame(0)), 6u);
   EXPECT_EQ(frame_sequence(reader.read_frame(9)), 15u);
   EXPECT_EQ(reader.mcap().chunk_indexes().front().compression, "lz4");
-  EXPECT_EQ(run(kRec + " verify " + cut.string()).status, 0);
+  EXPECT_EQ(run(kRec, {"verify", cut.string()}).status, 0);
 }
 
 TEST(RecCli, BadInputGetsAClearErrorAndExitStatus) {
   const auto missing = scratch("missing.mcap");
-  const ProcessResult r = run(kRec + " info " + missing.string());
+  const ProcessResult r = run(kRec, {"info", missing.string()});
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("cannot open"), std::string::npos) << r.output;
   const auto junk = scratch("junk.mcap");
   std::ofstream(junk) << "this is not an mcap file at all";
-  const ProcessResult v = run(kRec + " verify " + junk.string());
+  const ProcessResult v = run(kRec, {"verify", junk.string()});
   EXPECT_EQ(v.status, 1);
   EXPECT_NE(v.output.find("wrong magic"), std::string::npos) << v.output;
-  EXPECT_NE(run(kRec + " frobnicate x").status, 0);
+  EXPECT_NE(run(kRec, {"frobnicate", "x"}).status, 0);
 }
 
 }  // namespace
