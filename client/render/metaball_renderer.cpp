@@ -249,6 +249,9 @@ void MetaballRenderer::run_marching_cubes() {
     glNamedBufferStorage(mesh_buffer_.name(), static_cast<GLsizeiptr>(mesh_capacity_ * sizeof(CapturedVertex)), nullptr, 0);
     glVertexArrayVertexBuffer(mesh_vao_.name(), 0, mesh_buffer_.name(), 0, sizeof(CapturedVertex));
   }
+  // A fresh store each frame on purpose (here and for the cell list): updating these buffers in
+  // place with glNamedBufferSubData into a grow-only store made llvmpipe's next draw cost up to
+  // ~28 ms more CPU on the calling thread (100 balls, 80^3: 4 -> 32 ms).
   glNamedBufferData(first_vertex_buffer_.name(), static_cast<GLsizeiptr>(first_vertices_.size() * sizeof(std::uint32_t)),
                     first_vertices_.empty() ? nullptr : first_vertices_.data(), GL_STREAM_DRAW);
   if (!active_cells_.empty()) {
@@ -282,7 +285,7 @@ void MetaballRenderer::compute_field() {
   auto start = std::chrono::steady_clock::now();
   const surface::Aabb domain{{scene_.domain.min.x, scene_.domain.min.y, scene_.domain.min.z},
                              {scene_.domain.max.x, scene_.domain.max.y, scene_.domain.max.z}};
-  lattice_ = surface::FieldLattice::covering(metaballs_, settings_.field, domain, std::max(2, settings_.grid));
+  lattice_.reset(surface::FieldLattice::covering_geometry(metaballs_, settings_.field, domain, std::max(2, settings_.grid)));
   lattice_.sample(metaballs_, settings_.field);
   field_geometry_ = lattice_.geometry();
   field_pass_in_use_ = FieldPass::cpu;

@@ -11,6 +11,22 @@ FieldLattice::FieldLattice(std::array<float, 3> origin, float spacing, std::arra
                   static_cast<std::size_t>(points[2]),
               0.0f) {}
 
+void FieldLattice::reset(const LatticeGeometry& geometry) {
+  if (geometry.empty()) {  // an empty lattice, but the storage stays for the next frame
+    origin_ = {0, 0, 0};
+    spacing_ = 1.0f;
+    points_ = {0, 0, 0};
+    values_.clear();
+    return;
+  }
+  origin_ = geometry.origin;
+  spacing_ = geometry.spacing;
+  points_ = geometry.points;
+  values_.assign(static_cast<std::size_t>(points_[0]) * static_cast<std::size_t>(points_[1]) *
+                     static_cast<std::size_t>(points_[2]),
+                 0.0f);
+}
+
 FieldLattice FieldLattice::covering(std::span<const Metaball> balls, const FieldFunction& field,
                                     const Aabb& domain, int cells_per_axis) {
   const LatticeGeometry g = covering_geometry(balls, field, domain, cells_per_axis);

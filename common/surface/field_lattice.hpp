@@ -52,6 +52,11 @@ class FieldLattice {
   void sample(std::span<const Metaball> balls, const FieldFunction& field,
               bool close_boundary = true);
 
+  /// Makes this the zero lattice of `geometry`, keeping the storage: a renderer that re-samples
+  /// every frame then touches no fresh pages (at 128^3 a new 8 MB vector per frame cost more in
+  /// page faults than the sampling itself).
+  void reset(const LatticeGeometry& geometry);
+
   [[nodiscard]] std::array<int, 3> points() const { return points_; }
   [[nodiscard]] std::array<float, 3> origin() const { return origin_; }
   [[nodiscard]] float spacing() const { return spacing_; }

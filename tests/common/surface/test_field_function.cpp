@@ -3,7 +3,11 @@
 
 #include <cmath>
 
+#include <algorithm>
+#include <vector>
+
 #include "surface/field_function.hpp"
+#include "surface/field_lattice.hpp"
 
 namespace fluidcast::surface {
 namespace {
@@ -42,6 +46,36 @@ TEST(FieldFunction, NamesRoundTrip) {
   EXPECT_TRUE(parse_field_kind("inverse_square", k));
   EXPECT_EQ(k, FieldKind::inverse_square);
   EXPECT_FALSE(parse_field_kind("gaussian", k));
+}
+
+}  // namespace
+}  // namespace fluidcast::surface
+
+namespace fluidcast::surface {
+namespace {
+
+// A lattice re-used frame after frame (the renderer's) holds exactly what a fresh one would: the
+// new geometry, zeros before sampling, and after sampling the same values, whatever the previous
+// frame left in the storage.
+TEST(FieldLattice, ResetGivesWhatAFreshLatticeGives) {
+  const FieldFunction field;
+  const std::vector<Metaball> first{{0.3f, 0.4f, 0.5f, 0.1f}, {0.6f, 0.5f, 0.5f, 0.12f}};
+  const std::vector<Metaball> second{{0.7f, 0.2f, 0.3f, 0.08f}};
+  FieldLattice reused = FieldLattice::covering(first, field, Aabb{}, 40);
+  reused.sample(first, field);
+  for (const auto& balls : {second, first, std::vector<Metaball>{}}) {
+    const LatticeGeometry g = FieldLattice::covering_geometry(balls, field, Aabb{}, 40);
+    reused.reset(g);
+    FieldLattice fresh = FieldLattice::covering(balls, field, Aabb{}, 40);
+    ASSERT_EQ(reused.points(), fresh.points());
+    ASSERT_EQ(reused.origin(), fresh.origin());
+    ASSERT_EQ(reused.spacing(), fresh.spacing());
+    ASSERT_EQ(reused.empty(), balls.empty());
+    for (const float v : reused.values()) ASSERT_EQ(v, 0.0f);
+    reused.sample(balls, field);
+    fresh.sample(balls, field);
+    ASSERT_TRUE(std::equal(reused.values().begin(), reused.values().end(), fresh.values().begin(), fresh.values().end()));
+  }
 }
 
 }  // namespace
