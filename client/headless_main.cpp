@@ -17,6 +17,7 @@
 
 #include "app/logging.hpp"
 #include "frame_source_options.hpp"
+#include "render_options.hpp"
 #include "gl/debug_output.hpp"
 #include "platform/egl_context.hpp"
 #include "render/metaball_renderer.hpp"
@@ -76,12 +77,7 @@ int main(int argc, char** argv) {
   std::string png_dir;
   int every = 1;
   int width = 640, height = 480;
-  int grid = 80;
-  std::string pipeline_name = "accelerated";
-  std::string marching_cubes_name = "auto";
-  std::string field_pass_option = fluidcast::render::field_pass_name(fluidcast::render::RenderSettings{}.field_pass);
-  std::string field_name;
-  float iso_level = -1;
+  fluidcast::client::RenderOptions render_options;
   std::string stats_json;
   std::string mesh_out;
   double frame_timeout = 15;
@@ -93,17 +89,7 @@ int main(int argc, char** argv) {
   app.add_option("--every", every, "Write every K-th frame")->check(CLI::Range(1, 1'000'000));
   app.add_option("--width", width, "Image width")->check(CLI::Range(16, 8192));
   app.add_option("--height", height, "Image height")->check(CLI::Range(16, 8192));
-  app.add_option("--grid", grid, "Marching-cubes cells along the domain's longest side")->check(CLI::Range(2, 1024));
-  app.add_option("--pipeline", pipeline_name, "accelerated or seed")->check(CLI::IsMember({"accelerated", "seed"}));
-  app.add_option("--marching-cubes", marching_cubes_name,
-                 "Where the accelerated pipeline runs marching cubes: geometry (shader, every draw), compute (shader, once "
-                 "per frame) or auto (compute on llvmpipe, where it is faster; geometry elsewhere)")
-      ->check(CLI::IsMember({"auto", "geometry", "compute"}));
-  app.add_option("--field-pass", field_pass_option, "The accelerated pipeline's field pass: cpu or compute (shaders)")
-      ->check(CLI::IsMember({"cpu", "compute"}))->capture_default_str();
-  app.add_option("--field", field_name, "compact, inverse_square or inverse_linear (default: the scene's)")
-      ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
-  app.add_option("--iso", iso_level, "Iso level (default: the scene's)");
+  fluidcast::client::add_render_options(app, render_options, /*with_iso=*/true);
   app.add_option("--timeout", frame_timeout, "Give up when no frame arrives for this many seconds")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--video", video, "Also encode the PNGs into this MP4 (needs ffmpeg and --png-dir)");
@@ -185,14 +171,7 @@ int main(int argc, char** argv) {
     if (!have_scene || !(input->scene == scene)) {
       scene = input->scene;
       renderer->set_scene(scene);
-      if (!field_name.empty()) {
-        (void)fluidcast::surface::parse_field_kind(field_name.c_str(), renderer->settings().field.kind);
-      }
-      if (iso_level > 0) renderer->settings().iso_level = iso_level;
-      renderer->settings().grid = grid;
-      (void)fluidcast::render::parse_pipeline(pipeline_name, renderer->settings().pipeline);
-      (void)fluidcast::render::parse_marching_cubes_stage(marching_cubes_name, renderer->settings().marching_cubes);
-      (void)fluidcast::render::parse_field_pass(field_pass_option, renderer->settings().field_pass);
+      fluidcast::client::apply_render_options(render_options, renderer->settings());
       const auto& d = scene.domain;
       camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
       have_scene = true;

@@ -14,6 +14,7 @@
 
 #include "app/logging.hpp"
 #include "frame_source_options.hpp"
+#include "render_options.hpp"
 #include "gl/debug_output.hpp"
 #include "platform/glfw_window.hpp"
 #include "render/metaball_renderer.hpp"
@@ -61,26 +62,13 @@ int main(int argc, char** argv) {
                "(marching cubes in a geometry or compute shader) in a window."};
   std::string log_level = "info";
   fluidcast::client::FrameSourceOptions source_options;
-  int grid = 80;
-  std::string pipeline_name = "accelerated";
-  std::string marching_cubes_name = "auto";
-  std::string field_pass_option = fluidcast::render::field_pass_name(fluidcast::render::RenderSettings{}.field_pass);
-  std::string field_name;
+  fluidcast::client::RenderOptions render_options;
   int frames = 0;
   std::string screenshot = "fluidcast-screenshot.png";
   int width = 960, height = 720;
   fluidcast::app::add_log_level_option(app, log_level);
   fluidcast::client::add_frame_source_options(app, source_options);
-  app.add_option("--grid", grid, "Marching-cubes cells along the domain's longest side")->check(CLI::Range(2, 1024));
-  app.add_option("--pipeline", pipeline_name, "accelerated or seed")->check(CLI::IsMember({"accelerated", "seed"}));
-  app.add_option("--marching-cubes", marching_cubes_name,
-                 "Where the accelerated pipeline runs marching cubes: geometry (shader, every draw), compute (shader, once "
-                 "per frame) or auto (compute on llvmpipe, where it is faster; geometry elsewhere)")
-      ->check(CLI::IsMember({"auto", "geometry", "compute"}));
-  app.add_option("--field-pass", field_pass_option, "The accelerated pipeline's field pass: cpu or compute (shaders)")
-      ->check(CLI::IsMember({"cpu", "compute"}))->capture_default_str();
-  app.add_option("--field", field_name, "compact, inverse_square or inverse_linear (default: the scene's)")
-      ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
+  fluidcast::client::add_render_options(app, render_options, /*with_iso=*/false);
   app.add_option("--frames", frames, "Exit after N rendered frames (0: run until closed)")->check(CLI::Range(0, 100'000'000));
   app.add_option("--screenshot", screenshot, "PNG written with --frames at exit, and by the S key");
   app.add_option("--width", width, "Window width")->check(CLI::Range(64, 8192));
@@ -190,13 +178,7 @@ int main(int argc, char** argv) {
         if (!have_scene || !(input->scene == scene)) {
           scene = input->scene;
           renderer->set_scene(scene);
-          if (!field_name.empty()) {
-            (void)fluidcast::surface::parse_field_kind(field_name.c_str(), renderer->settings().field.kind);
-          }
-          renderer->settings().grid = grid;
-          (void)fluidcast::render::parse_pipeline(pipeline_name, renderer->settings().pipeline);
-          (void)fluidcast::render::parse_marching_cubes_stage(marching_cubes_name, renderer->settings().marching_cubes);
-          (void)fluidcast::render::parse_field_pass(field_pass_option, renderer->settings().field_pass);
+          fluidcast::client::apply_render_options(render_options, renderer->settings());
           const auto& d = scene.domain;
           camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
           have_scene = true;

@@ -1,0 +1,30 @@
+#include "render_options.hpp"
+
+#include "surface/field_function.hpp"
+
+namespace fluidcast::client {
+
+void add_render_options(CLI::App& app, RenderOptions& options, bool with_iso) {
+  app.add_option("--grid", options.grid, "Marching-cubes cells along the domain's longest side")->check(CLI::Range(2, 1024));
+  app.add_option("--pipeline", options.pipeline, "accelerated or seed")->check(CLI::IsMember({"accelerated", "seed"}));
+  app.add_option("--marching-cubes", options.marching_cubes,
+                 "Where the accelerated pipeline runs marching cubes: geometry (shader, every draw), compute (shader, once "
+                 "per frame) or auto (compute on llvmpipe, where it is faster; geometry elsewhere)")
+      ->check(CLI::IsMember({"auto", "geometry", "compute"}));
+  app.add_option("--field-pass", options.field_pass, "The accelerated pipeline's field pass: cpu or compute (shaders)")
+      ->check(CLI::IsMember({"cpu", "compute"}))->capture_default_str();
+  app.add_option("--field", options.field, "compact, inverse_square or inverse_linear (default: the scene's)")
+      ->check(CLI::IsMember({"compact", "inverse_square", "inverse_linear"}));
+  if (with_iso) app.add_option("--iso", options.iso_level, "Iso level (default: the scene's)");
+}
+
+void apply_render_options(const RenderOptions& options, render::RenderSettings& settings) {
+  if (!options.field.empty()) (void)surface::parse_field_kind(options.field.c_str(), settings.field.kind);
+  if (options.iso_level > 0) settings.iso_level = options.iso_level;
+  settings.grid = options.grid;
+  (void)render::parse_pipeline(options.pipeline, settings.pipeline);
+  (void)render::parse_marching_cubes_stage(options.marching_cubes, settings.marching_cubes);
+  (void)render::parse_field_pass(options.field_pass, settings.field_pass);
+}
+
+}  // namespace fluidcast::client

@@ -1,0 +1,29 @@
+#pragma once
+/// The programs' rendering options (--grid, --pipeline, --marching-cubes, --field-pass, --field,
+/// --iso), shared by the viewer and the headless client.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "render/metaball_renderer.hpp"
+
+namespace fluidcast::client {
+
+/// What the user asked for on the command line; empty / negative means "the scene's".
+struct RenderOptions {
+  int grid = 80;
+  std::string pipeline = "accelerated";
+  std::string marching_cubes = "auto";
+  std::string field_pass = render::field_pass_name(render::RenderSettings{}.field_pass);
+  std::string field;
+  float iso_level = -1;
+};
+
+/// Adds --grid, --pipeline, --marching-cubes, --field-pass, --field and, with `with_iso`, --iso.
+void add_render_options(CLI::App& app, RenderOptions& options, bool with_iso);
+
+/// Applies the options over the settings a scene gave (call after MetaballRenderer::set_scene).
+void apply_render_options(const RenderOptions& options, render::RenderSettings& settings);
+
+}  // namespace fluidcast::client
