@@ -109,7 +109,6 @@ void splat_plane(FieldLattice& lattice, std::span<const Metaball> balls,
 
 void FieldLattice::sample(std::span<const Metaball> balls, const FieldFunction& field,
                           bool close_boundary) {
-  std::fill(values_.begin(), values_.end(), 0.0f);
   if (values_.empty()) return;
   const int nz = points_[2];
   // Bucket the balls by the z planes their support reaches, so each plane is one thread's.

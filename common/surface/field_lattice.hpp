@@ -46,8 +46,9 @@ class FieldLattice {
                                                          const FieldFunction& field, const Aabb& domain,
                                                          int cells_per_axis);
 
-  /// Sums every ball's field into the lattice (splatting onto the points inside its support,
-  /// OpenMP over z planes). With `close_boundary` the outermost layer of points is set to zero so
+  /// Sums every ball's field into the lattice's values, which are zero after construction and
+  /// after reset() (splatting onto the points inside its support, OpenMP over z planes): sample
+  /// once per construction or reset. With `close_boundary` the outermost layer of points is set to zero so
   /// the extracted surface is closed where it meets the lattice's faces.
   void sample(std::span<const Metaball> balls, const FieldFunction& field,
               bool close_boundary = true);
