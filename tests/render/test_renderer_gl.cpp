@@ -56,9 +56,46 @@ class RendererGl : public ::testing::Test {
     renderer().update(*input.frame);
   }
 
+  /// Triangles of the same frame through the accelerated and the seed pipeline.
+  struct PipelineTriangles {
+    std::size_t accelerated = 0, seed = 0;
+  };
+  static PipelineTriangles triangles_in_both_pipelines(const FrameInput& input, int grid) {
+    PipelineTriangles out;
+    load(input, Pipeline::accelerated, grid);
+    out.accelerated = renderer().capture_triangles().size() / 3;
+    load(input, Pipeline::seed, grid);
+    out.seed = renderer().capture_triangles().size() / 3;
+    return out;
+  }
+
   static platform::EglContext* context_;
   static MetaballRenderer* renderer_;
 };
+
+using Vertices = std::vector<MetaballRenderer::CapturedVertex>;
+
+/// The reference mesh in the GPU's layout: one vertex per index.
+Vertices unindexed(const surface::TriangleMesh& mesh) {
+  Vertices out;
+  for (const std::uint32_t i : mesh.indices) out.push_back({mesh.vertices[i], mesh.normals[i]});
+  return out;
+}
+
+/// The largest coordinate difference between corresponding vertices (same count).
+struct Deviation {
+  double position = 0, normal = 0;
+};
+Deviation worst_deviation(const Vertices& a, const Vertices& b) {
+  Deviation d;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      d.position = std::max(d.position, static_cast<double>(std::abs(a[i].position[c] - b[i].position[c])));
+      d.normal = std::max(d.normal, static_cast<double>(std::abs(a[i].normal[c] - b[i].normal[c])));
+    }
+  }
+  return d;
+}
 
 platform::EglContext* RendererGl::context_ = nullptr;
 MetaballRenderer* RendererGl::renderer_ = nullptr;
@@ -72,17 +109,9 @@ TEST_F(RendererGl, GeometryShaderTrianglesEqualTheCpuReference) {
   ASSERT_EQ(captured.size(), reference.indices.size());
   EXPECT_EQ(renderer().stats().triangles, reference.triangle_count());
   const float box_size = 1.0f;
-  double worst_position = 0, worst_normal = 0;
-  for (std::size_t i = 0; i < captured.size(); ++i) {
-    const auto& p = reference.vertices[reference.indices[i]];
-    const auto& n = reference.normals[reference.indices[i]];
-    for (std::size_t a = 0; a < 3; ++a) {
-      worst_position = std::max(worst_position, static_cast<double>(std::abs(captured[i].position[a] - p[a])));
-      worst_normal = std::max(worst_normal, static_cast<double>(std::abs(captured[i].normal[a] - n[a])));
-    }
-  }
-  EXPECT_LE(worst_position, 1e-5 * box_size);
-  EXPECT_LE(worst_normal, 1e-3);
+  const Deviation worst = worst_deviation(captured, unindexed(reference));
+  EXPECT_LE(worst.position, 1e-5 * box_size);
+  EXPECT_LE(worst.normal, 1e-3);
 }
 
 // The compute stage runs the same marching-cubes code into a vertex buffer at offsets from the
@@ -99,15 +128,9 @@ TEST_F(RendererGl, ComputeStageTrianglesEqualTheGeometryShaders) {
     ASSERT_GT(geometry.size(), 3000u) << balls << " balls";
     ASSERT_EQ(compute.size(), geometry.size()) << balls << " balls";
     EXPECT_EQ(compute.size() / 3, renderer().stats().triangles);
-    double worst_position = 0, worst_normal = 0;
-    for (std::size_t i = 0; i < compute.size(); ++i) {
-      for (std::size_t a = 0; a < 3; ++a) {
-        worst_position = std::max(worst_position, double(std::abs(compute[i].position[a] - geometry[i].position[a])));
-        worst_normal = std::max(worst_normal, double(std::abs(compute[i].normal[a] - geometry[i].normal[a])));
-      }
-    }
-    EXPECT_LE(worst_position, 1e-6) << balls << " balls";
-    EXPECT_LE(worst_normal, 1e-5) << balls << " balls";
+    const Deviation worst = worst_deviation(compute, geometry);
+    EXPECT_LE(worst.position, 1e-6) << balls << " balls";
+    EXPECT_LE(worst.normal, 1e-5) << balls << " balls";
   }
   // Switching the stage without a new frame rebuilds the mesh from the current lattice.
   const SyntheticFrameSource source(40);
@@ -120,10 +143,7 @@ TEST_F(RendererGl, ComputeStageTrianglesEqualTheGeometryShaders) {
 TEST_F(RendererGl, SeedAndAcceleratedPipelinesGiveTheSameTriangleCount) {
   const SyntheticFrameSource source(12, 0.08f);
   const FrameInput input = source.frame_at(3);
-  load(input, Pipeline::accelerated, 28);
-  const std::size_t accelerated = renderer().capture_triangles().size() / 3;
-  load(input, Pipeline::seed, 28);
-  const std::size_t seed = renderer().capture_triangles().size() / 3;
+  const auto [accelerated, seed] = triangles_in_both_pipelines(input, 28);
   ASSERT_GT(accelerated, 200u);
   EXPECT_EQ(seed, accelerated);
 }
@@ -133,10 +153,7 @@ TEST_F(RendererGl, Q16FramesDrawTheSameSurfaceInBothPipelines) {
   const FrameInput input = source.frame_at(7);
   ASSERT_NE(input.frame->particles_q16(), nullptr);
   ASSERT_GT(input.frame->particles_q16()->size(), 0u);
-  load(input, Pipeline::accelerated, 28);
-  const std::size_t accelerated = renderer().capture_triangles().size() / 3;
-  load(input, Pipeline::seed, 28);
-  const std::size_t seed = renderer().capture_triangles().size() / 3;
+  const auto [accelerated, seed] = triangles_in_both_pipelines(input, 28);
   ASSERT_GT(accelerated, 200u);
   EXPECT_EQ(seed, accelerated);
 }
@@ -146,10 +163,7 @@ TEST_F(RendererGl, MoreParticlesThanTheTextureWidthAreAllSeen) {
   // sum every particle, so it agrees with the CPU field of the accelerated pipeline.
   const SyntheticFrameSource source(20000, 0.03f);
   const FrameInput input = source.frame_at(1);
-  load(input, Pipeline::accelerated, 6);
-  const std::size_t accelerated = renderer().capture_triangles().size() / 3;
-  load(input, Pipeline::seed, 6);
-  const std::size_t seed = renderer().capture_triangles().size() / 3;
+  const auto [accelerated, seed] = triangles_in_both_pipelines(input, 6);
   ASSERT_GT(accelerated, 0u);
   EXPECT_EQ(seed, accelerated);
 }
@@ -268,17 +282,9 @@ TEST_F(RendererGl, ComputeFieldPassTrianglesEqualTheCpuReference) {
   const auto captured = renderer().capture_triangles();
   ASSERT_EQ(captured.size(), reference.indices.size());
   EXPECT_EQ(renderer().stats().triangles, reference.triangle_count());
-  double worst_position = 0, worst_normal = 0;
-  for (std::size_t i = 0; i < captured.size(); ++i) {
-    const auto& p = reference.vertices[reference.indices[i]];
-    const auto& n = reference.normals[reference.indices[i]];
-    for (std::size_t a = 0; a < 3; ++a) {
-      worst_position = std::max(worst_position, static_cast<double>(std::abs(captured[i].position[a] - p[a])));
-      worst_normal = std::max(worst_normal, static_cast<double>(std::abs(captured[i].normal[a] - n[a])));
-    }
-  }
-  EXPECT_LE(worst_position, 1e-5);  // the unit box
-  EXPECT_LE(worst_normal, 1e-3);
+  const Deviation worst = worst_deviation(captured, unindexed(reference));
+  EXPECT_LE(worst.position, 1e-5);  // the unit box
+  EXPECT_LE(worst.normal, 1e-3);
   // A frame without balls (no lattice at all) draws nothing; one tiny ball as many cells as the CPU.
   const SyntheticFrameSource empty(0);
   load(empty.frame_at(0), Pipeline::accelerated, 40, FieldPass::compute);
