@@ -1,0 +1,286 @@
+#include "surface/triangle_soup.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include <omp.h>
+
+#include "surface/marching_cubes_table.hpp"
+
+namespace fluidcast::surface {
+
+namespace {
+
+// n / d and n % d for one d and many n < 2^32, by multiplication: m = ceil(2^32 / d) gives a
+// quotient estimate that is exact or one too big (the error n (m d - 2^32) / (d 2^32) < 1), and
+// the remainder's sign tells which. A hardware division costs ~25-90 cycles; this costs ~6.
+struct Divider {
+  std::uint64_t d;
+  std::uint64_t m;
+  explicit Divider(std::uint32_t divisor) : d(divisor), m(((std::uint64_t{1} << 32) + divisor - 1) / divisor) {}
+  void operator()(std::uint32_t n, std::uint32_t& quotient, std::uint32_t& remainder) const {
+    std::uint64_t q = (n * m) >> 32;
+    auto r = static_cast<std::int64_t>(n) - static_cast<std::int64_t>(q * d);
+    if (r < 0) {
+      --q;
+      r += static_cast<std::int64_t>(d);
+    }
+    quotient = static_cast<std::uint32_t>(q);
+    remainder = static_cast<std::uint32_t>(r);
+  }
+};
+
+int case_at(const float* v, std::size_t at, std::size_t sy, std::size_t sz, float iso) {
+  const std::size_t corner[8] = {at, at + 1, at + sy, at + sy + 1, at + sz, at + sz + 1, at + sz + sy, at + sz + sy + 1};
+  int c = 0;
+  for (int i = 0; i < 8; ++i) c |= (v[corner[i]] >= iso ? 1 : 0) << i;
+  return c;
+}
+
+// Bit a set when the cell's own edge along axis a (from corner 0: edges 0, 4, 8) is crossed.
+unsigned owned_edges(int cube_case) {
+  const unsigned c = static_cast<unsigned>(cube_case);
+  return ((c ^ (c >> 1)) & 1u) | (((c ^ (c >> 2)) & 1u) << 1) | (((c ^ (c >> 4)) & 1u) << 2);
+}
+
+// The vertex on the lattice edge from point (i, j, k) along `axis`: extract_isosurface's
+// interpolation and normal, expression for expression.
+SoupVertex edge_vertex(const FieldLattice& lattice, float iso, int i, int j, int k, int axis) {
+  const int bi = i + (axis == 0 ? 1 : 0), bj = j + (axis == 1 ? 1 : 0), bk = k + (axis == 2 ? 1 : 0);
+  const float fa = lattice.at(i, j, k);
+  const float fb = lattice.at(bi, bj, bk);
+  const float t = (iso - fa) / (fb - fa);
+  const auto pa = lattice.position(i, j, k);
+  const auto pb = lattice.position(bi, bj, bk);
+  const auto ga = lattice.gradient(i, j, k);
+  const auto gb = lattice.gradient(bi, bj, bk);
+  SoupVertex out{};
+  float n[3];
+  for (std::size_t d = 0; d < 3; ++d) {
+    out.position[d] = pa[d] + t * (pb[d] - pa[d]);
+    n[d] = -(ga[d] + t * (gb[d] - ga[d]));
+  }
+  const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (std::size_t d = 0; d < 3; ++d) out.normal[d] = len > 0 ? n[d] / len : 0.0f;
+  return out;
+}
+
+// edge_vertex for an edge whose both ends are interior points (central differences at both), the
+// same expressions with the lattice's indexing written out; the result is bit-identical.
+struct InteriorEdges {
+  const float* v;
+  std::size_t stride[3];
+  float origin[3];
+  float spacing;
+  float iso;
+
+  SoupVertex operator()(std::uint32_t i, std::uint32_t j, std::uint32_t k, std::size_t point, int axis) const {
+    const std::size_t b = point + stride[axis];
+    const float fa = v[point];
+    const float fb = v[b];
+    const float t = (iso - fa) / (fb - fa);
+    const float pa[3] = {origin[0] + static_cast<float>(i) * spacing, origin[1] + static_cast<float>(j) * spacing,
+                         origin[2] + static_cast<float>(k) * spacing};
+    const std::uint32_t ends[3] = {i + (axis == 0 ? 1u : 0u), j + (axis == 1 ? 1u : 0u), k + (axis == 2 ? 1u : 0u)};
+    const float two_h = 2.0f * spacing;
+    SoupVertex out{};
+    float n[3];
+    for (std::size_t d = 0; d < 3; ++d) {
+      const float pb = origin[d] + static_cast<float>(ends[d]) * spacing;
+      out.position[d] = pa[d] + t * (pb - pa[d]);
+      const float ga = (v[point + stride[d]] - v[point - stride[d]]) / two_h;
+      const float gb = (v[b + stride[d]] - v[b - stride[d]]) / two_h;
+      n[d] = -(ga + t * (gb - ga));
+    }
+    const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (std::size_t d = 0; d < 3; ++d) out.normal[d] = len > 0 ? n[d] / len : 0.0f;
+    return out;
+  }
+};
+
+}  // namespace
+
+std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_level,
+                                         std::span<const std::uint32_t> cells) {
+  lattice_ = &lattice;
+  cells_ = cells;
+  iso_level_ = iso_level;
+  vertices_ = 0;
+  unique_count_ = 0;
+  const auto p = lattice.points();
+  const auto n = static_cast<std::ptrdiff_t>(cells.size());
+  if (n == 0 || p[0] < 2 || p[1] < 2 || p[2] < 2) {
+    cells_ = {};
+    return 0;
+  }
+  const std::size_t cx = static_cast<std::size_t>(p[0] - 1), cy = static_cast<std::size_t>(p[1] - 1);
+  const std::size_t cz = static_cast<std::size_t>(p[2] - 1);
+  cases_.resize(cells.size());
+  far_faces_.resize(cells.size());
+  corner_points_.resize(cells.size());
+  first_vertex_.resize(cells.size());
+  first_unique_.resize(cells.size());
+  const float* v = lattice.values().data();
+  const std::size_t sy = static_cast<std::size_t>(p[0]), sz = sy * static_cast<std::size_t>(p[1]);
+  const auto cx32 = static_cast<std::uint32_t>(cx), cy32 = static_cast<std::uint32_t>(cy);
+  const auto sy32 = static_cast<std::uint32_t>(sy), sz32 = static_cast<std::uint32_t>(sz);
+  const Divider by_cx(cx32), by_cy(cy32), by_px(sy32), by_py(static_cast<std::uint32_t>(p[1]));
+  // Per cell: its case, its triangles' vertices and its owned crossings (counts for now).
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t a = 0; a < n; ++a) {
+    // No hardware divisions: they were half of this builder's time.
+    const std::uint32_t cell = cells[static_cast<std::size_t>(a)];
+    std::uint32_t row = 0, i = 0, k = 0, j = 0;
+    by_cx(cell, row, i);
+    by_cy(row, k, j);
+    const std::uint32_t point = i + sy32 * j + sz32 * k;
+    const int c = case_at(v, point, sy, sz, iso_level);
+    const auto at = static_cast<std::size_t>(a);
+    cases_[at] = static_cast<std::uint8_t>(c);
+    corner_points_[at] = point;
+    far_faces_[at] = static_cast<std::uint8_t>((i + 1 == cx32 ? 1 : 0) | (j + 1 == cy32 ? 2 : 0));
+    first_vertex_[at] = 3u * kMarchingCubesTable.triangle_count[static_cast<std::size_t>(c)];
+    first_unique_[at] = static_cast<std::uint32_t>(std::popcount(owned_edges(c)));
+  }
+  // Exclusive prefix sums (about 1 ns a cell: not worth a parallel scan on two cores), and where
+  // each plane of cells starts.
+  plane_begin_.assign(cz + 1, cells.size());
+  std::uint32_t vertices = 0, unique = 0;
+  std::size_t plane = 0;
+  for (std::size_t a = 0; a < cells.size(); ++a) {
+    while (plane <= cz && plane * sz <= corner_points_[a]) plane_begin_[plane++] = a;
+    const std::uint32_t nv = first_vertex_[a], nu = first_unique_[a];
+    first_vertex_[a] = vertices;
+    first_unique_[a] = unique;
+    vertices += nv;
+    unique += nu;
+  }
+  vertices_ = vertices;
+  unique_count_ = unique;
+  if (unique_.size() < unique) unique_.resize(unique);  // grow only: every slot used is written below
+  const InteriorEdges interior{v, {1, sy, sz}, {lattice.origin()[0], lattice.origin()[1], lattice.origin()[2]},
+                               lattice.spacing(), iso_level};
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t a = 0; a < n; ++a) {
+    const auto at = static_cast<std::size_t>(a);
+    const std::uint32_t point = corner_points_[at];
+    std::uint32_t row = 0, i = 0, k = 0, j = 0;
+    by_px(point, row, i);
+    by_py(row, k, j);
+    // Both ends interior (central differences at both) unless the edge touches a face.
+    const bool inside = i >= 1 && j >= 1 && k >= 1 && i + 2 < sy32 && j + 2 < static_cast<std::uint32_t>(p[1]) &&
+                        k + 2 < static_cast<std::uint32_t>(p[2]);
+    const unsigned owned = owned_edges(cases_[at]);
+    SoupVertex* out = unique_.data() + first_unique_[at];
+    for (int axis = 0; axis < 3; ++axis) {
+      if (((owned >> axis) & 1u) == 0) continue;
+      *out++ = inside ? interior(i, j, k, point, axis)
+                      : edge_vertex(lattice, iso_level, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k), axis);
+    }
+  }
+  return vertices_;
+}
+
+// True when triangle (a, b, c) is counter-clockwise seen from `eye`: (b - a) x (c - a) points
+// to the eye's side of its plane.
+static bool faces(const SoupVertex& a, const SoupVertex& b, const SoupVertex& c, const float* eye) {
+  const float u[3] = {b.position[0] - a.position[0], b.position[1] - a.position[1], b.position[2] - a.position[2]};
+  const float w[3] = {c.position[0] - a.position[0], c.position[1] - a.position[1], c.position[2] - a.position[2]};
+  const float e[3] = {eye[0] - a.position[0], eye[1] - a.position[1], eye[2] - a.position[2]};
+  return (u[1] * w[2] - u[2] * w[1]) * e[0] + (u[2] * w[0] - u[0] * w[2]) * e[1] + (u[0] * w[1] - u[1] * w[0]) * e[2] > 0;
+}
+
+const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVertex* out, const float* eye) {
+  ranges_.clear();
+  if (vertices_ == 0) return ranges_;
+  const FieldLattice& lattice = *lattice_;
+  const auto p = lattice.points();
+  const std::size_t cz = static_cast<std::size_t>(p[2] - 1);
+  const std::size_t plane_points = static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]);
+  const std::size_t n = cells_.size();
+  // Records, in `table`, the unique vertices the cells of plane k own (on the points z = k).
+  const auto fill = [&](std::vector<std::uint32_t>& table, std::size_t k) {
+    for (std::size_t a = plane_begin_[k]; a < plane_begin_[k + 1]; ++a) {
+      const std::size_t point = corner_points_[a] - k * plane_points;
+      const unsigned owned = owned_edges(cases_[a]);
+      std::uint32_t u = first_unique_[a];
+      for (unsigned axis = 0; axis < 3; ++axis) {
+        if ((owned >> axis) & 1u) table[3 * point + axis] = u++;
+      }
+    }
+  };
+#pragma omp parallel
+  {
+#pragma omp single
+    {
+      plane_edges_.resize(2 * static_cast<std::size_t>(omp_get_num_threads()));
+      ranges_.assign(static_cast<std::size_t>(omp_get_num_threads()), Range{0, 0});
+    }
+    const auto t = static_cast<std::size_t>(omp_get_thread_num()), threads = static_cast<std::size_t>(omp_get_num_threads());
+    // Contiguous planes per thread, balanced by active cells.
+    const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
+    const std::size_t k_begin = t == 0 ? 0 : plane_of(t * n / threads);
+    const std::size_t k_end = t + 1 == threads ? cz : plane_of((t + 1) * n / threads);
+    std::vector<std::uint32_t>* here = &plane_edges_[2 * t];
+    std::vector<std::uint32_t>* above = &plane_edges_[2 * t + 1];
+    if (k_begin < k_end) {
+      here->resize(3 * plane_points);
+      above->resize(3 * plane_points);
+      fill(*above, k_begin);
+    }
+    // Where the whole list puts the first vertex of cell plane k (k <= cz).
+    const auto first_of_plane = [&](std::size_t k) { return plane_begin_[k] < n ? first_vertex_[plane_begin_[k]] : vertices_; };
+    const std::size_t start = first_of_plane(std::min(k_begin, cz));
+    SoupVertex* packed = out + start;  // with `eye`: where this thread's next kept triangle goes
+    for (std::size_t k = k_begin; k < k_end; ++k) {
+      std::swap(here, above);
+      if (k + 1 < cz) fill(*above, k + 1);
+      const std::uint32_t* tables[2] = {here->data(), above->data()};
+      // Locals, not members: the stores through `dst` would make the compiler reload members.
+      const SoupVertex* const unique = unique_.data();
+      const std::uint8_t* const cases = cases_.data();
+      const std::uint8_t* const far_faces = far_faces_.data();
+      const std::uint32_t* const corner_points = corner_points_.data();
+      for (std::size_t a = plane_begin_[k]; a < plane_begin_[k + 1]; ++a) {
+        const std::size_t point = corner_points[a] - k * plane_points;  // in its plane
+        const unsigned far = far_faces[a];
+        const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
+        SoupVertex triangle[3];
+        for (std::size_t e = 0; row[e] >= 0; ++e) {
+          const int edge = row[e];
+          const auto corner = static_cast<unsigned>(kEdgeCorners[static_cast<std::size_t>(edge)][0]);
+          const auto axis = static_cast<std::size_t>(edge >> 2);  // edges 0..3 along x, 4..7 y, 8..11 z
+          const std::size_t dk = (corner >> 2) & 1u;
+          SoupVertex& vertex = triangle[e % 3];
+          // The edge's owner (the cell at its lower end) is active, as its own edge is crossed,
+          // and exists unless the edge lies on the lattice's far faces, which a closed lattice
+          // never crosses: there the vertex is computed here.
+          if ((corner & 3u & far) == 0 && k + dk < cz) {
+            const std::size_t owner_point = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
+            vertex = unique[tables[dk][3 * owner_point + axis]];
+          } else {
+            const std::size_t in_plane = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
+            vertex = edge_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),
+                                 static_cast<int>(in_plane / static_cast<std::size_t>(p[0])), static_cast<int>(k + dk),
+                                 static_cast<int>(axis));
+          }
+          if (e % 3 != 2) continue;
+          if (eye == nullptr || faces(triangle[0], triangle[1], triangle[2], eye)) {
+            packed[0] = triangle[0];
+            packed[1] = triangle[1];
+            packed[2] = triangle[2];
+            packed += 3;
+          }
+        }
+      }
+    }
+    const std::size_t count = static_cast<std::size_t>(packed - (out + start));
+    ranges_[t] = Range{start, count};
+  }
+  if (eye == nullptr) ranges_.assign(1, Range{0, vertices_});  // the threads' shares abut
+  std::erase_if(ranges_, [](const Range& r) { return r.count == 0; });
+  return ranges_;
+}
+
+}  // namespace fluidcast::surface

@@ -1,0 +1,72 @@
+#pragma once
+/// Marching cubes on the CPU into a triangle list for a non-indexed draw: the renderer's
+/// marching-cubes stage where the "GPU" is the CPU (Mesa llvmpipe), so the same cores run compiled
+/// C++ instead of a shader that recomputes every vertex.
+///
+/// The triangles are those of the geometry shader and of marching_cubes.comp, in the same order:
+/// the active cells ascending, each cell's triangles in table order, with the same edge
+/// interpolation and normals as extract_isosurface (the reference). What differs is the work:
+/// each crossed lattice edge's vertex is computed once, by the cell that owns the edge (the cell
+/// whose corner 0 is the edge's lower end), and then copied into each of the (about six) triangle
+/// corners that use it, where the shaders compute it for every corner. The copies look the vertex
+/// up in a per-thread table of two planes of lattice points, so the whole pass stays in cache.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "surface/field_lattice.hpp"
+
+namespace fluidcast::surface {
+
+/// One vertex of the list: position, then unit outward normal (24 bytes, tightly packed).
+struct SoupVertex {
+  float position[3];
+  float normal[3];
+};
+
+/// Reusable workspace (its buffers keep their storage from frame to frame).
+class TriangleSoupBuilder {
+ public:
+  /// Meshes `cells` (linear cell indices i + cx (j + cy k), ascending, each with a sign change at
+  /// `iso_level`, as surface::active_cells gives them) and returns the number of vertices the
+  /// list will hold: three per triangle. OpenMP over the cells.
+  std::size_t prepare(const FieldLattice& lattice, float iso_level, std::span<const std::uint32_t> cells);
+
+  /// Writes the list prepare() counted into `out` (room for that many vertices: a mapped GL
+  /// buffer, say). OpenMP over the cells. The lattice and cells of prepare() must still be alive.
+  /// Returns where the vertices lie: one range, the whole list, without `eye`. With `eye` (a
+  /// perspective camera's position) only the triangles that face it are written, those that are
+  /// counter-clockwise seen from it, as the rasteriser's back-face culling would keep; each
+  /// thread packs its share from where the whole list would put it, so the result is one range a
+  /// thread, in list order, with gaps between.
+  struct Range {
+    std::size_t first;  // vertex
+    std::size_t count;  // vertices
+  };
+  const std::vector<Range>& write(SoupVertex* out, const float* eye = nullptr);
+
+  /// Unique vertices computed by the last prepare() (one per crossed lattice edge).
+  [[nodiscard]] std::size_t unique_vertices() const { return unique_count_; }
+
+ private:
+  const FieldLattice* lattice_ = nullptr;
+  std::span<const std::uint32_t> cells_;
+  float iso_level_ = 0;
+  std::vector<std::uint8_t> cases_;            // per active cell
+  std::vector<std::uint8_t> far_faces_;        // per active cell: bit 0 last in x, bit 1 last in y
+  std::vector<std::uint32_t> corner_points_;   // per active cell: its corner 0's lattice point
+  std::vector<std::uint32_t> first_vertex_;    // per active cell: its first vertex in the list
+  std::vector<std::uint32_t> first_unique_;    // per active cell: its first owned vertex in unique_
+  std::vector<std::size_t> plane_begin_;      // per cell plane k: its first active cell (cz + 1)
+  // Per thread, two planes of points: the unique vertex on each point's x, y and z edge (written
+  // for crossed edges only), for the planes z = k and z = k + 1 of the cell plane being written.
+  std::vector<std::vector<std::uint32_t>> plane_edges_;
+  std::vector<SoupVertex> unique_;
+  std::vector<Range> ranges_;
+  std::size_t vertices_ = 0;
+  std::size_t unique_count_ = 0;
+};
+
+}  // namespace fluidcast::surface
