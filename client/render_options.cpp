@@ -9,8 +9,9 @@ void add_render_options(CLI::App& app, RenderOptions& options, bool with_iso) {
   app.add_option("--pipeline", options.pipeline, "accelerated or seed")->check(CLI::IsMember({"accelerated", "seed"}));
   app.add_option("--marching-cubes", options.marching_cubes,
                  "Where the accelerated pipeline runs marching cubes: geometry (shader, every draw), compute (shader, once "
-                 "per frame) or auto (compute on llvmpipe, where it is faster; geometry elsewhere)")
-      ->check(CLI::IsMember({"auto", "geometry", "compute"}));
+                 "per frame), cpu (threads, once per frame) or auto (cpu on llvmpipe, where it is fastest; geometry "
+                 "elsewhere)")
+      ->check(CLI::IsMember({"auto", "geometry", "compute", "cpu"}));
   app.add_option("--field-pass", options.field_pass, "The accelerated pipeline's field pass: cpu or compute (shaders)")
       ->check(CLI::IsMember({"cpu", "compute"}))->capture_default_str();
   app.add_option("--field", options.field, "compact, inverse_square or inverse_linear (default: the scene's)")

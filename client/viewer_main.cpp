@@ -23,8 +23,8 @@
 namespace {
 
 constexpr const char* kHelp =
-    "keys: space pause | +/- iso level | [ ] grid | F field pass (cpu/compute) | M marching cubes (geometry/compute "
-    "shader) | W wireframe | O orbit | R reset camera | "
+    "keys: space pause | +/- iso level | [ ] grid | F field pass (cpu/compute) | M marching cubes (geometry shader/compute "
+    "shader/cpu) | W wireframe | O orbit | R reset camera | "
     "S screenshot | left/right seek (replays) | H help | Esc quit; mouse: drag orbit, scroll zoom";
 
 bool save_screenshot(const std::string& path, int width, int height) {
@@ -141,13 +141,16 @@ int main(int argc, char** argv) {
         spdlog::info("field pass: {}", fluidcast::render::field_pass_name(settings.field_pass));
         refresh = true;
         break;
-      case GLFW_KEY_M: {
+      case GLFW_KEY_M: {  // geometry -> compute -> cpu -> geometry
         using fluidcast::render::MarchingCubesStage;
-        const bool compute = renderer->marching_cubes_stage() == MarchingCubesStage::compute_shader;
-        settings.marching_cubes = compute ? MarchingCubesStage::geometry_shader : MarchingCubesStage::compute_shader;
-        spdlog::info("marching cubes in the {} shader{}", compute ? "geometry" : "compute",
-                     !compute && settings.field_pass == fluidcast::render::FieldPass::compute
-                         ? " (runs in the geometry shader while the field pass is compute)"
+        const MarchingCubesStage now = renderer->marching_cubes_stage();
+        settings.marching_cubes = now == MarchingCubesStage::geometry_shader  ? MarchingCubesStage::compute_shader
+                                  : now == MarchingCubesStage::compute_shader ? MarchingCubesStage::cpu
+                                                                              : MarchingCubesStage::geometry_shader;
+        spdlog::info("marching cubes stage: {}{}", fluidcast::render::marching_cubes_stage_name(settings.marching_cubes),
+                     settings.marching_cubes != MarchingCubesStage::geometry_shader &&
+                             settings.field_pass == fluidcast::render::FieldPass::compute
+                         ? " (the geometry shader runs while the field pass is compute)"
                          : "");
         refresh = true;
         break;

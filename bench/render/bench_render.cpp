@@ -1,7 +1,7 @@
 // fluidcast-bench-render: ms per frame of the accelerated pipeline (with each field pass: CPU or
-// compute shaders, and each marching-cubes stage: geometry or compute shader) and the seed
-// pipeline for synthetic frames, split into upload, field, active cells, marching cubes (the
-// geometry shader with the rasterizer off, or the compute stage's dispatch) and shading (the rest
+// compute shaders, and each marching-cubes stage: geometry shader, compute shader or cpu) and the
+// seed pipeline for synthetic frames, split into upload, field, active cells, marching cubes (the
+// geometry shader with the rasterizer off, or the compute or cpu stage's pass) and shading (the rest
 // of the full draw); medians over --frames frames. The CPU columns are load-independent measures
 // of work: the calling thread's CPU time in the full draw (llvmpipe's vertex, geometry and setup
 // stages run there, serially) and the whole process's CPU time for the frame (update and full
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   std::vector<int> grids{32, 64, 80, 128};
   std::vector<std::string> pipelines{"accelerated", "seed"};
   std::vector<std::string> field_passes{"cpu", "compute"};
-  std::vector<std::string> stages{"geometry", "compute"};
+  std::vector<std::string> stages{"geometry", "compute", "cpu"};
   int frames = 5;
   int width = 640, height = 480;
   double max_seed_evaluations = 1.5e9;
@@ -75,8 +75,9 @@ int main(int argc, char** argv) {
   app.add_option("--field-passes", field_passes, "The accelerated pipeline's field passes")
       ->check(CLI::IsMember({"cpu", "compute"}));
   app.add_option("--marching-cubes", stages,
-                 "The accelerated pipeline's marching-cubes stages: geometry (shader, every draw), compute (shader, once per frame)")
-      ->check(CLI::IsMember({"geometry", "compute"}));
+                 "The accelerated pipeline's marching-cubes stages: geometry (shader, every draw), compute (shader, once per "
+                 "frame), cpu (threads, once per frame)")
+      ->check(CLI::IsMember({"geometry", "compute", "cpu"}));
   app.add_option("--frames", frames, "Measured frames per case (after one warm-up)")->check(CLI::Range(1, 1000));
   app.add_option("--width", width, "Image width");
   app.add_option("--height", height, "Image height");
@@ -109,8 +110,8 @@ int main(int argc, char** argv) {
     } else {
       for (const std::string& pass : field_passes) {
         for (const std::string& stage : stages) {
-          // The compute stage needs the CPU field pass (the renderer would use the geometry shader).
-          if (pass == "compute" && stage == "compute") continue;
+          // The compute and cpu stages need the CPU field pass (the renderer would use the geometry shader).
+          if (pass == "compute" && stage != "geometry") continue;
           variants.emplace_back(pipeline_name, pass, stage);
         }
       }

@@ -102,4 +102,42 @@ class Texture {
   GLuint name_ = 0;
 };
 
+/// A fence (glFenceSync), move-only; empty until set().
+class Sync {
+ public:
+  Sync() = default;
+  ~Sync() { reset(); }
+  Sync(const Sync&) = delete;
+  Sync& operator=(const Sync&) = delete;
+  Sync(Sync&& other) noexcept : sync_(std::exchange(other.sync_, nullptr)) {}
+  Sync& operator=(Sync&& other) noexcept {
+    if (this != &other) {
+      reset();
+      sync_ = std::exchange(other.sync_, nullptr);
+    }
+    return *this;
+  }
+  /// A new fence after the commands issued so far.
+  void set() {
+    reset();
+    sync_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+  }
+  /// Blocks until those commands are done (at once when none was set), then forgets the fence.
+  void wait() {
+    if (sync_ == nullptr) return;
+    GLenum result = GL_TIMEOUT_EXPIRED;
+    while (result == GL_TIMEOUT_EXPIRED) {
+      result = glClientWaitSync(sync_, GL_SYNC_FLUSH_COMMANDS_BIT, 1'000'000'000);  // 1 s, again
+    }
+    reset();
+  }
+  void reset() {
+    if (sync_ != nullptr) glDeleteSync(sync_);
+    sync_ = nullptr;
+  }
+
+ private:
+  GLsync sync_ = nullptr;
+};
+
 }  // namespace fluidcast::gl

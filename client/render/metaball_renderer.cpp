@@ -70,10 +70,21 @@ bool parse_marching_cubes_stage(const std::string& name, MarchingCubesStage& out
     out = MarchingCubesStage::geometry_shader;
   } else if (name == "compute") {
     out = MarchingCubesStage::compute_shader;
+  } else if (name == "cpu") {
+    out = MarchingCubesStage::cpu;
   } else {
     return false;
   }
   return true;
+}
+
+const char* marching_cubes_stage_name(MarchingCubesStage stage) {
+  switch (stage) {
+    case MarchingCubesStage::geometry_shader: return "geometry";
+    case MarchingCubesStage::compute_shader: return "compute";
+    case MarchingCubesStage::cpu: return "cpu";
+    default: return "auto";
+  }
 }
 
 bool parse_field_pass(const std::string& name, FieldPass& out) {
@@ -202,26 +213,40 @@ void MetaballRenderer::update(const wire::Frame& frame) {
 
 MarchingCubesStage MetaballRenderer::marching_cubes_stage() const {
   if (settings_.marching_cubes != MarchingCubesStage::automatic) return settings_.marching_cubes;
-  return software_renderer_ ? MarchingCubesStage::compute_shader : MarchingCubesStage::geometry_shader;
+  return software_renderer_ ? MarchingCubesStage::cpu : MarchingCubesStage::geometry_shader;
 }
 
-bool MetaballRenderer::uses_compute_stage() const {
-  // The compute stage places each cell's triangles with the CPU's per-cell counts, so it needs the
-  // CPU field pass; after the compute field pass the geometry shader draws the GPU's cell list.
+bool MetaballRenderer::uses_mesh_buffer() const {
+  // The compute and cpu stages place each cell's triangles with the CPU's per-cell counts, so they
+  // need the CPU field pass; after the compute field pass the geometry shader draws the GPU's cell list.
+  const MarchingCubesStage stage = marching_cubes_stage();
   return settings_.pipeline == Pipeline::accelerated && field_pass_in_use_ == FieldPass::cpu &&
-         marching_cubes_stage() == MarchingCubesStage::compute_shader;
+         (stage == MarchingCubesStage::compute_shader || stage == MarchingCubesStage::cpu);
+}
+
+void MetaballRenderer::prepare_surface() {
+  if (uses_mesh_buffer()) {  // each once per frame (or when the stage was switched since it came)
+    if (marching_cubes_stage() == MarchingCubesStage::cpu) {
+      if (!soup_current_) run_cpu_marching_cubes();
+    } else if (!mesh_current_) {
+      run_marching_cubes();
+    }
+  } else if (settings_.pipeline == Pipeline::accelerated && field_pass_in_use_ == FieldPass::cpu) {
+    ensure_field_texture();
+  }
 }
 
 void MetaballRenderer::refresh() {
   if (!has_frame_) return;
   mesh_current_ = false;
+  soup_current_ = false;
+  soup_written_ = false;
   stats_.marching_cubes_ms = 0;
   if (settings_.pipeline == Pipeline::accelerated && settings_.field_pass == FieldPass::compute) {
     compute_field_on_gpu();
   } else if (settings_.pipeline == Pipeline::accelerated) {
     compute_field();
-    upload_field();
-    if (uses_compute_stage()) run_marching_cubes();
+    prepare_surface();
   } else {
     stats_.field_ms = 0;
     stats_.cells_ms = 0;
@@ -229,7 +254,58 @@ void MetaballRenderer::refresh() {
   }
 }
 
+void MetaballRenderer::reserve_mesh(std::size_t vertices, bool mapped) {
+  if (vertices <= mesh_capacity_ && mapped == (mesh_mapping_ != nullptr)) return;
+  mesh_in_use_.wait();
+  mesh_capacity_ = std::max<std::size_t>(vertices + vertices / 4, 3 * 1024);
+  mesh_buffer_ = gl::Buffer();  // deleting a buffer unmaps it
+  mesh_mapping_ = nullptr;
+  const auto bytes = static_cast<GLsizeiptr>(mesh_capacity_ * sizeof(CapturedVertex));
+  // The cpu stage writes the vertices straight into a persistent, coherent mapping: no copy, and
+  // no fresh pages to fault in every frame (at 10k balls and 128^3 the list is 62 MB).
+  const GLbitfield map_flags = GL_MAP_WRITE_BIT | GL_MAP_PERSISTENT_BIT | GL_MAP_COHERENT_BIT;
+  glNamedBufferStorage(mesh_buffer_.name(), bytes, nullptr, mapped ? map_flags : 0);
+  if (mapped) mesh_mapping_ = glMapNamedBufferRange(mesh_buffer_.name(), 0, bytes, map_flags);
+  glVertexArrayVertexBuffer(mesh_vao_.name(), 0, mesh_buffer_.name(), 0, sizeof(CapturedVertex));
+}
+
+void MetaballRenderer::run_cpu_marching_cubes() {
+  const auto start = std::chrono::steady_clock::now();
+  mesh_vertices_ = soup_.prepare(lattice_, settings_.iso_level, active_cells_);
+  soup_current_ = true;
+  soup_written_ = false;
+  soup_prepare_ms_ = ms_since(start);
+  stats_.marching_cubes_ms = soup_prepare_ms_;
+}
+
+void MetaballRenderer::write_cpu_mesh(const std::optional<glm::vec3>& eye) {
+  static_assert(sizeof(surface::SoupVertex) == sizeof(CapturedVertex));
+  if (soup_written_ && written_eye_ == eye) return;  // a redraw from the same place
+  const auto start = std::chrono::steady_clock::now();
+  reserve_mesh(mesh_vertices_, true);
+  const float eye_position[3] = {eye ? eye->x : 0.0f, eye ? eye->y : 0.0f, eye ? eye->z : 0.0f};
+  const float* culled_for = eye ? eye_position : nullptr;
+  const std::vector<surface::TriangleSoupBuilder::Range>* ranges = nullptr;
+  if (mesh_mapping_ == nullptr) {  // the GL could not map it: one copy instead
+    std::vector<surface::SoupVertex> vertices(mesh_vertices_);
+    ranges = &soup_.write(vertices.data(), culled_for);
+    mesh_in_use_.wait();
+    glNamedBufferSubData(mesh_buffer_.name(), 0, static_cast<GLsizeiptr>(vertices.size() * sizeof(CapturedVertex)),
+                         vertices.data());
+  } else {
+    mesh_in_use_.wait();  // the last draw from this buffer is done before it is overwritten
+    ranges = &soup_.write(static_cast<surface::SoupVertex*>(mesh_mapping_), culled_for);
+  }
+  mesh_ranges_.clear();
+  for (const auto& r : *ranges) mesh_ranges_.push_back({r.first, r.count});
+  mesh_current_ = false;  // the compute stage's mesh, if any, is overwritten
+  soup_written_ = true;
+  written_eye_ = eye;
+  stats_.marching_cubes_ms = soup_prepare_ms_ + ms_since(start);
+}
+
 void MetaballRenderer::run_marching_cubes() {
+  ensure_field_texture();
   const auto start = std::chrono::steady_clock::now();
   // Each active cell's first vertex: a prefix sum of its triangles (the order the geometry
   // shader would emit them in).
@@ -243,12 +319,9 @@ void MetaballRenderer::run_marching_cubes() {
     }
   }
   mesh_vertices_ = vertices;
-  if (mesh_vertices_ > mesh_capacity_) {
-    mesh_capacity_ = std::max<std::size_t>(mesh_vertices_ + mesh_vertices_ / 4, 3 * 1024);
-    mesh_buffer_ = gl::Buffer();
-    glNamedBufferStorage(mesh_buffer_.name(), static_cast<GLsizeiptr>(mesh_capacity_ * sizeof(CapturedVertex)), nullptr, 0);
-    glVertexArrayVertexBuffer(mesh_vao_.name(), 0, mesh_buffer_.name(), 0, sizeof(CapturedVertex));
-  }
+  reserve_mesh(mesh_vertices_, false);
+  soup_written_ = false;
+  mesh_ranges_.assign(1, {0, mesh_vertices_});
   // A fresh store each frame on purpose (here and for the cell list): updating these buffers in
   // place with glNamedBufferSubData into a grow-only store made llvmpipe's next draw cost up to
   // ~28 ms more CPU on the calling thread (100 balls, 80^3: 4 -> 32 ms).
@@ -289,38 +362,7 @@ void MetaballRenderer::compute_field() {
   lattice_.sample(metaballs_, settings_.field);
   field_geometry_ = lattice_.geometry();
   field_pass_in_use_ = FieldPass::cpu;
-  // Value and gradient per lattice point (RGBA32F): the geometry shader then reads 8 texels per
-  // cell instead of 8 + 48 for central differences of its own.
-  {
-    const auto pts = lattice_.points();
-    field_texels_.resize(lattice_.values().size() * 4);
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < pts[2]; ++k) {
-      const bool k_face = k == 0 || k == pts[2] - 1;
-      const float* v = lattice_.values().data();
-      const std::size_t sy = static_cast<std::size_t>(pts[0]);
-      const std::size_t sz = sy * static_cast<std::size_t>(pts[1]);
-      for (int j = 0; j < pts[1]; ++j) {
-        const bool j_face = j == 0 || j == pts[1] - 1;
-        for (int i = 0; i < pts[0]; ++i) {
-          const std::size_t at = lattice_.index(i, j, k);
-          float* texel = field_texels_.data() + 4 * at;
-          texel[0] = v[at];
-          if (k_face || j_face || i == 0 || i == pts[0] - 1) {
-            const auto g = lattice_.gradient(i, j, k);  // one-sided on the faces
-            texel[1] = g[0];
-            texel[2] = g[1];
-            texel[3] = g[2];
-          } else {  // the same central differences as FieldLattice::gradient
-            texel[1] = (v[at + 1] - v[at - 1]) / (2.0f * lattice_.spacing());
-            texel[2] = (v[at + sy] - v[at - sy]) / (2.0f * lattice_.spacing());
-            texel[3] = (v[at + sz] - v[at - sz]) / (2.0f * lattice_.spacing());
-          }
-        }
-      }
-
-    }
-  }
+  field_texture_current_ = false;
   stats_.field_ms = ms_since(start);
 
   start = std::chrono::steady_clock::now();
@@ -388,7 +430,7 @@ void MetaballRenderer::compute_field_on_gpu() {
       warned_compute_limits_ = true;
     }
     compute_field();
-    upload_field();
+    prepare_surface();
     return;
   }
   field_pass_in_use_ = FieldPass::compute;
@@ -401,10 +443,11 @@ void MetaballRenderer::compute_field_on_gpu() {
   stats_.cells_ms = ms_since(start);
 }
 
-std::vector<float> MetaballRenderer::read_field_texels() const {
+std::vector<float> MetaballRenderer::read_field_texels() {
   const auto p = field_geometry_.points;
   std::vector<float> texels;
   if (!has_frame_ || field_geometry_.empty()) return texels;
+  if (field_pass_in_use_ == FieldPass::cpu) ensure_field_texture();
   texels.resize(4 * static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]) * static_cast<std::size_t>(p[2]));
   const GLuint texture = field_pass_in_use_ == FieldPass::compute ? compute_field_->texture() : field_texture_.name();
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
@@ -415,6 +458,46 @@ std::vector<float> MetaballRenderer::read_field_texels() const {
 
 std::vector<std::uint32_t> MetaballRenderer::read_active_cells() const {
   return field_pass_in_use_ == FieldPass::compute ? compute_field_->read_active_cells() : active_cells_;
+}
+
+void MetaballRenderer::ensure_field_texture() {
+  if (field_texture_current_) return;
+  const auto start = std::chrono::steady_clock::now();
+  // Value and gradient per lattice point (RGBA32F): the geometry shader then reads 8 texels per
+  // cell instead of 8 + 48 for central differences of its own.
+  {
+    const auto pts = lattice_.points();
+    field_texels_.resize(lattice_.values().size() * 4);
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < pts[2]; ++k) {
+      const bool k_face = k == 0 || k == pts[2] - 1;
+      const float* v = lattice_.values().data();
+      const std::size_t sy = static_cast<std::size_t>(pts[0]);
+      const std::size_t sz = sy * static_cast<std::size_t>(pts[1]);
+      for (int j = 0; j < pts[1]; ++j) {
+        const bool j_face = j == 0 || j == pts[1] - 1;
+        for (int i = 0; i < pts[0]; ++i) {
+          const std::size_t at = lattice_.index(i, j, k);
+          float* texel = field_texels_.data() + 4 * at;
+          texel[0] = v[at];
+          if (k_face || j_face || i == 0 || i == pts[0] - 1) {
+            const auto g = lattice_.gradient(i, j, k);  // one-sided on the faces
+            texel[1] = g[0];
+            texel[2] = g[1];
+            texel[3] = g[2];
+          } else {  // the same central differences as FieldLattice::gradient
+            texel[1] = (v[at + 1] - v[at - 1]) / (2.0f * lattice_.spacing());
+            texel[2] = (v[at + sy] - v[at - sy]) / (2.0f * lattice_.spacing());
+            texel[3] = (v[at + sz] - v[at - sz]) / (2.0f * lattice_.spacing());
+          }
+        }
+      }
+
+    }
+  }
+  stats_.field_ms += ms_since(start);
+  upload_field();
+  field_texture_current_ = true;
 }
 
 void MetaballRenderer::upload_field() {
@@ -484,11 +567,19 @@ void MetaballRenderer::bind_common(const gl::Program& program, const glm::mat4& 
 }
 
 void MetaballRenderer::draw_surface_geometry() {
-  if (uses_compute_stage()) {
-    if (!mesh_current_) run_marching_cubes();  // the stage was switched since the frame came
-    if (mesh_vertices_ == 0) return;
+  if (uses_mesh_buffer()) {
     glBindVertexArray(mesh_vao_.name());
-    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(mesh_vertices_));
+    // In pieces, each flushed: llvmpipe then rasterises one piece on its threads while the
+    // calling thread shades and bins the next, where one draw would bin everything first.
+    const std::size_t piece = 3 * kDrawPieceTriangles;
+    for (const MeshRange& range : mesh_ranges_) {
+      for (std::size_t first = range.first; first < range.first + range.count; first += piece) {
+        glDrawArrays(GL_TRIANGLES, static_cast<GLint>(first),
+                     static_cast<GLsizei>(std::min(piece, range.first + range.count - first)));
+        if (software_renderer_) glFlush();
+      }
+    }
+    mesh_in_use_.set();
   } else if (settings_.pipeline == Pipeline::accelerated && field_pass_in_use_ == FieldPass::compute) {
     compute_field_->draw_active_cells();  // the count is the GPU's (glDrawArraysIndirect)
   } else if (settings_.pipeline == Pipeline::accelerated) {
@@ -504,6 +595,14 @@ void MetaballRenderer::draw_surface_geometry() {
 }
 
 void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
+  if (has_frame_) {
+    prepare_surface();
+    // The cpu stage writes only the triangles that face the camera (the rest would be culled),
+    // unless every edge is to be seen.
+    if (uses_mesh_buffer() && marching_cubes_stage() == MarchingCubesStage::cpu) {
+      write_cpu_mesh(settings_.wireframe ? std::nullopt : std::optional<glm::vec3>(camera.position()));
+    }
+  }
   const auto start = std::chrono::steady_clock::now();
   glViewport(0, 0, width, height);
   glClearColor(settings_.background.r, settings_.background.g, settings_.background.b, 1.0f);
@@ -512,7 +611,7 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
   const glm::mat4 view_projection =
       camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
   if (has_frame_) {
-    const gl::Program& program = uses_compute_stage()                       ? mesh_program_
+    const gl::Program& program = uses_mesh_buffer()                       ? mesh_program_
                                  : settings_.pipeline == Pipeline::accelerated ? accelerated_program_
                                                                                : seed_program_;
     bind_common(program, view_projection);
@@ -565,8 +664,9 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
 std::vector<MetaballRenderer::CapturedVertex> MetaballRenderer::capture_triangles() {
   std::vector<CapturedVertex> out;
   if (!has_frame_) return out;
-  if (uses_compute_stage()) {
-    if (!mesh_current_) run_marching_cubes();
+  prepare_surface();
+  if (uses_mesh_buffer()) {
+    if (marching_cubes_stage() == MarchingCubesStage::cpu) write_cpu_mesh(std::nullopt);  // every triangle
     out.resize(mesh_vertices_);
     if (!out.empty())
       glGetNamedBufferSubData(mesh_buffer_.name(), 0, static_cast<GLsizeiptr>(out.size() * sizeof(CapturedVertex)), out.data());

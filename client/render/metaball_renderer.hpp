@@ -26,6 +26,7 @@
 #include "render/camera.hpp"
 #include "render/metaball_texture.hpp"
 #include "surface/field_lattice.hpp"
+#include "surface/triangle_soup.hpp"
 
 namespace fluidcast::render {
 
@@ -35,16 +36,22 @@ enum class Pipeline { accelerated, seed };
 /// Parses "accelerated" or "seed"; false when unknown.
 [[nodiscard]] bool parse_pipeline(const std::string& name, Pipeline& out);
 
-/// Where the accelerated pipeline runs marching cubes: in the geometry shader on every draw, or
-/// in a compute shader once per frame into a vertex buffer that every draw reuses (same
-/// triangles, same order). `automatic` takes the one measured faster on the renderer: compute on
-/// llvmpipe, whose geometry stage runs on one thread (docs/performance/render.md), geometry
-/// elsewhere. The compute stage needs the CPU field pass (it places each cell's triangles with the
-/// CPU's per-cell counts); with the compute field pass the geometry shader runs.
-enum class MarchingCubesStage { automatic, geometry_shader, compute_shader };
+/// Where the accelerated pipeline runs marching cubes:
+///  - geometry: in the geometry shader, on every draw;
+///  - compute: in a compute shader once per frame, into a vertex buffer that every draw reuses;
+///  - cpu: on the CPU once per frame (surface::TriangleSoupBuilder: each crossed edge's vertex
+///    computed once, OpenMP), written straight into a mapped vertex buffer.
+/// All three give the same triangles in the same order. `automatic` takes the one measured
+/// fastest on the renderer (docs/performance/render.md): cpu on llvmpipe and softpipe, where the
+/// "GPU" is these same cores and the geometry stage runs on one thread, geometry elsewhere. The
+/// compute and cpu stages need the CPU field pass (they place each cell's triangles with the CPU's
+/// per-cell counts); with the compute field pass the geometry shader runs.
+enum class MarchingCubesStage { automatic, geometry_shader, compute_shader, cpu };
 
-/// Parses "auto", "geometry" or "compute"; false when unknown.
+/// Parses "auto", "geometry", "compute" or "cpu"; false when unknown.
 [[nodiscard]] bool parse_marching_cubes_stage(const std::string& name, MarchingCubesStage& out);
+/// The name parse_marching_cubes_stage accepts.
+[[nodiscard]] const char* marching_cubes_stage_name(MarchingCubesStage stage);
 
 /// Where the accelerated pipeline evaluates its field and lists its active cells.
 enum class FieldPass { cpu, compute };
@@ -91,7 +98,8 @@ struct FrameStats {
   double upload_ms = 0;
   double field_ms = 0;
   double cells_ms = 0;
-  /// The compute stage's marching cubes (dispatch to finish); 0 with the geometry stage.
+  /// The compute or cpu stage's marching cubes (for compute: dispatch to finish); 0 with the
+  /// geometry stage, whose marching cubes runs inside the draw.
   double marching_cubes_ms = 0;
   double draw_ms = 0;
 };
@@ -133,7 +141,7 @@ class MetaballRenderer {
   /// Where the current frame's field lattice lies (either field pass).
   [[nodiscard]] const surface::LatticeGeometry& field_geometry() const { return field_geometry_; }
   /// The field texture's texels of the current lattice (value, gradient; x fastest), read back.
-  [[nodiscard]] std::vector<float> read_field_texels() const;
+  [[nodiscard]] std::vector<float> read_field_texels();
   /// The active cells' linear indices of the current frame (read back after the compute pass).
   [[nodiscard]] std::vector<std::uint32_t> read_active_cells() const;
   /// The last frame's particles as metaballs (dequantised when q16).
@@ -145,8 +153,16 @@ class MetaballRenderer {
   void compute_field();
   void compute_field_on_gpu();
   void upload_field();
+  void ensure_field_texture();
   void run_marching_cubes();
-  [[nodiscard]] bool uses_compute_stage() const;
+  void run_cpu_marching_cubes();
+  // Writes the cpu stage's mesh into mesh_buffer_: the triangles facing `eye`, or all of them.
+  void write_cpu_mesh(const std::optional<glm::vec3>& eye);
+  void reserve_mesh(std::size_t vertices, bool mapped);
+  // Makes what the draw of the current settings reads: the mesh buffer or the field texture.
+  void prepare_surface();
+  // The compute or cpu stage: the draw reads a vertex buffer made once per frame.
+  [[nodiscard]] bool uses_mesh_buffer() const;
   void bind_common(const gl::Program& program, const glm::mat4& view_projection);
   void draw_surface_geometry();
   [[nodiscard]] std::array<int, 3> seed_cells() const;
@@ -161,7 +177,24 @@ class MetaballRenderer {
   gl::Buffer mesh_buffer_;
   std::size_t mesh_capacity_ = 0;  // vertices
   std::size_t mesh_vertices_ = 0;
+  void* mesh_mapping_ = nullptr;  // mesh_buffer_ stays mapped (persistent) for the cpu stage
+  gl::Sync mesh_in_use_;          // after the last draw that read mesh_buffer_
+  // What mesh_buffer_ holds: the compute stage's mesh of this frame, or the cpu stage's (soup_,
+  // prepared once per frame) written for written_eye_ (culled) or for none (every triangle).
   bool mesh_current_ = false;
+  bool soup_current_ = false;
+  bool soup_written_ = false;
+  std::optional<glm::vec3> written_eye_;
+  double soup_prepare_ms_ = 0;
+  struct MeshRange {
+    std::size_t first;
+    std::size_t count;
+  };
+  std::vector<MeshRange> mesh_ranges_;  // the vertices to draw
+  // Triangles per draw call of a mesh buffer (docs/performance/render.md).
+  static constexpr std::size_t kDrawPieceTriangles = 8192;
+  // The field texture and cell buffer hold the current lattice (the cpu stage needs neither).
+  bool field_texture_current_ = false;
   gl::VertexArray mesh_vao_;
   gl::Texture table_texture_{GL_TEXTURE_2D};
   gl::Texture field_texture_{GL_TEXTURE_3D};
@@ -192,6 +225,7 @@ class MetaballRenderer {
   std::vector<std::vector<std::uint32_t>> plane_cells_;
   std::vector<std::vector<std::uint8_t>> plane_triangles_;
   std::vector<std::uint32_t> first_vertices_;
+  surface::TriangleSoupBuilder soup_;
   FrameStats stats_;
   bool has_frame_ = false;
 };

@@ -115,29 +115,58 @@ TEST_F(RendererGl, GeometryShaderTrianglesEqualTheCpuReference) {
 }
 
 // The compute stage runs the same marching-cubes code into a vertex buffer at offsets from the
-// CPU's prefix sum: the same triangles in the same order as the geometry shader emits.
-TEST_F(RendererGl, ComputeStageTrianglesEqualTheGeometryShaders) {
+// CPU's prefix sum, and the cpu stage the reference's interpolation once per crossed edge: the
+// same triangles in the same order as the geometry shader emits.
+TEST_F(RendererGl, ComputeAndCpuStageTrianglesEqualTheGeometryShaders) {
   for (const std::uint32_t balls : {40u, 3000u}) {
     const SyntheticFrameSource source(balls);
     const FrameInput input = source.frame_at(9);
     load(input, Pipeline::accelerated, 48, MarchingCubesStage::geometry_shader);
     const auto geometry = renderer().capture_triangles();
-    load(input, Pipeline::accelerated, 48, MarchingCubesStage::compute_shader);
-    ASSERT_EQ(renderer().marching_cubes_stage(), MarchingCubesStage::compute_shader);
-    const auto compute = renderer().capture_triangles();
     ASSERT_GT(geometry.size(), 3000u) << balls << " balls";
-    ASSERT_EQ(compute.size(), geometry.size()) << balls << " balls";
-    EXPECT_EQ(compute.size() / 3, renderer().stats().triangles);
-    const Deviation worst = worst_deviation(compute, geometry);
-    EXPECT_LE(worst.position, 1e-6) << balls << " balls";
-    EXPECT_LE(worst.normal, 1e-5) << balls << " balls";
+    for (const MarchingCubesStage stage : {MarchingCubesStage::compute_shader, MarchingCubesStage::cpu}) {
+      load(input, Pipeline::accelerated, 48, stage);
+      ASSERT_EQ(renderer().marching_cubes_stage(), stage);
+      const auto mesh = renderer().capture_triangles();
+      ASSERT_EQ(mesh.size(), geometry.size()) << balls << " balls, " << marching_cubes_stage_name(stage);
+      EXPECT_EQ(mesh.size() / 3, renderer().stats().triangles);
+      const Deviation worst = worst_deviation(mesh, geometry);
+      EXPECT_LE(worst.position, 1e-6) << balls << " balls, " << marching_cubes_stage_name(stage);
+      EXPECT_LE(worst.normal, 1e-5) << balls << " balls, " << marching_cubes_stage_name(stage);
+    }
   }
-  // Switching the stage without a new frame rebuilds the mesh from the current lattice.
+  // Switching the stage without a new frame rebuilds the mesh from the current lattice, and a
+  // capture after a culled draw still has every triangle.
   const SyntheticFrameSource source(40);
   load(source.frame_at(2), Pipeline::accelerated, 32, MarchingCubesStage::geometry_shader);
   const std::size_t triangles = renderer().capture_triangles().size();
   renderer().settings().marching_cubes = MarchingCubesStage::compute_shader;
   EXPECT_EQ(renderer().capture_triangles().size(), triangles);
+  renderer().settings().marching_cubes = MarchingCubesStage::cpu;
+  OffscreenTarget target(64, 48);
+  ASSERT_TRUE(target.complete());
+  OrbitCamera camera;
+  camera.frame_box({0, 0, 0}, {1, 1, 1});
+  target.bind();
+  renderer().draw(camera, 64, 48);
+  EXPECT_EQ(renderer().capture_triangles().size(), triangles);
+  renderer().settings().marching_cubes = MarchingCubesStage::geometry_shader;
+  EXPECT_EQ(renderer().capture_triangles().size(), triangles);
+}
+
+TEST_F(RendererGl, AutomaticStageIsCpuOnSoftwareRenderers) {
+  const SyntheticFrameSource source(40);
+  load(source.frame_at(0), Pipeline::accelerated, 32);
+  const bool software = context_->renderer_name().find("llvmpipe") != std::string::npos ||
+                        context_->renderer_name().find("softpipe") != std::string::npos;
+  EXPECT_EQ(renderer().marching_cubes_stage(), software ? MarchingCubesStage::cpu : MarchingCubesStage::geometry_shader);
+  MarchingCubesStage parsed{};
+  for (const MarchingCubesStage stage : {MarchingCubesStage::automatic, MarchingCubesStage::geometry_shader,
+                                         MarchingCubesStage::compute_shader, MarchingCubesStage::cpu}) {
+    ASSERT_TRUE(parse_marching_cubes_stage(marching_cubes_stage_name(stage), parsed));
+    EXPECT_EQ(parsed, stage);
+  }
+  EXPECT_FALSE(parse_marching_cubes_stage("gpu", parsed));
 }
 
 TEST_F(RendererGl, SeedAndAcceleratedPipelinesGiveTheSameTriangleCount) {
@@ -358,10 +387,12 @@ TEST_F(RendererGl, ImagesShowTheFluidAndChangeBetweenFrames) {
   EXPECT_LT(fluid_coverage(target.read_rgba()), 0.001);
 }
 
-// The same surface drawn three ways gives the same picture: the accelerated pipeline culls back
+// The same surface drawn four ways gives the same picture: the accelerated pipeline culls back
 // faces (its surface is closed and counter-clockwise from outside), with marching cubes in the
-// geometry shader or in the compute shader; the seed pipeline draws every face. A wrong winding
-// would cull the near side and show the far one; a wrong vertex layout would scramble it.
+// geometry shader, in the compute shader or on the CPU (which writes only the triangles facing
+// the camera); the seed pipeline draws every face. A wrong winding would cull the near side and
+// show the far one; a wrong vertex layout would scramble it; culling for the wrong eye would leave
+// holes.
 TEST_F(RendererGl, ImagesAgreeAcrossStagesAndWithTheUnculledSeedPipeline) {
   const SyntheticFrameSource source(25, 0.09f);
   const FrameInput input = source.frame_at(4);
@@ -378,6 +409,7 @@ TEST_F(RendererGl, ImagesAgreeAcrossStagesAndWithTheUnculledSeedPipeline) {
   const auto seed = render(Pipeline::seed, MarchingCubesStage::automatic);
   const auto geometry = render(Pipeline::accelerated, MarchingCubesStage::geometry_shader);
   const auto compute = render(Pipeline::accelerated, MarchingCubesStage::compute_shader);
+  const auto cpu = render(Pipeline::accelerated, MarchingCubesStage::cpu);
   ASSERT_GT(fluid_coverage(seed), 0.05);
   const auto differing_pixels = [](const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
     std::size_t count = 0;
@@ -389,6 +421,7 @@ TEST_F(RendererGl, ImagesAgreeAcrossStagesAndWithTheUnculledSeedPipeline) {
     return static_cast<double>(count) / static_cast<double>(a.size() / 4);
   };
   EXPECT_LT(differing_pixels(geometry, compute), 0.001);
+  EXPECT_LT(differing_pixels(geometry, cpu), 0.001);
   // The seed pipeline sums its field in the geometry shader in another order, so silhouettes move
   // by a pixel here and there (0.4 %); the wrong winding differs on 14 % of the pixels.
   EXPECT_LT(differing_pixels(seed, geometry), 0.01);
