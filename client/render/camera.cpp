@@ -9,7 +9,10 @@ namespace fluidcast::render {
 
 void OrbitCamera::frame_box(glm::vec3 box_min, glm::vec3 box_max) {
   home_target_ = 0.5f * (box_min + box_max);
-  home_distance_ = 1.25f * glm::length(box_max - box_min);
+  // The box's bounding sphere fits the vertical field of view with 5 % to spare, so the whole
+  // domain stays in the picture at every orbit angle (1.25 diagonals cut a cube's corners off).
+  const float radius = 0.5f * glm::length(box_max - box_min);
+  home_distance_ = 1.05f * radius / std::sin(0.5f * glm::radians(kFieldOfViewDegrees));
   reset();
 }
 
@@ -41,7 +44,7 @@ glm::vec3 OrbitCamera::position() const {
 glm::mat4 OrbitCamera::view() const { return glm::lookAt(position(), target, glm::vec3(0, 1, 0)); }
 
 glm::mat4 OrbitCamera::projection(float aspect) const {
-  return glm::perspective(glm::radians(40.0f), aspect > 0 ? aspect : 1.0f, 0.01f * distance, 10.0f * distance);
+  return glm::perspective(glm::radians(kFieldOfViewDegrees), aspect > 0 ? aspect : 1.0f, 0.01f * distance, 10.0f * distance);
 }
 
 }  // namespace fluidcast::render

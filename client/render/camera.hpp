@@ -9,7 +9,9 @@ namespace fluidcast::render {
 /// Orbit camera: azimuth around +y, elevation above the xz plane, distance to the target.
 class OrbitCamera {
  public:
-  /// Frames a box of the given centre and size (distance ~2.2 x its diagonal / 2).
+  /// Vertical field of view.
+  static constexpr float kFieldOfViewDegrees = 40.0f;
+  /// Frames a box: its bounding sphere just fits the vertical field of view (landscape windows).
   void frame_box(glm::vec3 box_min, glm::vec3 box_max);
   /// Back to the framing of the last frame_box call.
   void reset();
