@@ -210,6 +210,13 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
       }
     }
   };
+  // With an eye, near cells first (front to back along z, then y), so that llvmpipe's early
+  // depth test rejects the fragments of what lies behind before they are shaded.
+  const auto o = lattice.origin();
+  const float centre_y = o[1] + 0.5f * static_cast<float>(p[1] - 1) * lattice.spacing();
+  const float centre_z = o[2] + 0.5f * static_cast<float>(p[2] - 1) * lattice.spacing();
+  const bool down = eye != nullptr && eye[2] > centre_z;
+  const bool back_rows = eye != nullptr && eye[1] > centre_y;
 #pragma omp parallel
   {
 #pragma omp single
@@ -227,22 +234,30 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
     if (k_begin < k_end) {
       here->resize(3 * plane_points);
       above->resize(3 * plane_points);
-      fill(*above, k_begin);
+      if (!down) fill(*above, k_begin);
+      if (down && k_end < cz) fill(*here, k_end);
     }
     // Where the whole list puts the first vertex of cell plane k (k <= cz).
     const auto first_of_plane = [&](std::size_t k) { return plane_begin_[k] < n ? first_vertex_[plane_begin_[k]] : vertices_; };
     const std::size_t start = first_of_plane(std::min(k_begin, cz));
     SoupVertex* packed = out + start;  // with `eye`: where this thread's next kept triangle goes
-    for (std::size_t k = k_begin; k < k_end; ++k) {
+    for (std::size_t step = 0; step < k_end - std::min(k_begin, k_end); ++step) {
+      const std::size_t k = down ? k_end - 1 - step : k_begin + step;
       std::swap(here, above);
-      if (k + 1 < cz) fill(*above, k + 1);
+      if (down) {
+        fill(*here, k);
+      } else if (k + 1 < cz) {
+        fill(*above, k + 1);
+      }
       const std::uint32_t* tables[2] = {here->data(), above->data()};
       // Locals, not members: the stores through `dst` would make the compiler reload members.
       const SoupVertex* const unique = unique_.data();
       const std::uint8_t* const cases = cases_.data();
       const std::uint8_t* const far_faces = far_faces_.data();
       const std::uint32_t* const corner_points = corner_points_.data();
-      for (std::size_t a = plane_begin_[k]; a < plane_begin_[k + 1]; ++a) {
+      const std::size_t plane_cells = plane_begin_[k + 1] - plane_begin_[k];
+      for (std::size_t c = 0; c < plane_cells; ++c) {
+        const std::size_t a = back_rows ? plane_begin_[k + 1] - 1 - c : plane_begin_[k] + c;
         const std::size_t point = corner_points[a] - k * plane_points;  // in its plane
         const unsigned far = far_faces[a];
         const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
@@ -279,6 +294,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
     ranges_[t] = Range{start, count};
   }
   if (eye == nullptr) ranges_.assign(1, Range{0, vertices_});  // the threads' shares abut
+  if (down) std::reverse(ranges_.begin(), ranges_.end());
   std::erase_if(ranges_, [](const Range& r) { return r.count == 0; });
   return ranges_;
 }
