@@ -3,7 +3,8 @@
 ///  - accelerated (default): the field is evaluated once per lattice point over the particles'
 ///    bounding box (compact support) with its gradient into an RGBA32F 3D texture, and only the
 ///    active cells (sign change) are drawn, as GL_POINTS, through the marching-cubes geometry
-///    shader (gradient normals). The field pass runs on the CPU (OpenMP; surface::FieldLattice,
+///    shader (gradient normals), or meshed once per frame by a compute shader or on the CPU into a
+///    vertex buffer (MarchingCubesStage below). The field pass runs on the CPU (OpenMP; surface::FieldLattice,
 ///    uploaded, cells listed on the CPU) or in compute shaders (ComputeField: bins from the CPU,
 ///    field, gradient and cell compaction on the GPU, drawn with glDrawArraysIndirect);
 ///  - seed (the report's single pass): one point per cell of the whole grid, the geometry shader
