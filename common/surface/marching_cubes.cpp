@@ -34,41 +34,46 @@ std::vector<std::uint32_t> active_cells(const FieldLattice& lattice, float iso_l
   return cells;
 }
 
+EdgeVertex edge_vertex(const FieldLattice& lattice, float iso_level, int i, int j, int k, int axis) {
+  const int bi = i + (axis == 0 ? 1 : 0), bj = j + (axis == 1 ? 1 : 0), bk = k + (axis == 2 ? 1 : 0);
+  const float fa = lattice.at(i, j, k);
+  const float fb = lattice.at(bi, bj, bk);
+  const float t = (iso_level - fa) / (fb - fa);
+  const auto pa = lattice.position(i, j, k);
+  const auto pb = lattice.position(bi, bj, bk);
+  const auto ga = lattice.gradient(i, j, k);
+  const auto gb = lattice.gradient(bi, bj, bk);
+  EdgeVertex out{};
+  for (std::size_t d = 0; d < 3; ++d) {
+    out.position[d] = pa[d] + t * (pb[d] - pa[d]);
+    out.normal[d] = -(ga[d] + t * (gb[d] - ga[d]));
+  }
+  const float len = std::sqrt(out.normal[0] * out.normal[0] + out.normal[1] * out.normal[1] + out.normal[2] * out.normal[2]);
+  if (len > 0) {
+    for (float& v : out.normal) v /= len;
+  }
+  return out;
+}
+
 TriangleMesh extract_isosurface(const FieldLattice& lattice, float iso_level) {
   TriangleMesh mesh;
   const auto p = lattice.points();
   if (p[0] < 2 || p[1] < 2 || p[2] < 2) return mesh;
   // One vertex per crossed lattice edge: key = lower point index * 3 + axis.
-  std::unordered_map<std::uint64_t, std::uint32_t> edge_vertex;
+  std::unordered_map<std::uint64_t, std::uint32_t> edge_vertices;
   const auto vertex_on = [&](int i, int j, int k, int edge) -> std::uint32_t {
     const auto& ec = kEdgeCorners[static_cast<std::size_t>(edge)];
     const int a = ec[0], b = ec[1];
     const int ai = i + (a & 1), aj = j + ((a >> 1) & 1), ak = k + ((a >> 2) & 1);
-    const int bi = i + (b & 1), bj = j + ((b >> 1) & 1), bk = k + ((b >> 2) & 1);
     const int axis = (b ^ a) == 1 ? 0 : ((b ^ a) == 2 ? 1 : 2);
     const std::uint64_t key = static_cast<std::uint64_t>(lattice.index(ai, aj, ak)) * 3u + static_cast<std::uint64_t>(axis);
-    const auto it = edge_vertex.find(key);
-    if (it != edge_vertex.end()) return it->second;
-    const float fa = lattice.at(ai, aj, ak);
-    const float fb = lattice.at(bi, bj, bk);
-    const float t = (iso_level - fa) / (fb - fa);
-    const auto pa = lattice.position(ai, aj, ak);
-    const auto pb = lattice.position(bi, bj, bk);
-    const auto ga = lattice.gradient(ai, aj, ak);
-    const auto gb = lattice.gradient(bi, bj, bk);
-    std::array<float, 3> pos{}, n{};
-    for (std::size_t d = 0; d < 3; ++d) {
-      pos[d] = pa[d] + t * (pb[d] - pa[d]);
-      n[d] = -(ga[d] + t * (gb[d] - ga[d]));
-    }
-    const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (len > 0) {
-      for (float& v : n) v /= len;
-    }
+    const auto it = edge_vertices.find(key);
+    if (it != edge_vertices.end()) return it->second;
+    const EdgeVertex v = edge_vertex(lattice, iso_level, ai, aj, ak, axis);
     const auto id = static_cast<std::uint32_t>(mesh.vertices.size());
-    mesh.vertices.push_back(pos);
-    mesh.normals.push_back(n);
-    edge_vertex.emplace(key, id);
+    mesh.vertices.push_back(v.position);
+    mesh.normals.push_back(v.normal);
+    edge_vertices.emplace(key, id);
     return id;
   };
   for (std::uint32_t cell : active_cells(lattice, iso_level)) {

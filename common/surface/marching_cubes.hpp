@@ -5,6 +5,7 @@
 /// t = (iso - f_a) / (f_b - f_a); its normal is the negated, normalised field gradient
 /// (central differences at the lattice points, interpolated with the same t).
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -18,6 +19,15 @@ namespace fluidcast::surface {
 
 /// Linear indices (i + cx (j + cy k), c = points - 1) of the cells with a sign change, ascending.
 [[nodiscard]] std::vector<std::uint32_t> active_cells(const FieldLattice& lattice, float iso_level);
+
+/// The surface vertex on the crossed lattice edge from point (i, j, k) along `axis` (0: x, 1: y,
+/// 2: z), with the interpolation and normal above: extract_isosurface's, and the renderer's CPU
+/// stage's (TriangleSoupBuilder) where an edge touches the lattice's faces.
+struct EdgeVertex {
+  std::array<float, 3> position;
+  std::array<float, 3> normal;
+};
+[[nodiscard]] EdgeVertex edge_vertex(const FieldLattice& lattice, float iso_level, int i, int j, int k, int axis);
 
 /// The iso-surface as a welded mesh (one vertex per crossed lattice edge) with gradient normals.
 [[nodiscard]] TriangleMesh extract_isosurface(const FieldLattice& lattice, float iso_level);

@@ -6,6 +6,7 @@
 
 #include <omp.h>
 
+#include "surface/marching_cubes.hpp"
 #include "surface/marching_cubes_table.hpp"
 
 namespace fluidcast::surface {
@@ -44,30 +45,14 @@ unsigned owned_edges(int cube_case) {
   return ((c ^ (c >> 1)) & 1u) | (((c ^ (c >> 2)) & 1u) << 1) | (((c ^ (c >> 4)) & 1u) << 2);
 }
 
-// The vertex on the lattice edge from point (i, j, k) along `axis`: extract_isosurface's
-// interpolation and normal, expression for expression.
-SoupVertex edge_vertex(const FieldLattice& lattice, float iso, int i, int j, int k, int axis) {
-  const int bi = i + (axis == 0 ? 1 : 0), bj = j + (axis == 1 ? 1 : 0), bk = k + (axis == 2 ? 1 : 0);
-  const float fa = lattice.at(i, j, k);
-  const float fb = lattice.at(bi, bj, bk);
-  const float t = (iso - fa) / (fb - fa);
-  const auto pa = lattice.position(i, j, k);
-  const auto pb = lattice.position(bi, bj, bk);
-  const auto ga = lattice.gradient(i, j, k);
-  const auto gb = lattice.gradient(bi, bj, bk);
-  SoupVertex out{};
-  float n[3];
-  for (std::size_t d = 0; d < 3; ++d) {
-    out.position[d] = pa[d] + t * (pb[d] - pa[d]);
-    n[d] = -(ga[d] + t * (gb[d] - ga[d]));
-  }
-  const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  for (std::size_t d = 0; d < 3; ++d) out.normal[d] = len > 0 ? n[d] / len : 0.0f;
-  return out;
+SoupVertex soup_vertex(const FieldLattice& lattice, float iso, int i, int j, int k, int axis) {
+  const EdgeVertex v = edge_vertex(lattice, iso, i, j, k, axis);
+  return {{v.position[0], v.position[1], v.position[2]}, {v.normal[0], v.normal[1], v.normal[2]}};
 }
 
-// edge_vertex for an edge whose both ends are interior points (central differences at both), the
-// same expressions with the lattice's indexing written out; the result is bit-identical.
+// surface::edge_vertex for an edge whose both ends are interior points (central differences at
+// both), the same expressions with the lattice's indexing written out; the result is bit-identical
+// (tests/common/surface/test_triangle_soup.cpp).
 struct InteriorEdges {
   const float* v;
   std::size_t stride[3];
@@ -176,7 +161,7 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
     for (int axis = 0; axis < 3; ++axis) {
       if (((owned >> axis) & 1u) == 0) continue;
       *out++ = inside ? interior(i, j, k, point, axis)
-                      : edge_vertex(lattice, iso_level, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k), axis);
+                      : soup_vertex(lattice, iso_level, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k), axis);
     }
   }
   return vertices_;
@@ -276,7 +261,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
             vertex = unique[tables[dk][3 * owner_point + axis]];
           } else {
             const std::size_t in_plane = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
-            vertex = edge_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),
+            vertex = soup_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),
                                  static_cast<int>(in_plane / static_cast<std::size_t>(p[0])), static_cast<int>(k + dk),
                                  static_cast<int>(axis));
           }
