@@ -279,7 +279,6 @@ void MetaballRenderer::run_cpu_marching_cubes() {
 }
 
 void MetaballRenderer::write_cpu_mesh(const std::optional<glm::vec3>& eye) {
-  static_assert(sizeof(surface::SoupVertex) == sizeof(CapturedVertex));
   if (soup_written_ && written_eye_ == eye) return;  // a redraw from the same place
   const auto start = std::chrono::steady_clock::now();
   reserve_mesh(mesh_vertices_, true);
@@ -296,8 +295,7 @@ void MetaballRenderer::write_cpu_mesh(const std::optional<glm::vec3>& eye) {
     mesh_in_use_.wait();  // the last draw from this buffer is done before it is overwritten
     ranges = &soup_.write(static_cast<surface::SoupVertex*>(mesh_mapping_), culled_for);
   }
-  mesh_ranges_.clear();
-  for (const auto& r : *ranges) mesh_ranges_.push_back({r.first, r.count});
+  mesh_ranges_ = *ranges;
   mesh_current_ = false;  // the compute stage's mesh, if any, is overwritten
   soup_written_ = true;
   written_eye_ = eye;
@@ -465,34 +463,31 @@ void MetaballRenderer::ensure_field_texture() {
   const auto start = std::chrono::steady_clock::now();
   // Value and gradient per lattice point (RGBA32F): the geometry shader then reads 8 texels per
   // cell instead of 8 + 48 for central differences of its own.
-  {
-    const auto pts = lattice_.points();
-    field_texels_.resize(lattice_.values().size() * 4);
+  const auto pts = lattice_.points();
+  field_texels_.resize(lattice_.values().size() * 4);
 #pragma omp parallel for schedule(static)
-    for (int k = 0; k < pts[2]; ++k) {
-      const bool k_face = k == 0 || k == pts[2] - 1;
-      const float* v = lattice_.values().data();
-      const std::size_t sy = static_cast<std::size_t>(pts[0]);
-      const std::size_t sz = sy * static_cast<std::size_t>(pts[1]);
-      for (int j = 0; j < pts[1]; ++j) {
-        const bool j_face = j == 0 || j == pts[1] - 1;
-        for (int i = 0; i < pts[0]; ++i) {
-          const std::size_t at = lattice_.index(i, j, k);
-          float* texel = field_texels_.data() + 4 * at;
-          texel[0] = v[at];
-          if (k_face || j_face || i == 0 || i == pts[0] - 1) {
-            const auto g = lattice_.gradient(i, j, k);  // one-sided on the faces
-            texel[1] = g[0];
-            texel[2] = g[1];
-            texel[3] = g[2];
-          } else {  // the same central differences as FieldLattice::gradient
-            texel[1] = (v[at + 1] - v[at - 1]) / (2.0f * lattice_.spacing());
-            texel[2] = (v[at + sy] - v[at - sy]) / (2.0f * lattice_.spacing());
-            texel[3] = (v[at + sz] - v[at - sz]) / (2.0f * lattice_.spacing());
-          }
+  for (int k = 0; k < pts[2]; ++k) {
+    const bool k_face = k == 0 || k == pts[2] - 1;
+    const float* v = lattice_.values().data();
+    const std::size_t sy = static_cast<std::size_t>(pts[0]);
+    const std::size_t sz = sy * static_cast<std::size_t>(pts[1]);
+    for (int j = 0; j < pts[1]; ++j) {
+      const bool j_face = j == 0 || j == pts[1] - 1;
+      for (int i = 0; i < pts[0]; ++i) {
+        const std::size_t at = lattice_.index(i, j, k);
+        float* texel = field_texels_.data() + 4 * at;
+        texel[0] = v[at];
+        if (k_face || j_face || i == 0 || i == pts[0] - 1) {
+          const auto g = lattice_.gradient(i, j, k);  // one-sided on the faces
+          texel[1] = g[0];
+          texel[2] = g[1];
+          texel[3] = g[2];
+        } else {  // the same central differences as FieldLattice::gradient
+          texel[1] = (v[at + 1] - v[at - 1]) / (2.0f * lattice_.spacing());
+          texel[2] = (v[at + sy] - v[at - sy]) / (2.0f * lattice_.spacing());
+          texel[3] = (v[at + sz] - v[at - sz]) / (2.0f * lattice_.spacing());
         }
       }
-
     }
   }
   stats_.field_ms += ms_since(start);
@@ -572,7 +567,7 @@ void MetaballRenderer::draw_surface_geometry() {
     // In pieces, each flushed: llvmpipe then rasterises one piece on its threads while the
     // calling thread shades and bins the next, where one draw would bin everything first.
     const std::size_t piece = 3 * kDrawPieceTriangles;
-    for (const MeshRange& range : mesh_ranges_) {
+    for (const auto& range : mesh_ranges_) {
       for (std::size_t first = range.first; first < range.first + range.count; first += piece) {
         glDrawArrays(GL_TRIANGLES, static_cast<GLint>(first),
                      static_cast<GLsizei>(std::min(piece, range.first + range.count - first)));

@@ -128,10 +128,7 @@ class MetaballRenderer {
   /// The triangles of the current frame as the GPU made them (the geometry shader's through
   /// transform feedback, or the compute stage's vertex buffer), three vertices (position,
   /// normal) per triangle.
-  struct CapturedVertex {
-    std::array<float, 3> position;
-    std::array<float, 3> normal;
-  };
+  using CapturedVertex = surface::EdgeVertex;
   [[nodiscard]] std::vector<CapturedVertex> capture_triangles();
 
   [[nodiscard]] const FrameStats& stats() const { return stats_; }
@@ -187,11 +184,7 @@ class MetaballRenderer {
   bool soup_written_ = false;
   std::optional<glm::vec3> written_eye_;
   double soup_prepare_ms_ = 0;
-  struct MeshRange {
-    std::size_t first;
-    std::size_t count;
-  };
-  std::vector<MeshRange> mesh_ranges_;  // the vertices to draw
+  std::vector<surface::TriangleSoupBuilder::Range> mesh_ranges_;  // the vertices to draw
   // Triangles per draw call of a mesh buffer (docs/performance/render.md).
   static constexpr std::size_t kDrawPieceTriangles = 8192;
   // The field texture and cell buffer hold the current lattice (the cpu stage needs neither).

@@ -6,7 +6,6 @@
 
 #include <omp.h>
 
-#include "surface/marching_cubes.hpp"
 #include "surface/marching_cubes_table.hpp"
 
 namespace fluidcast::surface {
@@ -43,11 +42,6 @@ int case_at(const float* v, std::size_t at, std::size_t sy, std::size_t sz, floa
 unsigned owned_edges(int cube_case) {
   const unsigned c = static_cast<unsigned>(cube_case);
   return ((c ^ (c >> 1)) & 1u) | (((c ^ (c >> 2)) & 1u) << 1) | (((c ^ (c >> 4)) & 1u) << 2);
-}
-
-SoupVertex soup_vertex(const FieldLattice& lattice, float iso, int i, int j, int k, int axis) {
-  const EdgeVertex v = edge_vertex(lattice, iso, i, j, k, axis);
-  return {{v.position[0], v.position[1], v.position[2]}, {v.normal[0], v.normal[1], v.normal[2]}};
 }
 
 // surface::edge_vertex for an edge whose both ends are interior points (central differences at
@@ -161,7 +155,7 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
     for (int axis = 0; axis < 3; ++axis) {
       if (((owned >> axis) & 1u) == 0) continue;
       *out++ = inside ? interior(i, j, k, point, axis)
-                      : soup_vertex(lattice, iso_level, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k), axis);
+                      : edge_vertex(lattice, iso_level, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k), axis);
     }
   }
   return vertices_;
@@ -225,7 +219,12 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
     // Where the whole list puts the first vertex of cell plane k (k <= cz).
     const auto first_of_plane = [&](std::size_t k) { return plane_begin_[k] < n ? first_vertex_[plane_begin_[k]] : vertices_; };
     const std::size_t start = first_of_plane(std::min(k_begin, cz));
-    SoupVertex* packed = out + start;  // with `eye`: where this thread's next kept triangle goes
+    SoupVertex* packed = out + start;  // where this thread's next kept triangle goes
+    // Locals, not members: the stores through `packed` would make the compiler reload members.
+    const SoupVertex* const unique = unique_.data();
+    const std::uint8_t* const cases = cases_.data();
+    const std::uint8_t* const far_faces = far_faces_.data();
+    const std::uint32_t* const corner_points = corner_points_.data();
     for (std::size_t step = 0; step < k_end - std::min(k_begin, k_end); ++step) {
       const std::size_t k = down ? k_end - 1 - step : k_begin + step;
       std::swap(here, above);
@@ -235,11 +234,6 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
         fill(*above, k + 1);
       }
       const std::uint32_t* tables[2] = {here->data(), above->data()};
-      // Locals, not members: the stores through `dst` would make the compiler reload members.
-      const SoupVertex* const unique = unique_.data();
-      const std::uint8_t* const cases = cases_.data();
-      const std::uint8_t* const far_faces = far_faces_.data();
-      const std::uint32_t* const corner_points = corner_points_.data();
       const std::size_t plane_cells = plane_begin_[k + 1] - plane_begin_[k];
       for (std::size_t c = 0; c < plane_cells; ++c) {
         const std::size_t a = back_rows ? plane_begin_[k + 1] - 1 - c : plane_begin_[k] + c;
@@ -261,7 +255,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
             vertex = unique[tables[dk][3 * owner_point + axis]];
           } else {
             const std::size_t in_plane = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
-            vertex = soup_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),
+            vertex = edge_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),
                                  static_cast<int>(in_plane / static_cast<std::size_t>(p[0])), static_cast<int>(k + dk),
                                  static_cast<int>(axis));
           }

@@ -17,14 +17,12 @@
 #include <vector>
 
 #include "surface/field_lattice.hpp"
+#include "surface/marching_cubes.hpp"
 
 namespace fluidcast::surface {
 
 /// One vertex of the list: position, then unit outward normal (24 bytes, tightly packed).
-struct SoupVertex {
-  float position[3];
-  float normal[3];
-};
+using SoupVertex = EdgeVertex;
 
 /// Reusable workspace (its buffers keep their storage from frame to frame).
 class TriangleSoupBuilder {

@@ -19,10 +19,7 @@ namespace {
 std::vector<SoupVertex> reference_soup(const FieldLattice& lattice, float iso) {
   const TriangleMesh mesh = extract_isosurface(lattice, iso);
   std::vector<SoupVertex> out;
-  for (const std::uint32_t i : mesh.indices) {
-    out.push_back({{mesh.vertices[i][0], mesh.vertices[i][1], mesh.vertices[i][2]},
-                   {mesh.normals[i][0], mesh.normals[i][1], mesh.normals[i][2]}});
-  }
+  for (const std::uint32_t i : mesh.indices) out.push_back({mesh.vertices[i], mesh.normals[i]});
   return out;
 }
 
