@@ -46,11 +46,13 @@ struct Row {
   std::string pipeline;
   std::string field_pass;
   std::string stage;
+  std::string occlusion;  // the cpu stage's occlusion culling: on, off; "-" for the other stages
   std::uint32_t balls = 0;
   int grid = 0;
   double upload = 0, field = 0, cells = 0, marching_cubes = 0, shading = 0, total = 0;
   double draw_cpu_main = 0, frame_cpu = 0;
   std::size_t triangles = 0;
+  std::size_t drawn_triangles = 0;
   bool skipped = false;
 };
 
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> pipelines{"accelerated", "seed"};
   std::vector<std::string> field_passes{"cpu", "compute"};
   std::vector<std::string> stages{"geometry", "compute", "cpu"};
+  std::vector<std::string> occlusion{"on"};
   int frames = 5;
   int width = 640, height = 480;
   double max_seed_evaluations = 1.5e9;
@@ -78,6 +81,9 @@ int main(int argc, char** argv) {
                  "The accelerated pipeline's marching-cubes stages: geometry (shader, every draw), compute (shader, once per "
                  "frame), cpu (threads, once per frame)")
       ->check(CLI::IsMember({"geometry", "compute", "cpu"}));
+  app.add_option("--occlusion-culling", occlusion,
+                 "The cpu stage's occlusion culling (cells hidden behind solid ones left out): on, off, or both")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--frames", frames, "Measured frames per case (after one warm-up)")->check(CLI::Range(1, 1000));
   app.add_option("--width", width, "Image width");
   app.add_option("--height", height, "Image height");
@@ -102,17 +108,21 @@ int main(int argc, char** argv) {
   render::OrbitCamera camera;
   camera.frame_box({0, 0, 0}, {1, 1, 1});
   std::vector<Row> rows;
-  using Variant = std::tuple<std::string, std::string, std::string>;  // pipeline, field pass, stage
+  using Variant = std::tuple<std::string, std::string, std::string, std::string>;  // pipeline, field pass, stage, occlusion
   std::vector<Variant> variants;
   for (const std::string& pipeline_name : pipelines) {
     if (pipeline_name == "seed") {
-      variants.emplace_back(pipeline_name, "-", "geometry");
+      variants.emplace_back(pipeline_name, "-", "geometry", "-");
     } else {
       for (const std::string& pass : field_passes) {
         for (const std::string& stage : stages) {
           // The compute and cpu stages need the CPU field pass (the renderer would use the geometry shader).
           if (pass == "compute" && stage != "geometry") continue;
-          variants.emplace_back(pipeline_name, pass, stage);
+          if (stage != "cpu") {
+            variants.emplace_back(pipeline_name, pass, stage, "-");
+            continue;
+          }
+          for (const std::string& culling : occlusion) variants.emplace_back(pipeline_name, pass, stage, culling);
         }
       }
     }
@@ -121,8 +131,8 @@ int main(int argc, char** argv) {
   // back under the same load. The table lists them variant by variant.
   for (std::uint32_t n : balls) {
     for (int grid : grids) {
-      for (const auto& [pipeline_name, field_pass_name, stage_name] : variants) {
-        Row row{pipeline_name, field_pass_name, stage_name, n, grid};
+      for (const auto& [pipeline_name, field_pass_name, stage_name, occlusion_name] : variants) {
+        Row row{pipeline_name, field_pass_name, stage_name, occlusion_name, n, grid};
         render::Pipeline pipeline{};
         (void)render::parse_pipeline(pipeline_name, pipeline);
         render::FieldPass field_pass = render::FieldPass::cpu;
@@ -146,6 +156,7 @@ int main(int argc, char** argv) {
           renderer->settings().field_pass = field_pass;
           renderer->settings().marching_cubes = stage;
           renderer->settings().grid = grid;
+          renderer->settings().occlusion_culling = occlusion_name != "off";
           const double process_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
           renderer->update(*input.frame);
           const double update_cpu = cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - process_start;
@@ -172,6 +183,7 @@ int main(int argc, char** argv) {
           shading.push_back(std::max(0.0, s.draw_ms - discard_ms));
           total.push_back(s.upload_ms + s.field_ms + s.cells_ms + s.marching_cubes_ms + s.draw_ms);
           row.triangles = s.triangles;
+          row.drawn_triangles = s.drawn_triangles;
         }
         row.upload = median(upload);
         row.field = median(field);
@@ -183,15 +195,17 @@ int main(int argc, char** argv) {
         row.frame_cpu = median(frame_cpu);
         rows.push_back(row);
         if (!json) {
-          std::fprintf(stderr, "  %s/%s/%s %u balls grid %d: %.1f ms\n", pipeline_name.c_str(), field_pass_name.c_str(),
-                       stage_name.c_str(), n, grid, row.total);
+          std::fprintf(stderr, "  %s/%s/%s%s %u balls grid %d: %.1f ms\n", pipeline_name.c_str(), field_pass_name.c_str(),
+                       stage_name.c_str(), occlusion_name == "-" ? "" : ("/occlusion " + occlusion_name).c_str(), n, grid,
+                       row.total);
         }
       }
     }
   }
   std::stable_sort(rows.begin(), rows.end(), [&](const Row& a, const Row& b) {
     const auto rank = [&](const Row& r) {
-      return std::find(variants.begin(), variants.end(), Variant{r.pipeline, r.field_pass, r.stage}) - variants.begin();
+      return std::find(variants.begin(), variants.end(), Variant{r.pipeline, r.field_pass, r.stage, r.occlusion}) -
+             variants.begin();
     };
     return rank(a) < rank(b);
   });
@@ -202,29 +216,29 @@ int main(int argc, char** argv) {
     out["height"] = height;
     out["frames"] = frames;
     for (const Row& r : rows) {
-      out["cases"].push_back({{"pipeline", r.pipeline}, {"field_pass", r.field_pass}, {"marching_cubes_stage", r.stage}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
+      out["cases"].push_back({{"pipeline", r.pipeline}, {"field_pass", r.field_pass}, {"marching_cubes_stage", r.stage}, {"occlusion_culling", r.occlusion}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
                               {"upload_ms", r.upload}, {"field_ms", r.field}, {"cells_ms", r.cells},
                               {"marching_cubes_ms", r.marching_cubes}, {"shading_ms", r.shading},
                               {"total_ms", r.total}, {"fps", r.total > 0 ? 1000.0 / r.total : 0.0},
                               {"draw_cpu_main_thread_ms", r.draw_cpu_main}, {"frame_cpu_ms", r.frame_cpu},
-                              {"triangles", r.triangles}});
+                              {"triangles", r.triangles}, {"drawn_triangles", r.drawn_triangles}});
     }
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
   std::printf("renderer: %s, %dx%d, median of %d frames (ms)\n", context->renderer_name().c_str(), width, height, frames);
-  std::printf("| pipeline | field pass | marching cubes in | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles | draw cpu, main thread | frame cpu, all threads |\n");
-  std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| pipeline | field pass | marching cubes in | occlusion culling | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles | drawn | draw cpu, main thread | frame cpu, all threads |\n");
+  std::printf("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows) {
     if (r.skipped) {
-      std::printf("| %s | %s | %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) |||||||||| \n",
-                  r.pipeline.c_str(), r.field_pass.c_str(), r.stage.c_str(), r.balls, r.grid);
+      std::printf("| %s | %s | %s | %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) ||||||||||| \n",
+                  r.pipeline.c_str(), r.field_pass.c_str(), r.stage.c_str(), r.occlusion.c_str(), r.balls, r.grid);
       continue;
     }
-    std::printf("| %s | %s | %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu | %.2f | %.2f |\n",
-                r.pipeline.c_str(), r.field_pass.c_str(), r.stage.c_str(), r.balls, r.grid, r.upload, r.field, r.cells,
-                r.marching_cubes, r.shading, r.total, r.total > 0 ? 1000.0 / r.total : 0.0, r.triangles, r.draw_cpu_main,
-                r.frame_cpu);
+    std::printf("| %s | %s | %s | %s | %u | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %zu | %zu | %.2f | %.2f |\n",
+                r.pipeline.c_str(), r.field_pass.c_str(), r.stage.c_str(), r.occlusion.c_str(), r.balls, r.grid, r.upload,
+                r.field, r.cells, r.marching_cubes, r.shading, r.total, r.total > 0 ? 1000.0 / r.total : 0.0, r.triangles,
+                r.drawn_triangles, r.draw_cpu_main, r.frame_cpu);
   }
   return 0;
 }

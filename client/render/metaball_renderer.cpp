@@ -278,27 +278,38 @@ void MetaballRenderer::run_cpu_marching_cubes() {
   stats_.marching_cubes_ms = soup_prepare_ms_;
 }
 
-void MetaballRenderer::write_cpu_mesh(const std::optional<glm::vec3>& eye) {
-  if (soup_written_ && written_eye_ == eye) return;  // a redraw from the same place
+void MetaballRenderer::write_cpu_mesh(const std::optional<CullView>& view) {
+  const bool occlusion = view.has_value() && settings_.occlusion_culling;
+  if (soup_written_ && written_view_ == view && written_occlusion_ == occlusion) return;  // a redraw from the same place
   const auto start = std::chrono::steady_clock::now();
   reserve_mesh(mesh_vertices_, true);
-  const float eye_position[3] = {eye ? eye->x : 0.0f, eye ? eye->y : 0.0f, eye ? eye->z : 0.0f};
-  const float* culled_for = eye ? eye_position : nullptr;
+  const float eye_position[3] = {view ? view->eye.x : 0.0f, view ? view->eye.y : 0.0f, view ? view->eye.z : 0.0f};
+  const float* culled_for = view ? eye_position : nullptr;
+  surface::OcclusionCuller* hidden = nullptr;
+  if (occlusion) {
+    surface::PixelView pixels;
+    std::copy_n(glm::value_ptr(view->view_projection), 16, pixels.view_projection.begin());
+    pixels.width = view->width;
+    pixels.height = view->height;
+    occlusion_.begin(pixels, lattice_.geometry());
+    hidden = &occlusion_;
+  }
   const std::vector<surface::TriangleSoupBuilder::Range>* ranges = nullptr;
   if (mesh_mapping_ == nullptr) {  // the GL could not map it: one copy instead
     std::vector<surface::SoupVertex> vertices(mesh_vertices_);
-    ranges = &soup_.write(vertices.data(), culled_for);
+    ranges = &soup_.write(vertices.data(), culled_for, hidden);
     mesh_in_use_.wait();
     glNamedBufferSubData(mesh_buffer_.name(), 0, static_cast<GLsizeiptr>(vertices.size() * sizeof(CapturedVertex)),
                          vertices.data());
   } else {
     mesh_in_use_.wait();  // the last draw from this buffer is done before it is overwritten
-    ranges = &soup_.write(static_cast<surface::SoupVertex*>(mesh_mapping_), culled_for);
+    ranges = &soup_.write(static_cast<surface::SoupVertex*>(mesh_mapping_), culled_for, hidden);
   }
   mesh_ranges_ = *ranges;
   mesh_current_ = false;  // the compute stage's mesh, if any, is overwritten
   soup_written_ = true;
-  written_eye_ = eye;
+  written_view_ = view;
+  written_occlusion_ = occlusion;
   stats_.marching_cubes_ms = soup_prepare_ms_ + ms_since(start);
 }
 
@@ -567,13 +578,20 @@ void MetaballRenderer::draw_surface_geometry() {
     // In pieces, each flushed: llvmpipe then rasterises one piece on its threads while the
     // calling thread shades and bins the next, where one draw would bin everything first.
     const std::size_t piece = 3 * kDrawPieceTriangles;
+    std::size_t unflushed = 0, drawn = 0;
     for (const auto& range : mesh_ranges_) {
       for (std::size_t first = range.first; first < range.first + range.count; first += piece) {
-        glDrawArrays(GL_TRIANGLES, static_cast<GLint>(first),
-                     static_cast<GLsizei>(std::min(piece, range.first + range.count - first)));
-        if (software_renderer_) glFlush();
+        const std::size_t count = std::min(piece, range.first + range.count - first);
+        glDrawArrays(GL_TRIANGLES, static_cast<GLint>(first), static_cast<GLsizei>(count));
+        unflushed += count;
+        drawn += count;
+        if (software_renderer_ && unflushed >= piece) {
+          glFlush();
+          unflushed = 0;
+        }
       }
     }
+    stats_.drawn_triangles = drawn / 3;
     mesh_in_use_.set();
   } else if (settings_.pipeline == Pipeline::accelerated && field_pass_in_use_ == FieldPass::compute) {
     compute_field_->draw_active_cells();  // the count is the GPU's (glDrawArraysIndirect)
@@ -594,17 +612,18 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
     prepare_surface();
     // The cpu stage writes only the triangles that face the camera (the rest would be culled),
     // unless every edge is to be seen.
-    if (uses_mesh_buffer() && marching_cubes_stage() == MarchingCubesStage::cpu) {
-      write_cpu_mesh(settings_.wireframe ? std::nullopt : std::optional<glm::vec3>(camera.position()));
-    }
+  }
+  const glm::mat4 view_projection =
+      camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
+  if (has_frame_ && uses_mesh_buffer() && marching_cubes_stage() == MarchingCubesStage::cpu) {
+    write_cpu_mesh(settings_.wireframe ? std::nullopt
+                                       : std::optional<CullView>(CullView{camera.position(), view_projection, width, height}));
   }
   const auto start = std::chrono::steady_clock::now();
   glViewport(0, 0, width, height);
   glClearColor(settings_.background.r, settings_.background.g, settings_.background.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
-  const glm::mat4 view_projection =
-      camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
   if (has_frame_) {
     const gl::Program& program = uses_mesh_buffer()                       ? mesh_program_
                                  : settings_.pipeline == Pipeline::accelerated ? accelerated_program_
@@ -629,6 +648,7 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
     const bool cull = settings_.pipeline == Pipeline::accelerated && !settings_.wireframe;
     if (cull) glEnable(GL_CULL_FACE);
     const bool count_primitives = settings_.pipeline == Pipeline::seed;
+    stats_.drawn_triangles = stats_.triangles;  // the mesh buffer's draw counts its own
     if (count_primitives) glBeginQuery(GL_PRIMITIVES_GENERATED, primitives_query_.name());
     draw_surface_geometry();
     if (count_primitives) glEndQuery(GL_PRIMITIVES_GENERATED);
@@ -639,6 +659,7 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
       GLuint64 primitives = 0;
       glGetQueryObjectui64v(primitives_query_.name(), GL_QUERY_RESULT, &primitives);
       stats_.triangles = static_cast<std::size_t>(primitives);
+      stats_.drawn_triangles = stats_.triangles;
     }
   }
   if (settings_.draw_box) {

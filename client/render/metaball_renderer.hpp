@@ -86,6 +86,9 @@ struct RenderSettings {
   bool draw_box = true;
   /// Skips rasterisation (benchmarks: the marching-cubes cost alone).
   bool rasterizer_discard = false;
+  /// The cpu stage leaves out the triangles the camera cannot see (surface::OcclusionCuller: behind
+  /// nearer ones at every pixel centre they cover), which the picture does not need.
+  bool occlusion_culling = true;
   Material material;
   glm::vec3 background{0.07f, 0.08f, 0.10f};
 };
@@ -96,6 +99,9 @@ struct FrameStats {
   std::size_t particles = 0;
   std::size_t active_cells = 0;
   std::size_t triangles = 0;
+  /// Triangles sent to the rasteriser by the last draw: the cpu stage's front-facing, visible
+  /// ones; the other stages' every triangle (the GL culls their back faces itself).
+  std::size_t drawn_triangles = 0;
   double upload_ms = 0;
   double field_ms = 0;
   double cells_ms = 0;
@@ -154,8 +160,17 @@ class MetaballRenderer {
   void ensure_field_texture();
   void run_marching_cubes();
   void run_cpu_marching_cubes();
-  // Writes the cpu stage's mesh into mesh_buffer_: the triangles facing `eye`, or all of them.
-  void write_cpu_mesh(const std::optional<glm::vec3>& eye);
+  // What the cpu stage culls for: a camera and viewport.
+  struct CullView {
+    glm::vec3 eye;
+    glm::mat4 view_projection;
+    int width;
+    int height;
+    bool operator==(const CullView&) const = default;
+  };
+  // Writes the cpu stage's mesh into mesh_buffer_: the triangles facing the view's eye (and, with
+  // occlusion culling, in cells it can see), or all of them.
+  void write_cpu_mesh(const std::optional<CullView>& view);
   void reserve_mesh(std::size_t vertices, bool mapped);
   // Makes what the draw of the current settings reads: the mesh buffer or the field texture.
   void prepare_surface();
@@ -182,7 +197,9 @@ class MetaballRenderer {
   bool mesh_current_ = false;
   bool soup_current_ = false;
   bool soup_written_ = false;
-  std::optional<glm::vec3> written_eye_;
+  std::optional<CullView> written_view_;
+  bool written_occlusion_ = false;
+  surface::OcclusionCuller occlusion_;  // begun per view
   double soup_prepare_ms_ = 0;
   std::vector<surface::TriangleSoupBuilder::Range> mesh_ranges_;  // the vertices to draw
   // Triangles per draw call of a mesh buffer (docs/performance/render.md).

@@ -170,14 +170,17 @@ static bool faces(const SoupVertex& a, const SoupVertex& b, const SoupVertex& c,
   return (u[1] * w[2] - u[2] * w[1]) * e[0] + (u[2] * w[0] - u[0] * w[2]) * e[1] + (u[0] * w[1] - u[1] * w[0]) * e[2] > 0;
 }
 
-const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVertex* out, const float* eye) {
+const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVertex* out, const float* eye,
+                                                                          OcclusionCuller* occlusion) {
   ranges_.clear();
   if (vertices_ == 0) return ranges_;
+  if (eye == nullptr) occlusion = nullptr;
   const FieldLattice& lattice = *lattice_;
   const auto p = lattice.points();
   const std::size_t cz = static_cast<std::size_t>(p[2] - 1);
   const std::size_t plane_points = static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]);
   const std::size_t n = cells_.size();
+  const Divider by_px(static_cast<std::uint32_t>(p[0]));
   // Records, in `table`, the unique vertices the cells of plane k own (on the points z = k).
   const auto fill = [&](std::vector<std::uint32_t>& table, std::size_t k) {
     for (std::size_t a = plane_begin_[k]; a < plane_begin_[k + 1]; ++a) {
@@ -196,83 +199,93 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   const float centre_z = o[2] + 0.5f * static_cast<float>(p[2] - 1) * lattice.spacing();
   const bool down = eye != nullptr && eye[2] > centre_z;
   const bool back_rows = eye != nullptr && eye[1] > centre_y;
+  // Chunks of consecutive planes, balanced by active cells, taken by the threads as they come
+  // free: culling leaves the near chunks most of the writing, so a fixed share per thread would
+  // leave one thread idle.
+  const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
+  const auto first_of_plane = [&](std::size_t k) { return plane_begin_[k] < n ? first_vertex_[plane_begin_[k]] : vertices_; };
+  const SoupVertex* const unique = unique_.data();
+  const std::uint8_t* const cases = cases_.data();
+  const std::uint8_t* const far_faces = far_faces_.data();
+  const std::uint32_t* const corner_points = corner_points_.data();
 #pragma omp parallel
   {
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t chunks = eye == nullptr ? threads : std::min<std::size_t>(8 * threads, cz);
 #pragma omp single
     {
-      plane_edges_.resize(2 * static_cast<std::size_t>(omp_get_num_threads()));
-      ranges_.assign(static_cast<std::size_t>(omp_get_num_threads()), Range{0, 0});
+      plane_edges_.resize(2 * threads);
+      ranges_.assign(chunks, Range{0, 0});
     }
-    const auto t = static_cast<std::size_t>(omp_get_thread_num()), threads = static_cast<std::size_t>(omp_get_num_threads());
-    // Contiguous planes per thread, balanced by active cells.
-    const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
-    const std::size_t k_begin = t == 0 ? 0 : plane_of(t * n / threads);
-    const std::size_t k_end = t + 1 == threads ? cz : plane_of((t + 1) * n / threads);
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
     std::vector<std::uint32_t>* here = &plane_edges_[2 * t];
     std::vector<std::uint32_t>* above = &plane_edges_[2 * t + 1];
-    if (k_begin < k_end) {
-      here->resize(3 * plane_points);
-      above->resize(3 * plane_points);
+    here->resize(3 * plane_points);
+    above->resize(3 * plane_points);
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t taken = 0; taken < chunks; ++taken) {
+      const std::size_t q = down ? chunks - 1 - taken : taken;  // near chunks first
+      const std::size_t k_begin = q == 0 ? 0 : plane_of(q * n / chunks);
+      const std::size_t k_end = q + 1 == chunks ? cz : plane_of((q + 1) * n / chunks);
+      if (k_begin >= k_end) continue;
       if (!down) fill(*above, k_begin);
       if (down && k_end < cz) fill(*here, k_end);
-    }
-    // Where the whole list puts the first vertex of cell plane k (k <= cz).
-    const auto first_of_plane = [&](std::size_t k) { return plane_begin_[k] < n ? first_vertex_[plane_begin_[k]] : vertices_; };
-    const std::size_t start = first_of_plane(std::min(k_begin, cz));
-    SoupVertex* packed = out + start;  // where this thread's next kept triangle goes
-    // Locals, not members: the stores through `packed` would make the compiler reload members.
-    const SoupVertex* const unique = unique_.data();
-    const std::uint8_t* const cases = cases_.data();
-    const std::uint8_t* const far_faces = far_faces_.data();
-    const std::uint32_t* const corner_points = corner_points_.data();
-    for (std::size_t step = 0; step < k_end - std::min(k_begin, k_end); ++step) {
-      const std::size_t k = down ? k_end - 1 - step : k_begin + step;
-      std::swap(here, above);
-      if (down) {
-        fill(*here, k);
-      } else if (k + 1 < cz) {
-        fill(*above, k + 1);
-      }
-      const std::uint32_t* tables[2] = {here->data(), above->data()};
-      const std::size_t plane_cells = plane_begin_[k + 1] - plane_begin_[k];
-      for (std::size_t c = 0; c < plane_cells; ++c) {
-        const std::size_t a = back_rows ? plane_begin_[k + 1] - 1 - c : plane_begin_[k] + c;
-        const std::size_t point = corner_points[a] - k * plane_points;  // in its plane
-        const unsigned far = far_faces[a];
-        const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
-        SoupVertex triangle[3];
-        for (std::size_t e = 0; row[e] >= 0; ++e) {
-          const int edge = row[e];
-          const auto corner = static_cast<unsigned>(kEdgeCorners[static_cast<std::size_t>(edge)][0]);
-          const auto axis = static_cast<std::size_t>(edge >> 2);  // edges 0..3 along x, 4..7 y, 8..11 z
-          const std::size_t dk = (corner >> 2) & 1u;
-          SoupVertex& vertex = triangle[e % 3];
-          // The edge's owner (the cell at its lower end) is active, as its own edge is crossed,
-          // and exists unless the edge lies on the lattice's far faces, which a closed lattice
-          // never crosses: there the vertex is computed here.
-          if ((corner & 3u & far) == 0 && k + dk < cz) {
-            const std::size_t owner_point = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
-            vertex = unique[tables[dk][3 * owner_point + axis]];
-          } else {
-            const std::size_t in_plane = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
-            vertex = edge_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),
-                                 static_cast<int>(in_plane / static_cast<std::size_t>(p[0])), static_cast<int>(k + dk),
-                                 static_cast<int>(axis));
+      const std::size_t start = first_of_plane(k_begin);
+      SoupVertex* packed = out + start;  // where this chunk's next kept triangle goes
+      for (std::size_t step = 0; step < k_end - k_begin; ++step) {
+        const std::size_t k = down ? k_end - 1 - step : k_begin + step;
+        std::swap(here, above);
+        if (down) {
+          fill(*here, k);
+        } else if (k + 1 < cz) {
+          fill(*above, k + 1);
+        }
+        const std::uint32_t* tables[2] = {here->data(), above->data()};
+        const std::size_t plane_cells = plane_begin_[k + 1] - plane_begin_[k];
+        for (std::size_t c = 0; c < plane_cells; ++c) {
+          const std::size_t a = back_rows ? plane_begin_[k + 1] - 1 - c : plane_begin_[k] + c;
+          const std::size_t point = corner_points[a] - k * plane_points;  // in its plane
+          if (occlusion != nullptr) {
+            std::uint32_t j = 0, i = 0;
+            by_px(static_cast<std::uint32_t>(point), j, i);
+            if (occlusion->hides_cell(i, j, static_cast<std::uint32_t>(k))) continue;
           }
-          if (e % 3 != 2) continue;
-          if (eye == nullptr || faces(triangle[0], triangle[1], triangle[2], eye)) {
-            packed[0] = triangle[0];
-            packed[1] = triangle[1];
-            packed[2] = triangle[2];
-            packed += 3;
+          const unsigned far = far_faces[a];
+          const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
+          SoupVertex triangle[3];
+          for (std::size_t e = 0; row[e] >= 0; ++e) {
+            const int edge = row[e];
+            const auto corner = static_cast<unsigned>(kEdgeCorners[static_cast<std::size_t>(edge)][0]);
+            const auto axis = static_cast<std::size_t>(edge >> 2);  // edges 0..3 along x, 4..7 y, 8..11 z
+            const std::size_t dk = (corner >> 2) & 1u;
+            SoupVertex& vertex = triangle[e % 3];
+            // The edge's owner (the cell at its lower end) is active, as its own edge is crossed,
+            // and exists unless the edge lies on the lattice's far faces, which a closed lattice
+            // never crosses: there the vertex is computed here.
+            if ((corner & 3u & far) == 0 && k + dk < cz) {
+              const std::size_t owner_point = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
+              vertex = unique[tables[dk][3 * owner_point + axis]];
+            } else {
+              const std::size_t in_plane = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
+              vertex = edge_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),
+                                   static_cast<int>(in_plane / static_cast<std::size_t>(p[0])), static_cast<int>(k + dk),
+                                   static_cast<int>(axis));
+            }
+            if (e % 3 != 2) continue;
+            if (eye == nullptr || (faces(triangle[0], triangle[1], triangle[2], eye) &&
+                                   (occlusion == nullptr || occlusion->keep(triangle[0], triangle[1], triangle[2])))) {
+              packed[0] = triangle[0];
+              packed[1] = triangle[1];
+              packed[2] = triangle[2];
+              packed += 3;
+            }
           }
         }
       }
+      ranges_[q] = Range{start, static_cast<std::size_t>(packed - (out + start))};
     }
-    const std::size_t count = static_cast<std::size_t>(packed - (out + start));
-    ranges_[t] = Range{start, count};
   }
-  if (eye == nullptr) ranges_.assign(1, Range{0, vertices_});  // the threads' shares abut
+  if (eye == nullptr) ranges_.assign(1, Range{0, vertices_});  // the chunks abut
   if (down) std::reverse(ranges_.begin(), ranges_.end());
   std::erase_if(ranges_, [](const Range& r) { return r.count == 0; });
   return ranges_;

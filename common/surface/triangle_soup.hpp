@@ -18,6 +18,7 @@
 
 #include "surface/field_lattice.hpp"
 #include "surface/marching_cubes.hpp"
+#include "surface/occlusion.hpp"
 
 namespace fluidcast::surface {
 
@@ -40,13 +41,15 @@ class TriangleSoupBuilder {
   /// cells come first: cell planes in descending z when the eye is above the lattice's middle in
   /// z, and rows in descending y within a plane when it is above the middle in y, so that an early
   /// depth test rejects what lies behind before it is shaded (llvmpipe: 14 % less draw time at
-  /// 10k balls). Each thread packs its share from where the whole list would put it, so the
-  /// result is one range a thread, in drawing order, with gaps between.
+  /// 10k balls). With `occlusion` too (begun for the same camera and this lattice), the cells and
+  /// triangles it finds hidden are left out. The planes are written in chunks, each packed from where the whole
+  /// list would put it, so the result is one range per chunk with triangles, in drawing order,
+  /// with gaps between.
   struct Range {
     std::size_t first;  // vertex
     std::size_t count;  // vertices
   };
-  const std::vector<Range>& write(SoupVertex* out, const float* eye = nullptr);
+  const std::vector<Range>& write(SoupVertex* out, const float* eye = nullptr, OcclusionCuller* occlusion = nullptr);
 
   /// Unique vertices computed by the last prepare() (one per crossed lattice edge).
   [[nodiscard]] std::size_t unique_vertices() const { return unique_count_; }

@@ -427,5 +427,50 @@ TEST_F(RendererGl, ImagesAgreeAcrossStagesAndWithTheUnculledSeedPipeline) {
   EXPECT_LT(differing_pixels(seed, geometry), 0.01);
 }
 
+// Occlusion culling leaves out only what no pixel shows: the same image with and without it, from
+// outside at several angles (each plane and row order) and from inside the box, while a dense
+// scene sends far fewer triangles to the rasteriser.
+TEST_F(RendererGl, OcclusionCullingDrawsTheSameImageWithFewerTriangles) {
+  const SyntheticFrameSource source(3000, 0.03f);
+  const FrameInput input = source.frame_at(2);
+  OffscreenTarget target(320, 240);
+  ASSERT_TRUE(target.complete());
+  load(input, Pipeline::accelerated, 64, MarchingCubesStage::cpu);
+  OrbitCamera camera;
+  camera.frame_box({0, 0, 0}, {1, 1, 1});
+  camera.orbiting = false;
+  const auto render = [&](bool culling) {
+    renderer().settings().occlusion_culling = culling;
+    target.bind();
+    renderer().draw(camera, 320, 240);
+    return target.read_rgba();
+  };
+  struct View {
+    float azimuth, elevation, distance_scale;
+  };
+  for (const View v : {View{0.6f, 0.45f, 1.0f}, View{2.4f, -0.7f, 1.0f}, View{4.0f, 0.9f, 1.0f}, View{5.5f, -0.2f, 1.0f},
+                       View{1.2f, 0.3f, 0.1f}}) {
+    camera.reset();
+    camera.azimuth = v.azimuth;
+    camera.elevation = v.elevation;
+    camera.distance *= v.distance_scale;
+    const auto all = render(false);
+    const std::size_t facing = renderer().stats().drawn_triangles;
+    const auto culled = render(true);
+    const std::size_t kept = renderer().stats().drawn_triangles;
+    // Seen from below the lit side is away, so count what is not background (the corner pixel).
+    std::size_t drawn = 0;
+    for (std::size_t i = 0; i + 3 < all.size(); i += 4) drawn += std::equal(&all[i], &all[i + 3], &all[0]) ? 0 : 1;
+    ASSERT_GT(drawn, all.size() / 4 / 10) << "azimuth " << v.azimuth;
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < all.size(); ++i) differing += all[i] != culled[i] ? 1 : 0;
+    EXPECT_EQ(differing, 0u) << "azimuth " << v.azimuth << ", distance x" << v.distance_scale;
+    EXPECT_LT(kept, facing) << "azimuth " << v.azimuth;
+    if (v.distance_scale == 1.0f) {
+      EXPECT_LT(kept, facing / 2) << "a dense scene from outside";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fluidcast::render

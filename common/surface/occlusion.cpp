@@ -1,0 +1,155 @@
+#include "surface/occlusion.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace fluidcast::surface {
+
+namespace {
+
+// Pixels of doubt at a triangle's edges: more than llvmpipe's snapping of vertices to 1/256 px
+// and float rounding. A pixel centre this close to an edge may or may not be covered.
+constexpr float kEdgeSpare = 1.0f / 64.0f;
+// Relative depth margin: a triangle is hidden at a pixel only behind one nearer by this much
+// (far above float rounding and a 24-bit depth buffer's step at the camera's distances).
+constexpr float kDepthMargin = 1e-4f;
+
+// Clip-space point inside the near and far planes (else the GL clips it: no claim is made).
+bool inside_depth_range(float z, float w) { return w > 0 && z >= -w && z <= w; }
+
+void atomic_max(std::atomic<std::uint32_t>& slot, std::uint32_t value) {
+  std::uint32_t old = slot.load(std::memory_order_relaxed);
+  while (old < value && !slot.compare_exchange_weak(old, value, std::memory_order_relaxed)) {
+  }
+}
+
+}  // namespace
+
+void OcclusionCuller::begin(const PixelView& view, const LatticeGeometry& cells) {
+  view_ = view;
+  ready_ = view.width > 0 && view.height > 0;
+  if (!ready_) return;
+  for (std::size_t r = 0; r < 4; ++r) {
+    for (std::size_t c = 0; c < 4; ++c) rows_[r][c] = view.view_projection[c * 4 + r];
+  }
+  const float h = cells.spacing;
+  for (std::size_t r = 0; r < 4; ++r) {
+    for (std::size_t a = 0; a < 3; ++a) step_[a][r] = h * rows_[r][a];
+    base_[r] = rows_[r][0] * cells.origin[0] + rows_[r][1] * cells.origin[1] + rows_[r][2] * cells.origin[2] + rows_[r][3] +
+               0.5f * (step_[0][r] + step_[1][r] + step_[2][r]);
+    reach_[r] = 0.5f * (std::abs(step_[0][r]) + std::abs(step_[1][r]) + std::abs(step_[2][r])) * (1.0f + 1e-5f);
+  }
+  // The near and far planes: w + z >= 0 and w - z >= 0 at every corner.
+  for (std::size_t s = 0; s < 2; ++s) {
+    const float sign = s == 0 ? 1.0f : -1.0f;
+    float reach = 0;
+    for (std::size_t a = 0; a < 3; ++a) reach += std::abs(step_[a][3] + sign * step_[a][2]);
+    plane_reach_[s] = 0.5f * reach * (1.0f + 1e-5f);
+  }
+  tiles_x_ = static_cast<std::size_t>((view.width + 3) / 4);
+  const std::size_t pixels = 16 * tiles_x_ * static_cast<std::size_t>((view.height + 3) / 4);
+  if (capacity_ < pixels) {
+    depth_ = std::make_unique<std::atomic<std::uint32_t>[]>(pixels);
+    capacity_ = pixels;
+  }
+  for (std::size_t p = 0; p < pixels; ++p) depth_[p].store(0, std::memory_order_relaxed);
+}
+
+bool OcclusionCuller::project(const float position[3], Projected& out) const {
+  float clip[4];
+  for (std::size_t r = 0; r < 4; ++r) {
+    clip[r] = rows_[r][0] * position[0] + rows_[r][1] * position[1] + rows_[r][2] * position[2] + rows_[r][3];
+  }
+  if (!inside_depth_range(clip[2], clip[3])) return false;
+  out.inverse_w = 1.0f / clip[3];
+  out.x = (clip[0] * out.inverse_w + 1.0f) * 0.5f * static_cast<float>(view_.width);
+  out.y = (clip[1] * out.inverse_w + 1.0f) * 0.5f * static_cast<float>(view_.height);
+  return true;
+}
+
+bool OcclusionCuller::hides_cell(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
+  if (!ready_) return false;
+  const float fi = static_cast<float>(i), fj = static_cast<float>(j), fk = static_cast<float>(k);
+  float centre[4];
+  for (std::size_t r = 0; r < 4; ++r) centre[r] = base_[r] + fi * step_[0][r] + fj * step_[1][r] + fk * step_[2][r];
+  // Every corner has w >= w_low, and lies between the near and far planes.
+  const float w_low = centre[3] - reach_[3];
+  if (!(w_low > 0) || centre[3] + centre[2] < plane_reach_[0] || centre[3] - centre[2] < plane_reach_[1]) return false;
+  // A corner (X + dX) / (W + dW) differs from the centre's X / W by (dX W - X dW) / (W (W + dW)),
+  // at most (reach_x + |X / W| reach_w) / w_low: two divisions instead of one per corner.
+  const float inv_w = 1.0f / centre[3], inv_low = 1.0f / w_low;
+  const float x = centre[0] * inv_w, y = centre[1] * inv_w;
+  const float rx = (reach_[0] + std::abs(x) * reach_[3]) * inv_low, ry = (reach_[1] + std::abs(y) * reach_[3]) * inv_low;
+  const float half_w = 0.5f * static_cast<float>(view_.width), half_h = 0.5f * static_cast<float>(view_.height);
+  const int x0 = std::max(0, static_cast<int>(std::ceil((x - rx + 1.0f) * half_w - 0.5f - kEdgeSpare)));
+  const int x1 = std::min(view_.width - 1, static_cast<int>(std::floor((x + rx + 1.0f) * half_w - 0.5f + kEdgeSpare)));
+  const int y0 = std::max(0, static_cast<int>(std::ceil((y - ry + 1.0f) * half_h - 0.5f - kEdgeSpare)));
+  const int y1 = std::min(view_.height - 1, static_cast<int>(std::floor((y + ry + 1.0f) * half_h - 0.5f + kEdgeSpare)));
+  // The cell's nearest point has 1 / w <= inv_low.
+  const std::uint32_t behind = std::bit_cast<std::uint32_t>(inv_low * (1.0f + kDepthMargin));
+  for (int py = y0; py <= y1; ++py) {
+    for (int px = x0; px <= x1; ++px) {
+      if (at(px, py).load(std::memory_order_relaxed) <= behind) return false;
+    }
+  }
+  return true;  // no pixel centre, or a nearer kept triangle at each one
+}
+
+bool OcclusionCuller::keep(const EdgeVertex& a, const EdgeVertex& b, const EdgeVertex& c) {
+  if (!ready_) return true;
+  Projected v[3];
+  if (!project(a.position.data(), v[0]) || !project(b.position.data(), v[1]) || !project(c.position.data(), v[2])) {
+    return true;  // clipped by the near or far plane: no claim
+  }
+  // Twice the signed area; counter-clockwise (front-facing, y up) is positive.
+  const float area = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
+  if (!(area > 0)) return true;  // edge-on or seen from behind after rounding: leave it to the GL
+  const float xmin = std::min({v[0].x, v[1].x, v[2].x}), xmax = std::max({v[0].x, v[1].x, v[2].x});
+  const float ymin = std::min({v[0].y, v[1].y, v[2].y}), ymax = std::max({v[0].y, v[1].y, v[2].y});
+  const int x0 = std::max(0, static_cast<int>(std::ceil(xmin - 0.5f - kEdgeSpare)));
+  const int x1 = std::min(view_.width - 1, static_cast<int>(std::floor(xmax - 0.5f + kEdgeSpare)));
+  const int y0 = std::max(0, static_cast<int>(std::ceil(ymin - 0.5f - kEdgeSpare)));
+  const int y1 = std::min(view_.height - 1, static_cast<int>(std::floor(ymax - 0.5f + kEdgeSpare)));
+  if (x0 > x1 || y0 > y1) return false;  // covers no pixel centre: the GL draws nothing of it
+  // Edge e runs from v[e] to v[e + 1]; its function is positive inside. Per pixel of doubt
+  // along each edge: kEdgeSpare times the edge's length.
+  float ex[3], ey[3], spare[3];
+  for (int e = 0; e < 3; ++e) {
+    const Projected& p = v[e];
+    const Projected& q = v[(e + 1) % 3];
+    ex[e] = q.x - p.x;
+    ey[e] = q.y - p.y;
+    spare[e] = kEdgeSpare * (std::abs(ex[e]) + std::abs(ey[e]));  // at least kEdgeSpare times its length
+  }
+  const float inv_area = 1.0f / area;
+  bool visible = false;
+  for (int y = y0; y <= y1; ++y) {
+    const float py = static_cast<float>(y) + 0.5f;
+    for (int x = x0; x <= x1; ++x) {
+      const float px = static_cast<float>(x) + 0.5f;
+      float f[3];
+      bool near_or_in = true, surely_in = true;
+      for (int e = 0; e < 3; ++e) {
+        f[e] = ex[e] * (py - v[e].y) - ey[e] * (px - v[e].x);
+        near_or_in = near_or_in && f[e] >= -spare[e];
+        surely_in = surely_in && f[e] > spare[e];
+      }
+      if (!near_or_in) continue;
+      // Barycentric weights: edge 1 (v1 -> v2) is opposite v0, and so on.
+      const float depth = std::max(0.0f, (f[1] * v[0].inverse_w + f[2] * v[1].inverse_w + f[0] * v[2].inverse_w) * inv_area);
+      std::atomic<std::uint32_t>& slot = at(x, y);
+      const std::uint32_t held = slot.load(std::memory_order_relaxed);
+      if (std::bit_cast<std::uint32_t>(depth * (1.0f + kDepthMargin)) >= held) visible = true;
+      if (surely_in) atomic_max(slot, std::bit_cast<std::uint32_t>(depth));
+    }
+  }
+  return visible;
+}
+
+float OcclusionCuller::depth(int x, int y) const {
+  if (!ready_ || x < 0 || y < 0 || x >= view_.width || y >= view_.height) return 0;
+  return std::bit_cast<float>(at(x, y).load(std::memory_order_relaxed));
+}
+
+}  // namespace fluidcast::surface

@@ -1,0 +1,79 @@
+#pragma once
+/// Which triangles of a surface a perspective view cannot show, found on the CPU while the
+/// triangles are made, so that the rasteriser (llvmpipe: these same cores, at about 250 ns a
+/// triangle on the calling thread) is never given them.
+///
+/// OcclusionCuller keeps a depth buffer of its own at the viewport's pixel centres (a draw without
+/// multisampling shades nothing else). Each triangle offered to keep() is projected with the view's
+/// matrix; it is kept when some pixel centre it covers, or nearly covers, is not already covered
+/// by a kept triangle nearer by a margin. The pixel centres it covers beyond doubt then take its
+/// depth. So a triangle is dropped only where, at every pixel centre it could cover, the GL's
+/// depth test would let a kept triangle win: the picture is the same. The same holds for
+/// hides_cell(), which drops a whole cell before its triangles are made. Triangles offered near
+/// cells first lose most (TriangleSoupBuilder orders its planes so). Threads may offer triangles
+/// at once: the depth buffer only ever moves nearer, and a stale read only keeps more.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "surface/field_lattice.hpp"
+#include "surface/marching_cubes.hpp"
+
+namespace fluidcast::surface {
+
+/// A GL view: the world-to-clip matrix (column-major, as OpenGL and glm store it; a perspective
+/// projection whose clip w is the distance in front of the eye) and the viewport's size in
+/// pixels (window coordinates from its lower left corner, pixel centres at half-integers).
+struct PixelView {
+  std::array<float, 16> view_projection{};
+  int width = 0;
+  int height = 0;
+};
+
+class OcclusionCuller {
+ public:
+  /// Starts a view: empty depth buffer. `cells` places the cells of hides_cell() (their lowest
+  /// corners at origin + (i, j, k) spacing).
+  void begin(const PixelView& view, const LatticeGeometry& cells);
+
+  /// True when no pixel centre that cell (i, j, k) projects onto could show it: none lies in its
+  /// projection, or a kept triangle is nearer than the whole cell there.
+  [[nodiscard]] bool hides_cell(std::uint32_t i, std::uint32_t j, std::uint32_t k) const;
+
+  /// True when triangle (a, b, c), counter-clockwise seen from the eye, may show at some pixel
+  /// centre; its depth is then recorded where it surely covers pixel centres. Safe from several
+  /// threads at once.
+  bool keep(const EdgeVertex& a, const EdgeVertex& b, const EdgeVertex& c);
+
+  /// The nearest kept depth at pixel (x, y) from the lower left, as 1 / clip w (0: nothing).
+  [[nodiscard]] float depth(int x, int y) const;
+
+ private:
+  struct Projected {
+    float x, y, inverse_w;
+  };
+  [[nodiscard]] bool project(const float position[3], Projected& out) const;
+  // Pixels in tiles of 4 x 4, one cache line each: a cell's or triangle's few pixels share one or two.
+  [[nodiscard]] std::atomic<std::uint32_t>& at(int x, int y) const {
+    const auto tile = static_cast<std::size_t>(y >> 2) * tiles_x_ + static_cast<std::size_t>(x >> 2);
+    return depth_[16 * tile + static_cast<std::size_t>(((y & 3) << 2) | (x & 3))];
+  }
+
+  PixelView view_;
+  bool ready_ = false;
+  std::array<std::array<float, 4>, 4> rows_{};  // the matrix's rows: clip = rows_ . (x, y, z, 1)
+  // Clip coordinates of the centre of cell (i, j, k): base_ + i step_[0] + j step_[1] + k step_[2],
+  // and the most any of its corners differs from them, per clip coordinate.
+  std::array<float, 4> base_{};
+  std::array<std::array<float, 4>, 3> step_{};
+  std::array<float, 4> reach_{};
+  std::array<float, 2> plane_reach_{};  // of w + z and of w - z
+  // Per pixel: the nearest kept depth as the bits of 1 / w (positive floats order as integers).
+  std::size_t tiles_x_ = 0;
+  std::size_t capacity_ = 0;
+  std::unique_ptr<std::atomic<std::uint32_t>[]> depth_;
+};
+
+}  // namespace fluidcast::surface
