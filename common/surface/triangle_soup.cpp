@@ -4,8 +4,6 @@
 #include <bit>
 #include <cmath>
 
-#include <atomic>
-
 #include <omp.h>
 
 #include "surface/marching_cubes_table.hpp"
@@ -106,7 +104,7 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
   const std::size_t sy = static_cast<std::size_t>(p[0]), sz = sy * static_cast<std::size_t>(p[1]);
   const auto cx32 = static_cast<std::uint32_t>(cx), cy32 = static_cast<std::uint32_t>(cy);
   const auto sy32 = static_cast<std::uint32_t>(sy), sz32 = static_cast<std::uint32_t>(sz);
-  const Divider by_cx(cx32), by_cy(cy32);
+  const Divider by_cx(cx32), by_cy(cy32), by_px(sy32), by_py(static_cast<std::uint32_t>(p[1]));
   // Per cell: its case, its triangles' vertices and its owned crossings (counts for now).
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t a = 0; a < n; ++a) {
@@ -139,10 +137,27 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
   }
   vertices_ = vertices;
   unique_count_ = unique;
-  if (unique_.size() < unique) unique_.resize(unique);  // grow only: a slot is read only once written
-  // The vertices themselves are made by write(), when a cell it keeps first needs them: with
-  // occlusion culling most cells are never drawn.
-  vertex_state_.assign(unique, kVertexPending);
+  if (unique_.size() < unique) unique_.resize(unique);  // grow only: every slot used is written below
+  const InteriorEdges interior{v, {1, sy, sz}, {lattice.origin()[0], lattice.origin()[1], lattice.origin()[2]},
+                               lattice.spacing(), iso_level};
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t a = 0; a < n; ++a) {
+    const auto at = static_cast<std::size_t>(a);
+    const std::uint32_t point = corner_points_[at];
+    std::uint32_t row = 0, i = 0, k = 0, j = 0;
+    by_px(point, row, i);
+    by_py(row, k, j);
+    // Both ends interior (central differences at both) unless the edge touches a face.
+    const bool inside = i >= 1 && j >= 1 && k >= 1 && i + 2 < sy32 && j + 2 < static_cast<std::uint32_t>(p[1]) &&
+                        k + 2 < static_cast<std::uint32_t>(p[2]);
+    const unsigned owned = owned_edges(cases_[at]);
+    SoupVertex* out = unique_.data() + first_unique_[at];
+    for (int axis = 0; axis < 3; ++axis) {
+      if (((owned >> axis) & 1u) == 0) continue;
+      *out++ = inside ? interior(i, j, k, point, axis)
+                      : edge_vertex(lattice, iso_level, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k), axis);
+    }
+  }
   return vertices_;
 }
 
@@ -189,29 +204,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   // leave one thread idle.
   const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
   const auto first_of_plane = [&](std::size_t k) { return plane_begin_[k] < n ? first_vertex_[plane_begin_[k]] : vertices_; };
-  SoupVertex* const unique = unique_.data();
-  std::uint8_t* const state = vertex_state_.data();
-  const float* const values = lattice.values().data();
-  const std::size_t sy = static_cast<std::size_t>(p[0]), sz = plane_points;
-  const InteriorEdges interior{values, {1, sy, sz}, {o[0], o[1], o[2]}, lattice.spacing(), iso_level_};
-  // Unique vertex u, on the edge along `axis` from lattice point (i, j, k), made on first use. Two
-  // threads may need it at once (a chunk's first or last plane): one claims it and stores it, the
-  // other computes the same bits for itself.
-  const auto vertex_of = [&](std::uint32_t u, std::uint32_t i, std::uint32_t j, std::uint32_t k, std::size_t axis) {
-    std::atomic_ref<std::uint8_t> slot(state[u]);
-    std::uint8_t seen = slot.load(std::memory_order_acquire);
-    if (seen == kVertexReady) return unique[u];
-    const bool inside = i >= 1 && j >= 1 && k >= 1 && i + 2 < static_cast<std::uint32_t>(p[0]) &&
-                        j + 2 < static_cast<std::uint32_t>(p[1]) && k + 2 < static_cast<std::uint32_t>(p[2]);
-    const SoupVertex made = inside ? interior(i, j, k, i + sy * j + sz * k, static_cast<int>(axis))
-                                   : edge_vertex(lattice, iso_level_, static_cast<int>(i), static_cast<int>(j),
-                                                 static_cast<int>(k), static_cast<int>(axis));
-    if (seen == kVertexPending && slot.compare_exchange_strong(seen, kVertexClaimed, std::memory_order_relaxed)) {
-      unique[u] = made;
-      slot.store(kVertexReady, std::memory_order_release);
-    }
-    return made;
-  };
+  const SoupVertex* const unique = unique_.data();
   const std::uint8_t* const cases = cases_.data();
   const std::uint8_t* const far_faces = far_faces_.data();
   const std::uint32_t* const corner_points = corner_points_.data();
@@ -252,9 +245,11 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
         for (std::size_t c = 0; c < plane_cells; ++c) {
           const std::size_t a = back_rows ? plane_begin_[k + 1] - 1 - c : plane_begin_[k] + c;
           const std::size_t point = corner_points[a] - k * plane_points;  // in its plane
-          std::uint32_t j = 0, i = 0;
-          by_px(static_cast<std::uint32_t>(point), j, i);
-          if (occlusion != nullptr && occlusion->hides_cell(i, j, static_cast<std::uint32_t>(k))) continue;
+          if (occlusion != nullptr) {
+            std::uint32_t j = 0, i = 0;
+            by_px(static_cast<std::uint32_t>(point), j, i);
+            if (occlusion->hides_cell(i, j, static_cast<std::uint32_t>(k))) continue;
+          }
           const unsigned far = far_faces[a];
           const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
           SoupVertex triangle[3];
@@ -269,8 +264,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
             // never crosses: there the vertex is computed here.
             if ((corner & 3u & far) == 0 && k + dk < cz) {
               const std::size_t owner_point = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
-              vertex = vertex_of(tables[dk][3 * owner_point + axis], i + (corner & 1u), j + ((corner >> 1) & 1u),
-                                 static_cast<std::uint32_t>(k + dk), axis);
+              vertex = unique[tables[dk][3 * owner_point + axis]];
             } else {
               const std::size_t in_plane = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
               vertex = edge_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),

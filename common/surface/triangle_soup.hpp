@@ -6,12 +6,10 @@
 /// The triangles are those of the geometry shader and of marching_cubes.comp, in the same order:
 /// the active cells ascending, each cell's triangles in table order, with the same edge
 /// interpolation and normals as extract_isosurface (the reference). What differs is the work:
-/// each crossed lattice edge's vertex is computed once, the first time write() needs it (so those
-/// of cells that occlusion culling drops are never computed), kept in the slot of the cell that
-/// owns the edge (the cell whose corner 0 is the edge's lower end), and copied into each of the
-/// (about six) triangle corners that use it, where the shaders compute it for every corner. The
-/// copies look the slot up in a per-thread table of two planes of lattice points, so the whole
-/// pass stays in cache.
+/// each crossed lattice edge's vertex is computed once, by the cell that owns the edge (the cell
+/// whose corner 0 is the edge's lower end), and then copied into each of the (about six) triangle
+/// corners that use it, where the shaders compute it for every corner. The copies look the vertex
+/// up in a per-thread table of two planes of lattice points, so the whole pass stays in cache.
 
 #include <cstddef>
 #include <cstdint>
@@ -53,7 +51,7 @@ class TriangleSoupBuilder {
   };
   const std::vector<Range>& write(SoupVertex* out, const float* eye = nullptr, OcclusionCuller* occlusion = nullptr);
 
-  /// Unique vertex slots of the last prepare() (one per crossed lattice edge).
+  /// Unique vertices computed by the last prepare() (one per crossed lattice edge).
   [[nodiscard]] std::size_t unique_vertices() const { return unique_count_; }
 
  private:
@@ -70,9 +68,6 @@ class TriangleSoupBuilder {
   // for crossed edges only), for the planes z = k and z = k + 1 of the cell plane being written.
   std::vector<std::vector<std::uint32_t>> plane_edges_;
   std::vector<SoupVertex> unique_;
-  // Per unique vertex: pending, claimed by a thread making it, or ready in unique_.
-  static constexpr std::uint8_t kVertexPending = 0, kVertexClaimed = 1, kVertexReady = 2;
-  std::vector<std::uint8_t> vertex_state_;
   std::vector<Range> ranges_;
   std::size_t vertices_ = 0;
   std::size_t unique_count_ = 0;
