@@ -4,8 +4,10 @@
 // geometry shader with the rasterizer off, or the compute or cpu stage's pass) and shading (the rest
 // of the full draw); medians over --frames frames. The CPU columns are load-independent measures
 // of work: the calling thread's CPU time in the full draw (llvmpipe's vertex, geometry and setup
-// stages run there, serially) and the whole process's CPU time for the frame (update and full
-// draw, every thread; run with OMP_WAIT_POLICY=passive so that idle OpenMP threads do not spin).
+// stages run there, serially) and the whole process's CPU time for the frame (update, the cpu
+// stage's mesh for the camera, and the full draw, every thread; run with OMP_WAIT_POLICY=passive
+// so that idle OpenMP threads do not spin). Before 2026-12-16 15:00 the cpu stage's mesh for the
+// camera ran in an uncounted draw, so its frame CPU left that pass out.
 #include <time.h>
 
 #include <algorithm>
@@ -162,18 +164,26 @@ int main(int argc, char** argv) {
           const double update_cpu = cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - process_start;
           target.bind();
           // The geometry stage's marching cubes: a draw with the rasterizer off. The compute
-          // stage's ran in update() and is timed there; its draw is all shading.
-          renderer->settings().rasterizer_discard = true;
-          renderer->draw(camera, width, height);
+          // stage's ran in update() and the cpu stage's runs there and in prepare_view() (the
+          // mesh for this camera), timed as such, so their draw is all shading.
           const bool compute = renderer->stats().marching_cubes_ms > 0;
-          const double discard_ms = compute ? 0.0 : renderer->stats().draw_ms;
+          double discard_ms = 0, view_cpu = 0;
+          if (compute) {
+            const double view_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
+            renderer->prepare_view(camera, width, height);
+            view_cpu = cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - view_start;
+          } else {
+            renderer->settings().rasterizer_discard = true;
+            renderer->draw(camera, width, height);
+            renderer->settings().rasterizer_discard = false;
+            discard_ms = renderer->stats().draw_ms;
+          }
           const double mc_ms = compute ? renderer->stats().marching_cubes_ms : discard_ms;
-          renderer->settings().rasterizer_discard = false;
           const double draw_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
           const double draw_start_main = cpu_ms(CLOCK_THREAD_CPUTIME_ID);
           renderer->draw(camera, width, height);
           draw_cpu_main.push_back(cpu_ms(CLOCK_THREAD_CPUTIME_ID) - draw_start_main);
-          frame_cpu.push_back(update_cpu + cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - draw_start);
+          frame_cpu.push_back(update_cpu + view_cpu + cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - draw_start);
           const auto& s = renderer->stats();
           if (f == 0) continue;  // warm-up
           upload.push_back(s.upload_ms);

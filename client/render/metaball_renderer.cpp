@@ -279,7 +279,10 @@ void MetaballRenderer::run_cpu_marching_cubes() {
 }
 
 void MetaballRenderer::write_cpu_mesh(const std::optional<CullView>& view) {
-  const bool occlusion = view.has_value() && settings_.occlusion_culling;
+  // Occlusion culling reasons about pixel centres: a multisampled framebuffer shades other points.
+  GLint samples = 0;
+  if (view.has_value() && settings_.occlusion_culling) glGetIntegerv(GL_SAMPLES, &samples);
+  const bool occlusion = view.has_value() && settings_.occlusion_culling && samples <= 1;
   if (soup_written_ && written_view_ == view && written_occlusion_ == occlusion) return;  // a redraw from the same place
   const auto start = std::chrono::steady_clock::now();
   reserve_mesh(mesh_vertices_, true);
@@ -607,18 +610,23 @@ void MetaballRenderer::draw_surface_geometry() {
   }
 }
 
-void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
-  if (has_frame_) {
-    prepare_surface();
-    // The cpu stage writes only the triangles that face the camera (the rest would be culled),
-    // unless every edge is to be seen.
-  }
-  const glm::mat4 view_projection =
-      camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
-  if (has_frame_ && uses_mesh_buffer() && marching_cubes_stage() == MarchingCubesStage::cpu) {
+void MetaballRenderer::prepare_view(const OrbitCamera& camera, int width, int height) {
+  if (!has_frame_) return;
+  prepare_surface();
+  // The cpu stage writes only the triangles that face the camera (the rest would be culled) and
+  // may show, unless every edge is to be seen.
+  if (uses_mesh_buffer() && marching_cubes_stage() == MarchingCubesStage::cpu) {
+    const glm::mat4 view_projection =
+        camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
     write_cpu_mesh(settings_.wireframe ? std::nullopt
                                        : std::optional<CullView>(CullView{camera.position(), view_projection, width, height}));
   }
+}
+
+void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
+  prepare_view(camera, width, height);  // nothing to do when already prepared for this view
+  const glm::mat4 view_projection =
+      camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
   const auto start = std::chrono::steady_clock::now();
   glViewport(0, 0, width, height);
   glClearColor(settings_.background.r, settings_.background.g, settings_.background.b, 1.0f);

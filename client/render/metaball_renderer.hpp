@@ -87,7 +87,8 @@ struct RenderSettings {
   /// Skips rasterisation (benchmarks: the marching-cubes cost alone).
   bool rasterizer_discard = false;
   /// The cpu stage leaves out the triangles the camera cannot see (surface::OcclusionCuller: behind
-  /// nearer ones at every pixel centre they cover), which the picture does not need.
+  /// nearer ones at every pixel centre they cover), which the picture does not need. Not into a
+  /// multisampled framebuffer, whose samples are not the pixel centres.
   bool occlusion_culling = true;
   Material material;
   glm::vec3 background{0.07f, 0.08f, 0.10f};
@@ -129,6 +130,10 @@ class MetaballRenderer {
   void update(const wire::Frame& frame);
   /// Recomputes the field and cells of the last frame (after a settings change).
   void refresh();
+  /// Makes what a draw for this view needs (the cpu stage's mesh for the camera); draw() does it
+  /// when not done. Separate so that benchmarks can time it apart from the GL's work. Call it with
+  /// the framebuffer to be drawn into bound.
+  void prepare_view(const OrbitCamera& camera, int width, int height);
   /// Clears the bound framebuffer and draws the surface and box for `camera`.
   void draw(const OrbitCamera& camera, int width, int height);
   /// The triangles of the current frame as the GPU made them (the geometry shader's through
