@@ -32,6 +32,7 @@ TEST(HeadlessProgram, WritesPngsStatsAndMeshesForSyntheticFrames) {
   int lines = 0;
   while (std::getline(stats, line)) {
     EXPECT_NE(line.find("\"triangles\":"), std::string::npos);
+    EXPECT_NE(line.find("\"drawn_triangles\":"), std::string::npos);
     ++lines;
   }
   EXPECT_EQ(lines, 4);
