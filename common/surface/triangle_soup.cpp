@@ -125,10 +125,17 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
   // Exclusive prefix sums (about 1 ns a cell: not worth a parallel scan on two cores), and where
   // each plane of cells starts.
   plane_begin_.assign(cz + 1, cells.size());
+  // Rows of points (j + p[1] k, the point index divided by p[0]): where each row's cells start.
+  const std::size_t rows = static_cast<std::size_t>(p[1]) * static_cast<std::size_t>(p[2]);
+  row_begin_.assign(rows + 1, cells.size());
+  const Divider by_row(sy32);
   std::uint32_t vertices = 0, unique = 0;
-  std::size_t plane = 0;
+  std::size_t plane = 0, next_row = 0;
   for (std::size_t a = 0; a < cells.size(); ++a) {
     while (plane <= cz && plane * sz <= corner_points_[a]) plane_begin_[plane++] = a;
+    std::uint32_t row = 0, column = 0;
+    by_row(corner_points_[a], row, column);
+    while (next_row <= row) row_begin_[next_row++] = a;
     const std::uint32_t nv = first_vertex_[a], nu = first_unique_[a];
     first_vertex_[a] = vertices;
     first_unique_[a] = unique;
@@ -180,7 +187,6 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   const std::size_t cz = static_cast<std::size_t>(p[2] - 1);
   const std::size_t plane_points = static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]);
   const std::size_t n = cells_.size();
-  const Divider by_px(static_cast<std::uint32_t>(p[0]));
   // Records, in `table`, the unique vertices the cells of plane k own (on the points z = k).
   const auto fill = [&](std::vector<std::uint32_t>& table, std::size_t k) {
     for (std::size_t a = plane_begin_[k]; a < plane_begin_[k + 1]; ++a) {
@@ -197,8 +203,29 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   const auto o = lattice.origin();
   const float centre_y = o[1] + 0.5f * static_cast<float>(p[1] - 1) * lattice.spacing();
   const float centre_z = o[2] + 0.5f * static_cast<float>(p[2] - 1) * lattice.spacing();
+  const float centre_x = o[0] + 0.5f * static_cast<float>(p[0] - 1) * lattice.spacing();
   const bool down = eye != nullptr && eye[2] > centre_z;
   const bool back_rows = eye != nullptr && eye[1] > centre_y;
+  // Along each row: without culling the plane's whole list is reversed with its rows (the order
+  // the culled-for-an-eye test pins down); with culling each axis follows the eye.
+  const bool back_columns = occlusion != nullptr ? eye[0] > centre_x : back_rows;
+  // Culling keeps less when what lies in front comes first. Planes in z are near-first only when
+  // the camera looks mostly along z; looking mostly along x or y, the cells are written in slabs
+  // across that axis instead, nearest slab first, each slab plane by plane.
+  std::size_t slab_axis = 2;  // the axis the camera looks most along, from the lattice's middle
+  float toward[3] = {0, 0, 0};
+  if (occlusion != nullptr) {
+    toward[0] = eye[0] - centre_x;
+    toward[1] = eye[1] - centre_y;
+    toward[2] = eye[2] - centre_z;
+    if (std::abs(toward[0]) > std::abs(toward[slab_axis])) slab_axis = 0;
+    if (std::abs(toward[1]) > std::abs(toward[slab_axis])) slab_axis = 1;
+  }
+  const std::size_t slabs = slab_axis == 2 ? 1 : kSlabs;
+  const bool slabs_down = toward[slab_axis] > 0;  // the eye on the axis's high side: high slabs first
+  const auto slab_cells = static_cast<std::uint32_t>(p[slab_axis] - 1);
+  const auto cy32 = static_cast<std::uint32_t>(p[1] - 1);
+  const auto p0 = static_cast<std::size_t>(p[0]), p1 = static_cast<std::size_t>(p[1]);
   // Chunks of consecutive planes, balanced by active cells, taken by the threads as they come
   // free: culling leaves the near chunks most of the writing, so a fixed share per thread would
   // leave one thread idle.
@@ -215,78 +242,104 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
 #pragma omp single
     {
       plane_edges_.resize(2 * threads);
-      ranges_.assign(chunks, Range{0, 0});
+      ranges_.assign(slabs * chunks, Range{0, 0});
+      chunk_end_.assign(chunks, 0);
     }
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     std::vector<std::uint32_t>* here = &plane_edges_[2 * t];
     std::vector<std::uint32_t>* above = &plane_edges_[2 * t + 1];
     here->resize(3 * plane_points);
     above->resize(3 * plane_points);
+    for (std::size_t slab = 0; slab < slabs; ++slab) {
+      // The cells of this slab: coordinate along slab_axis in [slab_lo, slab_hi) (all of them in z).
+      const std::size_t s = slabs_down ? slabs - 1 - slab : slab;
+      const auto slab_lo = static_cast<std::uint32_t>(s * slab_cells / slabs);
+      const auto slab_hi = static_cast<std::uint32_t>((s + 1) * slab_cells / slabs);
 #pragma omp for schedule(dynamic, 1)
-    for (std::size_t taken = 0; taken < chunks; ++taken) {
-      const std::size_t q = down ? chunks - 1 - taken : taken;  // near chunks first
-      const std::size_t k_begin = q == 0 ? 0 : plane_of(q * n / chunks);
-      const std::size_t k_end = q + 1 == chunks ? cz : plane_of((q + 1) * n / chunks);
-      if (k_begin >= k_end) continue;
-      if (!down) fill(*above, k_begin);
-      if (down && k_end < cz) fill(*here, k_end);
-      const std::size_t start = first_of_plane(k_begin);
-      SoupVertex* packed = out + start;  // where this chunk's next kept triangle goes
-      for (std::size_t step = 0; step < k_end - k_begin; ++step) {
-        const std::size_t k = down ? k_end - 1 - step : k_begin + step;
-        std::swap(here, above);
-        if (down) {
-          fill(*here, k);
-        } else if (k + 1 < cz) {
-          fill(*above, k + 1);
-        }
-        const std::uint32_t* tables[2] = {here->data(), above->data()};
-        const std::size_t plane_cells = plane_begin_[k + 1] - plane_begin_[k];
-        for (std::size_t c = 0; c < plane_cells; ++c) {
-          const std::size_t a = back_rows ? plane_begin_[k + 1] - 1 - c : plane_begin_[k] + c;
-          const std::size_t point = corner_points[a] - k * plane_points;  // in its plane
-          if (occlusion != nullptr) {
-            std::uint32_t j = 0, i = 0;
-            by_px(static_cast<std::uint32_t>(point), j, i);
-            if (occlusion->hides_cell(i, j, static_cast<std::uint32_t>(k))) continue;
+      for (std::size_t taken = 0; taken < chunks; ++taken) {
+        const std::size_t q = down ? chunks - 1 - taken : taken;  // near chunks first
+        const std::size_t k_begin = q == 0 ? 0 : plane_of(q * n / chunks);
+        const std::size_t k_end = q + 1 == chunks ? cz : plane_of((q + 1) * n / chunks);
+        if (k_begin >= k_end) continue;
+        if (!down) fill(*above, k_begin);
+        if (down && k_end < cz) fill(*here, k_end);
+        // A chunk's slabs follow one another in the room the whole list gives its planes.
+        const std::size_t start = slab == 0 ? first_of_plane(k_begin) : chunk_end_[q];
+        SoupVertex* packed = out + start;  // where this chunk's next kept triangle goes
+        for (std::size_t step = 0; step < k_end - k_begin; ++step) {
+          const std::size_t k = down ? k_end - 1 - step : k_begin + step;
+          std::swap(here, above);
+          if (down) {
+            fill(*here, k);
+          } else if (k + 1 < cz) {
+            fill(*above, k + 1);
           }
-          const unsigned far = far_faces[a];
-          const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
-          SoupVertex triangle[3];
-          for (std::size_t e = 0; row[e] >= 0; ++e) {
-            const int edge = row[e];
-            const auto corner = static_cast<unsigned>(kEdgeCorners[static_cast<std::size_t>(edge)][0]);
-            const auto axis = static_cast<std::size_t>(edge >> 2);  // edges 0..3 along x, 4..7 y, 8..11 z
-            const std::size_t dk = (corner >> 2) & 1u;
-            SoupVertex& vertex = triangle[e % 3];
-            // The edge's owner (the cell at its lower end) is active, as its own edge is crossed,
-            // and exists unless the edge lies on the lattice's far faces, which a closed lattice
-            // never crosses: there the vertex is computed here.
-            if ((corner & 3u & far) == 0 && k + dk < cz) {
-              const std::size_t owner_point = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
-              vertex = unique[tables[dk][3 * owner_point + axis]];
-            } else {
-              const std::size_t in_plane = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
-              vertex = edge_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),
-                                   static_cast<int>(in_plane / static_cast<std::size_t>(p[0])), static_cast<int>(k + dk),
-                                   static_cast<int>(axis));
+          const std::uint32_t* tables[2] = {here->data(), above->data()};
+          // Row by row (near rows first), each row's cells in [a_begin, a_end), near columns first.
+          for (std::uint32_t row_step = 0; row_step < cy32; ++row_step) {
+            const std::uint32_t j = back_rows ? cy32 - 1 - row_step : row_step;
+            if (slab_axis == 1 && (j < slab_lo || j >= slab_hi)) continue;
+            std::size_t a_begin = row_begin_[j + p1 * k], a_end = row_begin_[j + 1 + p1 * k];
+            if (a_begin == a_end) continue;
+            const std::size_t row_point = (static_cast<std::size_t>(j) + p1 * k) * p0;
+            if (slab_axis == 0) {  // the row's cells with i in the slab (corner points ascend with i)
+              a_begin = static_cast<std::size_t>(std::lower_bound(corner_points + a_begin, corner_points + a_end,
+                                                                  row_point + slab_lo) - corner_points);
+              a_end = static_cast<std::size_t>(std::lower_bound(corner_points + a_begin, corner_points + a_end,
+                                                                row_point + slab_hi) - corner_points);
             }
-            if (e % 3 != 2) continue;
-            if (eye == nullptr || (faces(triangle[0], triangle[1], triangle[2], eye) &&
-                                   (occlusion == nullptr || occlusion->keep(triangle[0], triangle[1], triangle[2])))) {
-              packed[0] = triangle[0];
-              packed[1] = triangle[1];
-              packed[2] = triangle[2];
-              packed += 3;
+            for (std::size_t c = a_begin; c < a_end; ++c) {
+              const std::size_t a = back_columns ? a_end - 1 - (c - a_begin) : c;
+              const std::size_t point = corner_points[a] - k * plane_points;  // in its plane
+              const auto i = static_cast<std::uint32_t>(corner_points[a] - row_point);
+              if (occlusion != nullptr && occlusion->hides_cell(i, j, static_cast<std::uint32_t>(k))) continue;
+              const unsigned far = far_faces[a];
+              const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
+              SoupVertex triangle[3];
+              for (std::size_t e = 0; row[e] >= 0; ++e) {
+                const int edge = row[e];
+                const auto corner = static_cast<unsigned>(kEdgeCorners[static_cast<std::size_t>(edge)][0]);
+                const auto axis = static_cast<std::size_t>(edge >> 2);  // edges 0..3 along x, 4..7 y, 8..11 z
+                const std::size_t dk = (corner >> 2) & 1u;
+                SoupVertex& vertex = triangle[e % 3];
+                // The edge's owner (the cell at its lower end) is active, as its own edge is crossed,
+                // and exists unless the edge lies on the lattice's far faces, which a closed lattice
+                // never crosses: there the vertex is computed here.
+                if ((corner & 3u & far) == 0 && k + dk < cz) {
+                  const std::size_t owner_point = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
+                  vertex = unique[tables[dk][3 * owner_point + axis]];
+                } else {
+                  const std::size_t in_plane = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
+                  vertex = edge_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),
+                                       static_cast<int>(in_plane / static_cast<std::size_t>(p[0])), static_cast<int>(k + dk),
+                                       static_cast<int>(axis));
+                }
+                if (e % 3 != 2) continue;
+                if (eye == nullptr || (faces(triangle[0], triangle[1], triangle[2], eye) &&
+                                       (occlusion == nullptr || occlusion->keep(triangle[0], triangle[1], triangle[2])))) {
+                  packed[0] = triangle[0];
+                  packed[1] = triangle[1];
+                  packed[2] = triangle[2];
+                  packed += 3;
+                }
+              }
             }
           }
         }
-      }
-      ranges_[q] = Range{start, static_cast<std::size_t>(packed - (out + start))};
+        ranges_[slab * chunks + q] = Range{start, static_cast<std::size_t>(packed - (out + start))};
+        chunk_end_[q] = start + ranges_[slab * chunks + q].count;
+      }  // the barrier at the loop's end: a chunk's next slab starts where this one ended
     }
   }
   if (eye == nullptr) ranges_.assign(1, Range{0, vertices_});  // the chunks abut
-  if (down) std::reverse(ranges_.begin(), ranges_.end());
+  // Drawing order: slabs near first, and in each the chunks near first.
+  if (down) {
+    const std::size_t chunks = ranges_.size() / slabs;
+    for (std::size_t slab = 0; slab < slabs; ++slab) {
+      std::reverse(ranges_.begin() + static_cast<std::ptrdiff_t>(slab * chunks),
+                   ranges_.begin() + static_cast<std::ptrdiff_t>((slab + 1) * chunks));
+    }
+  }
   std::erase_if(ranges_, [](const Range& r) { return r.count == 0; });
   return ranges_;
 }

@@ -42,7 +42,10 @@ class TriangleSoupBuilder {
   /// z, and rows in descending y within a plane when it is above the middle in y, so that an early
   /// depth test rejects what lies behind before it is shaded (llvmpipe: 14 % less draw time at
   /// 10k balls). With `occlusion` too (begun for the same camera and this lattice), the cells and
-  /// triangles it finds hidden are left out. The planes are written in chunks, each packed from where the whole
+  /// triangles it finds hidden are left out, and the order follows the eye more closely, as the
+  /// culling keeps less when what lies in front comes first: cells along x near first too, and when
+  /// the camera looks mostly along x or y, in four slabs across that axis, nearest first, each slab
+  /// plane by plane (looking along x at 10k balls: 77k triangles kept against 120k in plane order). The planes are written in chunks, each packed from where the whole
   /// list would put it, so the result is one range per chunk with triangles, in drawing order,
   /// with gaps between.
   struct Range {
@@ -69,6 +72,9 @@ class TriangleSoupBuilder {
   std::vector<std::vector<std::uint32_t>> plane_edges_;
   std::vector<SoupVertex> unique_;
   std::vector<Range> ranges_;
+  std::vector<std::size_t> row_begin_;   // per row of points j + p[1] k: its first active cell (rows + 1)
+  std::vector<std::size_t> chunk_end_;   // per chunk: where its last slab's triangles ended
+  static constexpr std::size_t kSlabs = 4;
   std::size_t vertices_ = 0;
   std::size_t unique_count_ = 0;
 };
