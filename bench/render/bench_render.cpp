@@ -84,7 +84,8 @@ int main(int argc, char** argv) {
                  "frame), cpu (threads, once per frame)")
       ->check(CLI::IsMember({"geometry", "compute", "cpu"}));
   app.add_option("--occlusion-culling", occlusion,
-                 "The cpu stage's occlusion culling (cells hidden behind solid ones left out): on, off, or both")
+                 "The cpu stage's occlusion culling (triangles behind nearer ones at every pixel centre left out): on, off, "
+                 "or both")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--frames", frames, "Measured frames per case (after one warm-up)")->check(CLI::Range(1, 1000));
   app.add_option("--width", width, "Image width");
