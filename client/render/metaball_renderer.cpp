@@ -610,23 +610,27 @@ void MetaballRenderer::draw_surface_geometry() {
   }
 }
 
+// The camera's world-to-clip matrix for a viewport of width x height.
+static glm::mat4 view_projection_of(const OrbitCamera& camera, int width, int height) {
+  return camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
+}
+
 void MetaballRenderer::prepare_view(const OrbitCamera& camera, int width, int height) {
   if (!has_frame_) return;
   prepare_surface();
   // The cpu stage writes only the triangles that face the camera (the rest would be culled) and
   // may show, unless every edge is to be seen.
   if (uses_mesh_buffer() && marching_cubes_stage() == MarchingCubesStage::cpu) {
-    const glm::mat4 view_projection =
-        camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
     write_cpu_mesh(settings_.wireframe ? std::nullopt
-                                       : std::optional<CullView>(CullView{camera.position(), view_projection, width, height}));
+                                       : std::optional<CullView>(CullView{camera.position(),
+                                                                          view_projection_of(camera, width, height), width,
+                                                                          height}));
   }
 }
 
 void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
   prepare_view(camera, width, height);  // nothing to do when already prepared for this view
-  const glm::mat4 view_projection =
-      camera.projection(static_cast<float>(width) / static_cast<float>(std::max(1, height))) * camera.view();
+  const glm::mat4 view_projection = view_projection_of(camera, width, height);
   const auto start = std::chrono::steady_clock::now();
   glViewport(0, 0, width, height);
   glClearColor(settings_.background.r, settings_.background.g, settings_.background.b, 1.0f);

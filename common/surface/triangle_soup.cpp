@@ -94,7 +94,6 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
     return 0;
   }
   const std::size_t cx = static_cast<std::size_t>(p[0] - 1), cy = static_cast<std::size_t>(p[1] - 1);
-  const std::size_t cz = static_cast<std::size_t>(p[2] - 1);
   cases_.resize(cells.size());
   far_faces_.resize(cells.size());
   corner_points_.resize(cells.size());
@@ -123,16 +122,14 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
     first_unique_[at] = static_cast<std::uint32_t>(std::popcount(owned_edges(c)));
   }
   // Exclusive prefix sums (about 1 ns a cell: not worth a parallel scan on two cores), and where
-  // each plane of cells starts.
-  plane_begin_.assign(cz + 1, cells.size());
-  // Rows of points (j + p[1] k, the point index divided by p[0]): where each row's cells start.
-  const std::size_t rows = static_cast<std::size_t>(p[1]) * static_cast<std::size_t>(p[2]);
-  row_begin_.assign(rows + 1, cells.size());
+  // each row of points (j + p[1] k, the point index divided by p[0]) has its first cell; plane k's
+  // cells start at row p[1] k.
+  plane_rows_ = static_cast<std::size_t>(p[1]);
+  row_begin_.assign(plane_rows_ * static_cast<std::size_t>(p[2]) + 1, cells.size());
   const Divider by_row(sy32);
   std::uint32_t vertices = 0, unique = 0;
-  std::size_t plane = 0, next_row = 0;
+  std::size_t next_row = 0;
   for (std::size_t a = 0; a < cells.size(); ++a) {
-    while (plane <= cz && plane * sz <= corner_points_[a]) plane_begin_[plane++] = a;
     std::uint32_t row = 0, column = 0;
     by_row(corner_points_[a], row, column);
     while (next_row <= row) row_begin_[next_row++] = a;
@@ -189,7 +186,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   const std::size_t n = cells_.size();
   // Records, in `table`, the unique vertices the cells of plane k own (on the points z = k).
   const auto fill = [&](std::vector<std::uint32_t>& table, std::size_t k) {
-    for (std::size_t a = plane_begin_[k]; a < plane_begin_[k + 1]; ++a) {
+    for (std::size_t a = plane_begin(k); a < plane_begin(k + 1); ++a) {
       const std::size_t point = corner_points_[a] - k * plane_points;
       const unsigned owned = owned_edges(cases_[a]);
       std::uint32_t u = first_unique_[a];
@@ -230,7 +227,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   // free: culling leaves the near chunks most of the writing, so a fixed share per thread would
   // leave one thread idle.
   const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
-  const auto first_of_plane = [&](std::size_t k) { return plane_begin_[k] < n ? first_vertex_[plane_begin_[k]] : vertices_; };
+  const auto first_of_plane = [&](std::size_t k) { return plane_begin(k) < n ? first_vertex_[plane_begin(k)] : vertices_; };
   const SoupVertex* const unique = unique_.data();
   const std::uint8_t* const cases = cases_.data();
   const std::uint8_t* const far_faces = far_faces_.data();
@@ -309,9 +306,8 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
                   const std::size_t owner_point = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
                   vertex = unique[tables[dk][3 * owner_point + axis]];
                 } else {
-                  const std::size_t in_plane = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
-                  vertex = edge_vertex(lattice, iso_level_, static_cast<int>(in_plane % static_cast<std::size_t>(p[0])),
-                                       static_cast<int>(in_plane / static_cast<std::size_t>(p[0])), static_cast<int>(k + dk),
+                  vertex = edge_vertex(lattice, iso_level_, static_cast<int>(i + (corner & 1u)),
+                                       static_cast<int>(j + ((corner >> 1) & 1u)), static_cast<int>(k + dk),
                                        static_cast<int>(axis));
                 }
                 if (e % 3 != 2) continue;

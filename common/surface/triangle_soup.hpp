@@ -45,9 +45,9 @@ class TriangleSoupBuilder {
   /// triangles it finds hidden are left out, and the order follows the eye more closely, as the
   /// culling keeps less when what lies in front comes first: cells along x near first too, and when
   /// the camera looks mostly along x or y, in four slabs across that axis, nearest first, each slab
-  /// plane by plane (looking along x at 10k balls: 77k triangles kept against 120k in plane order). The planes are written in chunks, each packed from where the whole
-  /// list would put it, so the result is one range per chunk with triangles, in drawing order,
-  /// with gaps between.
+  /// plane by plane (looking along x at 10k balls: 77k triangles kept against 120k in plane order).
+  /// The planes are written in chunks, each packed from where the whole list would put it, so the
+  /// result is one range per chunk (and slab) with triangles, in drawing order, with gaps between.
   struct Range {
     std::size_t first;  // vertex
     std::size_t count;  // vertices
@@ -66,13 +66,15 @@ class TriangleSoupBuilder {
   std::vector<std::uint32_t> corner_points_;   // per active cell: its corner 0's lattice point
   std::vector<std::uint32_t> first_vertex_;    // per active cell: its first vertex in the list
   std::vector<std::uint32_t> first_unique_;    // per active cell: its first owned vertex in unique_
-  std::vector<std::size_t> plane_begin_;      // per cell plane k: its first active cell (cz + 1)
   // Per thread, two planes of points: the unique vertex on each point's x, y and z edge (written
   // for crossed edges only), for the planes z = k and z = k + 1 of the cell plane being written.
   std::vector<std::vector<std::uint32_t>> plane_edges_;
   std::vector<SoupVertex> unique_;
   std::vector<Range> ranges_;
   std::vector<std::size_t> row_begin_;   // per row of points j + p[1] k: its first active cell (rows + 1)
+  std::size_t plane_rows_ = 0;           // p[1]: rows of points per plane
+  // Plane k's first active cell (k <= cz: the cells of planes k and after start there).
+  [[nodiscard]] std::size_t plane_begin(std::size_t k) const { return row_begin_[k * plane_rows_]; }
   std::vector<std::size_t> chunk_end_;   // per chunk: where its last slab's triangles ended
   static constexpr std::size_t kSlabs = 4;
   std::size_t vertices_ = 0;
