@@ -271,7 +271,7 @@ void MetaballRenderer::reserve_mesh(std::size_t vertices, bool mapped) {
 
 void MetaballRenderer::run_cpu_marching_cubes() {
   const auto start = std::chrono::steady_clock::now();
-  mesh_vertices_ = soup_.prepare(lattice_, settings_.iso_level, active_cells_);
+  mesh_vertices_ = soup_.prepare(lattice_, settings_.iso_level, cell_finder_.cells(), cell_finder_.cases());
   soup_current_ = true;
   soup_written_ = false;
   soup_prepare_ms_ = ms_since(start);
@@ -321,14 +321,12 @@ void MetaballRenderer::run_marching_cubes() {
   const auto start = std::chrono::steady_clock::now();
   // Each active cell's first vertex: a prefix sum of its triangles (the order the geometry
   // shader would emit them in).
-  first_vertices_.resize(active_cells_.size());
-  std::size_t cell = 0;
+  const auto cases = cell_finder_.cases();
+  first_vertices_.resize(cases.size());
   std::uint32_t vertices = 0;
-  for (const auto& plane : plane_triangles_) {
-    for (const std::uint8_t triangles : plane) {
-      first_vertices_[cell++] = vertices;
-      vertices += 3u * triangles;
-    }
+  for (std::size_t cell = 0; cell < cases.size(); ++cell) {
+    first_vertices_[cell] = vertices;
+    vertices += 3u * surface::kMarchingCubesTable.triangle_count[cases[cell]];
   }
   mesh_vertices_ = vertices;
   reserve_mesh(mesh_vertices_, false);
@@ -339,7 +337,7 @@ void MetaballRenderer::run_marching_cubes() {
   // ~28 ms more CPU on the calling thread (100 balls, 80^3: 4 -> 32 ms).
   glNamedBufferData(first_vertex_buffer_.name(), static_cast<GLsizeiptr>(first_vertices_.size() * sizeof(std::uint32_t)),
                     first_vertices_.empty() ? nullptr : first_vertices_.data(), GL_STREAM_DRAW);
-  if (!active_cells_.empty()) {
+  if (!cell_finder_.cells().empty()) {
     const gl::Program& program = marching_cubes_program_;
     program.use();
     glUniform1f(program.uniform("iso_level"), settings_.iso_level);
@@ -352,12 +350,12 @@ void MetaballRenderer::run_marching_cubes() {
     glUniform3i(program.uniform("lattice_points"), p[0], p[1], p[2]);
     glUniform3f(program.uniform("lattice_origin"), o[0], o[1], o[2]);
     glUniform1f(program.uniform("lattice_spacing"), lattice_.spacing());
-    glUniform1ui(program.uniform("cell_count"), static_cast<GLuint>(active_cells_.size()));
+    glUniform1ui(program.uniform("cell_count"), static_cast<GLuint>(cell_finder_.cells().size()));
     glUniform1ui(program.uniform("vertex_capacity"), static_cast<GLuint>(mesh_capacity_));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, cell_buffer_.name());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, first_vertex_buffer_.name());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, mesh_buffer_.name());
-    glDispatchCompute(static_cast<GLuint>((active_cells_.size() + 63) / 64), 1, 1);
+    glDispatchCompute(static_cast<GLuint>((cell_finder_.cells().size() + 63) / 64), 1, 1);
     glMemoryBarrier(GL_VERTEX_ATTRIB_ARRAY_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
     for (GLuint binding : {0u, 1u, 2u}) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, 0);
     glFinish();  // so the figure is the stage's own time
@@ -378,51 +376,9 @@ void MetaballRenderer::compute_field() {
   stats_.field_ms = ms_since(start);
 
   start = std::chrono::steady_clock::now();
-  active_cells_.clear();
-  stats_.triangles = 0;
-  const auto p = lattice_.points();
-  if (!lattice_.empty() && p[0] >= 2 && p[1] >= 2 && p[2] >= 2) {
-    const auto values = lattice_.values();
-    inside_.resize(values.size());
-    const float iso = settings_.iso_level;
-    const auto n = static_cast<std::ptrdiff_t>(values.size());
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) inside_[static_cast<std::size_t>(i)] = values[static_cast<std::size_t>(i)] >= iso ? 1 : 0;
-    const int cx = p[0] - 1, cy = p[1] - 1, cz = p[2] - 1;
-    plane_cells_.resize(static_cast<std::size_t>(cz));
-    plane_triangles_.resize(static_cast<std::size_t>(cz));
-    const std::size_t sx = 1, sy = static_cast<std::size_t>(p[0]), sz = static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]);
-    std::size_t triangles = 0;
-#pragma omp parallel for schedule(dynamic, 2) reduction(+ : triangles)
-    for (int k = 0; k < cz; ++k) {
-      auto& out = plane_cells_[static_cast<std::size_t>(k)];
-      auto& out_triangles = plane_triangles_[static_cast<std::size_t>(k)];
-      out.clear();
-      out_triangles.clear();
-      for (int j = 0; j < cy; ++j) {
-        const std::uint8_t* row = inside_.data() + lattice_.index(0, j, k);
-        for (int i = 0; i < cx; ++i) {
-          const std::uint8_t* q = row + i;
-          const int c = q[0] | q[sx] << 1 | q[sy] << 2 | q[sx + sy] << 3 | q[sz] << 4 | q[sz + sx] << 5 |
-                        q[sz + sy] << 6 | q[sz + sy + sx] << 7;
-          if (c != 0 && c != 255) {
-            out.push_back(static_cast<std::uint32_t>(i + cx * (j + cy * k)));
-            const std::uint8_t count = surface::kMarchingCubesTable.triangle_count[static_cast<std::size_t>(c)];
-            out_triangles.push_back(count);
-            triangles += count;
-          }
-        }
-      }
-    }
-    for (int k = 0; k < cz; ++k) {
-      const auto& cells = plane_cells_[static_cast<std::size_t>(k)];
-      active_cells_.insert(active_cells_.end(), cells.begin(), cells.end());
-    }
-    stats_.triangles = triangles;
-  } else {
-    plane_triangles_.clear();
-  }
-  stats_.active_cells = active_cells_.size();
+  cell_finder_.find(lattice_, settings_.iso_level);
+  stats_.triangles = cell_finder_.triangles();
+  stats_.active_cells = cell_finder_.cells().size();
   stats_.cells_ms = ms_since(start);
 }
 
@@ -431,7 +387,7 @@ void MetaballRenderer::compute_field_on_gpu() {
   const surface::Aabb domain{{scene_.domain.min.x, scene_.domain.min.y, scene_.domain.min.z},
                              {scene_.domain.max.x, scene_.domain.max.y, scene_.domain.max.z}};
   lattice_ = surface::FieldLattice();
-  active_cells_.clear();
+  cell_finder_.clear();
   field_geometry_ =
       surface::FieldLattice::covering_geometry(metaballs_, settings_.field, domain, std::max(2, settings_.grid));
   double upload_ms = 0;
@@ -469,7 +425,9 @@ std::vector<float> MetaballRenderer::read_field_texels() {
 }
 
 std::vector<std::uint32_t> MetaballRenderer::read_active_cells() const {
-  return field_pass_in_use_ == FieldPass::compute ? compute_field_->read_active_cells() : active_cells_;
+  if (field_pass_in_use_ == FieldPass::compute) return compute_field_->read_active_cells();
+  const auto cells = cell_finder_.cells();
+  return {cells.begin(), cells.end()};
 }
 
 void MetaballRenderer::ensure_field_texture() {
@@ -523,8 +481,9 @@ void MetaballRenderer::upload_field() {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glTextureSubImage3D(field_texture_.name(), 0, 0, 0, 0, p[0], p[1], p[2], GL_RGBA, GL_FLOAT, field_texels_.data());
   }
-  glNamedBufferData(cell_buffer_.name(), static_cast<GLsizeiptr>(active_cells_.size() * sizeof(std::uint32_t)),
-                    active_cells_.empty() ? nullptr : active_cells_.data(), GL_STREAM_DRAW);
+  const auto cells = cell_finder_.cells();
+  glNamedBufferData(cell_buffer_.name(), static_cast<GLsizeiptr>(cells.size() * sizeof(std::uint32_t)),
+                    cells.empty() ? nullptr : cells.data(), GL_STREAM_DRAW);
   stats_.upload_ms += ms_since(start);
 }
 
@@ -599,9 +558,9 @@ void MetaballRenderer::draw_surface_geometry() {
   } else if (settings_.pipeline == Pipeline::accelerated && field_pass_in_use_ == FieldPass::compute) {
     compute_field_->draw_active_cells();  // the count is the GPU's (glDrawArraysIndirect)
   } else if (settings_.pipeline == Pipeline::accelerated) {
-    if (active_cells_.empty()) return;
+    if (cell_finder_.cells().empty()) return;
     glBindVertexArray(cell_vao_.name());
-    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(active_cells_.size()));
+    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(cell_finder_.cells().size()));
   } else {
     if (metaball_texture_.count() == 0) return;
     const auto cells = seed_cells();

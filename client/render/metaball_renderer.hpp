@@ -26,6 +26,7 @@
 #include "protocol/messages.hpp"
 #include "render/camera.hpp"
 #include "render/metaball_texture.hpp"
+#include "surface/active_cells.hpp"
 #include "surface/field_lattice.hpp"
 #include "surface/triangle_soup.hpp"
 
@@ -235,11 +236,8 @@ class MetaballRenderer {
   // The pass that made the current field (settings may change before the next refresh).
   FieldPass field_pass_in_use_ = FieldPass::cpu;
   bool warned_compute_limits_ = false;
-  std::vector<std::uint32_t> active_cells_;
+  surface::ActiveCellFinder cell_finder_;  // the active cells of lattice_ and their cases
   std::vector<float> field_texels_;
-  std::vector<std::uint8_t> inside_;
-  std::vector<std::vector<std::uint32_t>> plane_cells_;
-  std::vector<std::vector<std::uint8_t>> plane_triangles_;
   std::vector<std::uint32_t> first_vertices_;
   surface::TriangleSoupBuilder soup_;
   FrameStats stats_;

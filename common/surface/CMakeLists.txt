@@ -1,7 +1,7 @@
 # fluidcast::surface — metaball field functions (shared with the GLSL shaders), the generated
 # marching-cubes tables and the CPU reference marching cubes.
 add_library(fluidcast_surface STATIC
-  field_function.cpp field_lattice.cpp marching_cubes_table.cpp marching_cubes.cpp occlusion.cpp triangle_mesh.cpp triangle_soup.cpp)
+  active_cells.cpp field_function.cpp field_lattice.cpp marching_cubes_table.cpp marching_cubes.cpp occlusion.cpp triangle_mesh.cpp triangle_soup.cpp)
 add_library(fluidcast::surface ALIAS fluidcast_surface)
 target_include_directories(fluidcast_surface PUBLIC "${PROJECT_SOURCE_DIR}/common")
 target_link_libraries(fluidcast_surface PRIVATE fluidcast::warnings OpenMP::OpenMP_CXX)

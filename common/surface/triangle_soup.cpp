@@ -81,7 +81,7 @@ struct InteriorEdges {
 }  // namespace
 
 std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_level,
-                                         std::span<const std::uint32_t> cells) {
+                                         std::span<const std::uint32_t> cells, std::span<const std::uint8_t> cases) {
   lattice_ = &lattice;
   cells_ = cells;
   iso_level_ = iso_level;
@@ -104,6 +104,7 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
   const auto cx32 = static_cast<std::uint32_t>(cx), cy32 = static_cast<std::uint32_t>(cy);
   const auto sy32 = static_cast<std::uint32_t>(sy), sz32 = static_cast<std::uint32_t>(sz);
   const Divider by_cx(cx32), by_cy(cy32), by_px(sy32), by_py(static_cast<std::uint32_t>(p[1]));
+  const bool known_cases = cases.size() == cells.size();
   // Per cell: its case, its triangles' vertices and its owned crossings (counts for now).
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t a = 0; a < n; ++a) {
@@ -113,7 +114,7 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
     by_cx(cell, row, i);
     by_cy(row, k, j);
     const std::uint32_t point = i + sy32 * j + sz32 * k;
-    const int c = case_at(v, point, sy, sz, iso_level);
+    const int c = known_cases ? cases[static_cast<std::size_t>(a)] : case_at(v, point, sy, sz, iso_level);
     const auto at = static_cast<std::size_t>(a);
     cases_[at] = static_cast<std::uint8_t>(c);
     corner_points_[at] = point;

@@ -30,8 +30,10 @@ class TriangleSoupBuilder {
  public:
   /// Meshes `cells` (linear cell indices i + cx (j + cy k), ascending, each with a sign change at
   /// `iso_level`, as surface::active_cells gives them) and returns the number of vertices the
-  /// list will hold: three per triangle. OpenMP over the cells.
-  std::size_t prepare(const FieldLattice& lattice, float iso_level, std::span<const std::uint32_t> cells);
+  /// list will hold: three per triangle. `cases`, when given, holds each cell's case (as
+  /// ActiveCellFinder gives them), which spares reading the corners again. OpenMP over the cells.
+  std::size_t prepare(const FieldLattice& lattice, float iso_level, std::span<const std::uint32_t> cells,
+                      std::span<const std::uint8_t> cases = {});
 
   /// Writes the list prepare() counted into `out` (room for that many vertices: a mapped GL
   /// buffer, say). OpenMP over the cells. The lattice and cells of prepare() must still be alive.

@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 
+#include "surface/active_cells.hpp"
 #include "surface/marching_cubes.hpp"
 #include "surface/marching_cubes_table.hpp"
 #include "surface/triangle_soup.hpp"
@@ -95,6 +96,13 @@ TEST(TriangleSoup, EqualsTheReferenceOnMetaballFields) {
     std::vector<SoupVertex> out(vertices);
     (void)builder.write(out.data());
     expect_same_vertices(out.data(), reference.data(), vertices, "metaballs");
+    // With the cases the renderer's cell pass found (not read from the corners again).
+    ActiveCellFinder finder;
+    finder.find(lattice, 0.25f);
+    ASSERT_EQ(builder.prepare(lattice, 0.25f, finder.cells(), finder.cases()), reference.size());
+    std::fill(out.begin(), out.end(), SoupVertex{});
+    (void)builder.write(out.data());
+    expect_same_vertices(out.data(), reference.data(), vertices, "metaballs, cases given");
   }
 }
 
