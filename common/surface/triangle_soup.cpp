@@ -38,45 +38,78 @@ int case_at(const float* v, std::size_t at, std::size_t sy, std::size_t sz, floa
   return c;
 }
 
-// Bit a set when the cell's own edge along axis a (from corner 0: edges 0, 4, 8) is crossed.
-unsigned owned_edges(int cube_case) {
-  const unsigned c = static_cast<unsigned>(cube_case);
-  return ((c ^ (c >> 1)) & 1u) | (((c ^ (c >> 2)) & 1u) << 1) | (((c ^ (c >> 4)) & 1u) << 2);
-}
+// Bit a set when the cell's own edge along axis a (from corner 0: edges 0, 4, 8) is crossed, per
+// case: a table, as the write looks it up for every active cell of every plane.
+constexpr std::array<std::uint8_t, 256> kOwnedEdges = [] {
+  std::array<std::uint8_t, 256> table{};
+  for (unsigned c = 0; c < 256; ++c) {
+    table[c] = static_cast<std::uint8_t>(((c ^ (c >> 1)) & 1u) | (((c ^ (c >> 2)) & 1u) << 1) | (((c ^ (c >> 4)) & 1u) << 2));
+  }
+  return table;
+}();
+unsigned owned_edges(int cube_case) { return kOwnedEdges[static_cast<std::size_t>(cube_case)]; }
 
-// surface::edge_vertex for an edge whose both ends are interior points (central differences at
-// both), the same expressions with the lattice's indexing written out; the result is bit-identical
-// (tests/common/surface/test_triangle_soup.cpp).
-struct InteriorEdges {
+// surface::edge_vertex's expressions with the lattice's indexing written out, split in two: the
+// position (and t) for every crossed edge in prepare(), the normal only for the vertices written.
+// The results are bit-identical (tests/common/surface/test_triangle_soup.cpp).
+struct EdgeMath {
+  const FieldLattice* lattice;
   const float* v;
   std::size_t stride[3];
+  std::uint32_t points[3];
   float origin[3];
   float spacing;
   float iso;
 
-  SoupVertex operator()(std::uint32_t i, std::uint32_t j, std::uint32_t k, std::size_t point, int axis) const {
-    const std::size_t b = point + stride[axis];
+  // The edge from point (i, j, k) (linear index `point`) along `axis`: t and the position.
+  [[nodiscard]] EdgePoint position(std::uint32_t i, std::uint32_t j, std::uint32_t k, std::size_t point, int axis) const {
     const float fa = v[point];
-    const float fb = v[b];
-    const float t = (iso - fa) / (fb - fa);
-    const float pa[3] = {origin[0] + static_cast<float>(i) * spacing, origin[1] + static_cast<float>(j) * spacing,
-                         origin[2] + static_cast<float>(k) * spacing};
-    const std::uint32_t ends[3] = {i + (axis == 0 ? 1u : 0u), j + (axis == 1 ? 1u : 0u), k + (axis == 2 ? 1u : 0u)};
+    const float fb = v[point + stride[axis]];
+    EdgePoint out{};
+    out.t = (iso - fa) / (fb - fa);
+    const std::uint32_t at[3] = {i, j, k};
+    for (std::size_t d = 0; d < 3; ++d) {
+      const float pa = origin[d] + static_cast<float>(at[d]) * spacing;
+      const float pb = origin[d] + static_cast<float>(at[d] + (static_cast<int>(d) == axis ? 1u : 0u)) * spacing;
+      out.position[d] = pa + out.t * (pb - pa);
+    }
+    return out;
+  }
+
+  // Its unit outward normal, for the t position() gave: central differences at both ends when
+  // both are interior points, else the reference's own code (one-sided differences on the faces).
+  [[nodiscard]] std::array<float, 3> normal(std::uint32_t i, std::uint32_t j, std::uint32_t k, std::size_t point, int axis,
+                                            float t) const {
+    const bool inside = i >= 1 && j >= 1 && k >= 1 && i + 2 < points[0] && j + 2 < points[1] && k + 2 < points[2];
+    if (!inside) {
+      return edge_vertex(*lattice, iso, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k), axis).normal;
+    }
+    const std::size_t b = point + stride[axis];
     const float two_h = 2.0f * spacing;
-    SoupVertex out{};
     float n[3];
     for (std::size_t d = 0; d < 3; ++d) {
-      const float pb = origin[d] + static_cast<float>(ends[d]) * spacing;
-      out.position[d] = pa[d] + t * (pb - pa[d]);
       const float ga = (v[point + stride[d]] - v[point - stride[d]]) / two_h;
       const float gb = (v[b + stride[d]] - v[b - stride[d]]) / two_h;
       n[d] = -(ga + t * (gb - ga));
     }
     const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    for (std::size_t d = 0; d < 3; ++d) out.normal[d] = len > 0 ? n[d] / len : 0.0f;
+    std::array<float, 3> out{};
+    for (std::size_t d = 0; d < 3; ++d) out[d] = len > 0 ? n[d] / len : 0.0f;
     return out;
   }
 };
+
+EdgeMath edge_math(const FieldLattice& lattice, float iso) {
+  const auto p = lattice.points();
+  const std::size_t sy = static_cast<std::size_t>(p[0]), sz = sy * static_cast<std::size_t>(p[1]);
+  return EdgeMath{&lattice,
+                  lattice.values().data(),
+                  {1, sy, sz},
+                  {static_cast<std::uint32_t>(p[0]), static_cast<std::uint32_t>(p[1]), static_cast<std::uint32_t>(p[2])},
+                  {lattice.origin()[0], lattice.origin()[1], lattice.origin()[2]},
+                  lattice.spacing(),
+                  iso};
+}
 
 }  // namespace
 
@@ -143,8 +176,8 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
   vertices_ = vertices;
   unique_count_ = unique;
   if (unique_.size() < unique) unique_.resize(unique);  // grow only: every slot used is written below
-  const InteriorEdges interior{v, {1, sy, sz}, {lattice.origin()[0], lattice.origin()[1], lattice.origin()[2]},
-                               lattice.spacing(), iso_level};
+  normals_complete_ = false;
+  const EdgeMath edges = edge_math(lattice, iso_level);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t a = 0; a < n; ++a) {
     const auto at = static_cast<std::size_t>(a);
@@ -152,19 +185,42 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
     std::uint32_t row = 0, i = 0, k = 0, j = 0;
     by_px(point, row, i);
     by_py(row, k, j);
-    // Both ends interior (central differences at both) unless the edge touches a face.
-    const bool inside = i >= 1 && j >= 1 && k >= 1 && i + 2 < sy32 && j + 2 < static_cast<std::uint32_t>(p[1]) &&
-                        k + 2 < static_cast<std::uint32_t>(p[2]);
     const unsigned owned = owned_edges(cases_[at]);
-    SoupVertex* out = unique_.data() + first_unique_[at];
+    EdgePoint* out = unique_.data() + first_unique_[at];
     for (int axis = 0; axis < 3; ++axis) {
-      if (((owned >> axis) & 1u) == 0) continue;
-      *out++ = inside ? interior(i, j, k, point, axis)
-                      : edge_vertex(lattice, iso_level, static_cast<int>(i), static_cast<int>(j), static_cast<int>(k), axis);
+      if (((owned >> axis) & 1u) != 0) *out++ = edges.position(i, j, k, point, axis);
     }
   }
   return vertices_;
 }
+
+void TriangleSoupBuilder::complete_normals() {
+  if (normals_complete_) return;
+  normals_complete_ = true;
+  if (unique_normals_.size() < unique_count_) unique_normals_.resize(unique_count_);
+  const auto p = lattice_->points();
+  const EdgeMath edges = edge_math(*lattice_, iso_level_);
+  const Divider by_px(static_cast<std::uint32_t>(p[0])), by_py(static_cast<std::uint32_t>(p[1]));
+  const auto n = static_cast<std::ptrdiff_t>(cells_.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t a = 0; a < n; ++a) {
+    const auto at = static_cast<std::size_t>(a);
+    const std::uint32_t point = corner_points_[at];
+    std::uint32_t row = 0, i = 0, k = 0, j = 0;
+    by_px(point, row, i);
+    by_py(row, k, j);
+    const unsigned owned = owned_edges(cases_[at]);
+    std::uint32_t u = first_unique_[at];
+    for (int axis = 0; axis < 3; ++axis) {
+      if (((owned >> axis) & 1u) == 0) continue;
+      unique_normals_[u] = edges.normal(i, j, k, point, axis, unique_[u].t);
+      ++u;
+    }
+  }
+}
+
+// A triangle corner whose vertex write() computes whole (on the lattice's far faces).
+constexpr std::uint32_t kWhole = ~std::uint32_t{0};
 
 // True when triangle (a, b, c) is counter-clockwise seen from `eye`: (b - a) x (c - a) points
 // to the eye's side of its plane.
@@ -229,7 +285,12 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   // leave one thread idle.
   const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
   const auto first_of_plane = [&](std::size_t k) { return plane_begin(k) < n ? first_vertex_[plane_begin(k)] : vertices_; };
-  const SoupVertex* const unique = unique_.data();
+  // Without culling by occlusion nearly every vertex is written, most of them several times: each
+  // normal is computed once, first.
+  if (occlusion == nullptr) complete_normals();
+  const std::array<float, 3>* const normals = occlusion == nullptr ? unique_normals_.data() : nullptr;
+  const EdgeMath edges = edge_math(lattice, iso_level_);
+  const EdgePoint* const unique = unique_.data();
   const std::uint8_t* const cases = cases_.data();
   const std::uint8_t* const far_faces = far_faces_.data();
   const std::uint32_t* const corner_points = corner_points_.data();
@@ -294,31 +355,51 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
               const unsigned far = far_faces[a];
               const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
               SoupVertex triangle[3];
+              std::uint32_t source[3];  // per corner: its unique vertex, or kWhole (computed whole here)
+              unsigned corner_of[3];  // per corner: its edge
               for (std::size_t e = 0; row[e] >= 0; ++e) {
                 const int edge = row[e];
                 const auto corner = static_cast<unsigned>(kEdgeCorners[static_cast<std::size_t>(edge)][0]);
                 const auto axis = static_cast<std::size_t>(edge >> 2);  // edges 0..3 along x, 4..7 y, 8..11 z
                 const std::size_t dk = (corner >> 2) & 1u;
-                SoupVertex& vertex = triangle[e % 3];
+                const std::size_t at = e % 3;
+                corner_of[at] = static_cast<unsigned>(edge);
                 // The edge's owner (the cell at its lower end) is active, as its own edge is crossed,
                 // and exists unless the edge lies on the lattice's far faces, which a closed lattice
                 // never crosses: there the vertex is computed here.
                 if ((corner & 3u & far) == 0 && k + dk < cz) {
                   const std::size_t owner_point = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
-                  vertex = unique[tables[dk][3 * owner_point + axis]];
+                  source[at] = tables[dk][3 * owner_point + axis];
+                  triangle[at].position = unique[source[at]].position;
                 } else {
-                  vertex = edge_vertex(lattice, iso_level_, static_cast<int>(i + (corner & 1u)),
-                                       static_cast<int>(j + ((corner >> 1) & 1u)), static_cast<int>(k + dk),
-                                       static_cast<int>(axis));
+                  source[at] = kWhole;
+                  triangle[at] = edge_vertex(lattice, iso_level_, static_cast<int>(i + (corner & 1u)),
+                                            static_cast<int>(j + ((corner >> 1) & 1u)), static_cast<int>(k + dk),
+                                            static_cast<int>(axis));
                 }
-                if (e % 3 != 2) continue;
-                if (eye == nullptr || (faces(triangle[0], triangle[1], triangle[2], eye) &&
-                                       (occlusion == nullptr || occlusion->keep(triangle[0], triangle[1], triangle[2])))) {
-                  packed[0] = triangle[0];
-                  packed[1] = triangle[1];
-                  packed[2] = triangle[2];
-                  packed += 3;
+                if (at != 2) continue;
+                if (eye != nullptr && (!faces(triangle[0], triangle[1], triangle[2], eye) ||
+                                       (occlusion != nullptr && !occlusion->keep(triangle[0], triangle[1], triangle[2])))) {
+                  continue;
                 }
+                // The normals of what is written: computed now for a culled list (most vertices are
+                // never written), else those complete_normals() computed once per vertex.
+                for (std::size_t d = 0; d < 3; ++d) {
+                  if (source[d] == kWhole) continue;
+                  if (normals != nullptr) {
+                    triangle[d].normal = normals[source[d]];
+                    continue;
+                  }
+                  const auto edge_corner = static_cast<unsigned>(kEdgeCorners[corner_of[d]][0]);
+                  const unsigned di = edge_corner & 1u, dj = (edge_corner >> 1) & 1u, dz = (edge_corner >> 2) & 1u;
+                  triangle[d].normal = edges.normal(i + di, j + dj, static_cast<std::uint32_t>(k) + dz,
+                                                    corner_points[a] + di + p0 * dj + plane_points * dz,
+                                                    static_cast<int>(corner_of[d] >> 2), unique[source[d]].t);
+                }
+                packed[0] = triangle[0];
+                packed[1] = triangle[1];
+                packed[2] = triangle[2];
+                packed += 3;
               }
             }
           }

@@ -11,6 +11,7 @@
 /// corners that use it, where the shaders compute it for every corner. The copies look the vertex
 /// up in a per-thread table of two planes of lattice points, so the whole pass stays in cache.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -24,6 +25,12 @@ namespace fluidcast::surface {
 
 /// One vertex of the list: position, then unit outward normal (24 bytes, tightly packed).
 using SoupVertex = EdgeVertex;
+
+/// A crossed edge's vertex position and its t along the edge (the normal follows from t).
+struct EdgePoint {
+  std::array<float, 3> position;
+  float t;
+};
 
 /// Reusable workspace (its buffers keep their storage from frame to frame).
 class TriangleSoupBuilder {
@@ -71,7 +78,10 @@ class TriangleSoupBuilder {
   // Per thread, two planes of points: the unique vertex on each point's x, y and z edge (written
   // for crossed edges only), for the planes z = k and z = k + 1 of the cell plane being written.
   std::vector<std::vector<std::uint32_t>> plane_edges_;
-  std::vector<SoupVertex> unique_;
+  std::vector<EdgePoint> unique_;
+  std::vector<std::array<float, 3>> unique_normals_;  // per unique vertex, when complete_normals() ran
+  bool normals_complete_ = false;                      // since the last prepare()
+  void complete_normals();
   std::vector<Range> ranges_;
   std::vector<std::size_t> row_begin_;   // per row of points j + p[1] k: its first active cell (rows + 1)
   std::size_t plane_rows_ = 0;           // p[1]: rows of points per plane

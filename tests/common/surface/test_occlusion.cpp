@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <set>
 #include <vector>
 
 #include "surface/marching_cubes.hpp"
@@ -154,6 +155,27 @@ std::vector<SoupVertex> gather(const std::vector<SoupVertex>& list, const std::v
   return out;
 }
 
+// Every triangle of `kept` is one of `facing`, bit for bit, normals included (a culled write
+// computes the normals of what it keeps itself).
+std::size_t triangles_not_in(const std::vector<SoupVertex>& kept, const std::vector<SoupVertex>& facing) {
+  using Triangle = std::array<float, 18>;
+  const auto triangle_at = [](const std::vector<SoupVertex>& list, std::size_t t) {
+    Triangle out{};
+    for (std::size_t v = 0; v < 3; ++v) {
+      for (std::size_t c = 0; c < 3; ++c) {
+        out[6 * v + c] = list[t + v].position[c];
+        out[6 * v + 3 + c] = list[t + v].normal[c];
+      }
+    }
+    return out;
+  };
+  std::set<Triangle> known;
+  for (std::size_t t = 0; t + 2 < facing.size(); t += 3) known.insert(triangle_at(facing, t));
+  std::size_t missing = 0;
+  for (std::size_t t = 0; t + 2 < kept.size(); t += 3) missing += known.count(triangle_at(kept, t)) == 0 ? 1 : 0;
+  return missing;
+}
+
 TEST(OcclusionCulling, KeepsTheNearestSurfaceAtEveryPixelCentreAndDropsMostOfADenseScene) {
   std::mt19937 rng(41);
   std::uniform_real_distribution<float> pos(0.08f, 0.92f);
@@ -191,6 +213,7 @@ TEST(OcclusionCulling, KeepsTheNearestSurfaceAtEveryPixelCentreAndDropsMostOfADe
     } else {
       EXPECT_LT(kept.size(), facing.size()) << "from inside";
     }
+    EXPECT_EQ(triangles_not_in(kept, facing), 0u) << "kept triangles are the list's own";
     const std::vector<double> all = ray_cast(camera, facing);
     const std::vector<double> left = ray_cast(camera, kept);
     std::size_t covered = 0, differing = 0;
@@ -202,6 +225,39 @@ TEST(OcclusionCulling, KeepsTheNearestSurfaceAtEveryPixelCentreAndDropsMostOfADe
     EXPECT_GT(covered, all.size() / 10);
     EXPECT_EQ(differing, 0u) << "eye " << c.eye[0] << " " << c.eye[1] << " " << c.eye[2] << ": " << kept.size() / 3
                              << " of " << facing.size() / 3 << " triangles kept";
+  }
+}
+
+// Noise fields, whose surface reaches the lattice's faces (closed: the faces are outside; open:
+// edges on the far faces are crossed too): culled, the triangles kept are still the whole list's,
+// normals and all, also where the normals take one-sided differences.
+TEST(OcclusionCulling, KeepsTheListsOwnTrianglesOnNoiseFieldsClosedAndOpen) {
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<float> value(0.0f, 1.0f);
+  TriangleSoupBuilder builder;
+  OcclusionCuller culler;
+  for (const bool closed : {true, false}) {
+    FieldLattice lattice({0.0f, 0.0f, 0.0f}, 1.0f / 15.0f, {16, 14, 12});
+    for (float& v : lattice.values()) v = value(rng);
+    if (closed) {
+      const auto p = lattice.points();
+      for (int k = 0; k < p[2]; ++k)
+        for (int j = 0; j < p[1]; ++j)
+          for (int i = 0; i < p[0]; ++i)
+            if (i == 0 || j == 0 || k == 0 || i == p[0] - 1 || j == p[1] - 1 || k == p[2] - 1) lattice.at(i, j, k) = 0;
+    }
+    const std::size_t vertices = builder.prepare(lattice, 0.5f, active_cells(lattice, 0.5f));
+    std::vector<SoupVertex> list(vertices);
+    for (const Vec eye : {Vec{2.1, 1.7, 2.4}, Vec{-1.2, 0.4, -1.5}}) {
+      const Camera camera(eye, {0.5, 0.45, 0.38}, 64, 48);
+      const float e[3] = {static_cast<float>(eye[0]), static_cast<float>(eye[1]), static_cast<float>(eye[2])};
+      const std::vector<SoupVertex> facing = gather(list, builder.write(list.data(), e));
+      culler.begin(camera.view(), lattice.geometry());
+      const std::vector<SoupVertex> kept = gather(list, builder.write(list.data(), e, &culler));
+      ASSERT_GT(kept.size(), 30u);
+      ASSERT_LT(kept.size(), facing.size());
+      EXPECT_EQ(triangles_not_in(kept, facing), 0u) << (closed ? "closed" : "open");
+    }
   }
 }
 
