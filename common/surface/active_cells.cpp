@@ -67,9 +67,9 @@ void ActiveCellFinder::find(const FieldLattice& lattice, float iso_level) {
       while (active != 0) {
         const auto t = static_cast<unsigned>(std::countr_zero(active));
         active &= active - 1;
-        const unsigned cube_case = ((a0 >> t) & 1u) | ((a1 >> t) & 1u) << 1 | ((b0 >> t) & 1u) << 2 | ((b1 >> t) & 1u) << 3 |
-                                   ((c0 >> t) & 1u) << 4 | ((c1 >> t) & 1u) << 5 | ((d0 >> t) & 1u) << 6 |
-                                   ((d1 >> t) & 1u) << 7;
+        const auto bit = [t](std::uint64_t word, unsigned corner) { return static_cast<unsigned>((word >> t) & 1u) << corner; };
+        const unsigned cube_case =
+            bit(a0, 0) | bit(a1, 1) | bit(b0, 2) | bit(b1, 3) | bit(c0, 4) | bit(c1, 5) | bit(d0, 6) | bit(d1, 7);
         on_cell(64 * w + t, cube_case);
       }
     }
