@@ -113,6 +113,26 @@ EdgeMath edge_math(const FieldLattice& lattice, float iso) {
 
 }  // namespace
 
+template <typename Visit>
+void TriangleSoupBuilder::for_each_owned_edge(Visit&& visit) const {
+  const auto p = lattice_->points();
+  const Divider by_px(static_cast<std::uint32_t>(p[0])), by_py(static_cast<std::uint32_t>(p[1]));
+  const auto n = static_cast<std::ptrdiff_t>(cells_.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t a = 0; a < n; ++a) {
+    const auto at = static_cast<std::size_t>(a);
+    const std::uint32_t point = corner_points_[at];
+    std::uint32_t row = 0, i = 0, k = 0, j = 0;
+    by_px(point, row, i);
+    by_py(row, k, j);
+    const unsigned owned = owned_edges(cases_[at]);
+    std::uint32_t u = first_unique_[at];
+    for (int axis = 0; axis < 3; ++axis) {
+      if (((owned >> axis) & 1u) != 0) visit(i, j, k, point, axis, u++);
+    }
+  }
+}
+
 std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_level,
                                          std::span<const std::uint32_t> cells, std::span<const std::uint8_t> cases) {
   lattice_ = &lattice;
@@ -136,7 +156,7 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
   const std::size_t sy = static_cast<std::size_t>(p[0]), sz = sy * static_cast<std::size_t>(p[1]);
   const auto cx32 = static_cast<std::uint32_t>(cx), cy32 = static_cast<std::uint32_t>(cy);
   const auto sy32 = static_cast<std::uint32_t>(sy), sz32 = static_cast<std::uint32_t>(sz);
-  const Divider by_cx(cx32), by_cy(cy32), by_px(sy32), by_py(static_cast<std::uint32_t>(p[1]));
+  const Divider by_cx(cx32), by_cy(cy32);
   const bool known_cases = cases.size() == cells.size();
   // Per cell: its case, its triangles' vertices and its owned crossings (counts for now).
 #pragma omp parallel for schedule(static)
@@ -178,19 +198,9 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
   if (unique_.size() < unique) unique_.resize(unique);  // grow only: every slot used is written below
   normals_complete_ = false;
   const EdgeMath edges = edge_math(lattice, iso_level);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t a = 0; a < n; ++a) {
-    const auto at = static_cast<std::size_t>(a);
-    const std::uint32_t point = corner_points_[at];
-    std::uint32_t row = 0, i = 0, k = 0, j = 0;
-    by_px(point, row, i);
-    by_py(row, k, j);
-    const unsigned owned = owned_edges(cases_[at]);
-    EdgePoint* out = unique_.data() + first_unique_[at];
-    for (int axis = 0; axis < 3; ++axis) {
-      if (((owned >> axis) & 1u) != 0) *out++ = edges.position(i, j, k, point, axis);
-    }
-  }
+  for_each_owned_edge([&](std::uint32_t i, std::uint32_t j, std::uint32_t k, std::uint32_t point, int axis, std::uint32_t u) {
+    unique_[u] = edges.position(i, j, k, point, axis);
+  });
   return vertices_;
 }
 
@@ -198,25 +208,10 @@ void TriangleSoupBuilder::complete_normals() {
   if (normals_complete_) return;
   normals_complete_ = true;
   if (unique_normals_.size() < unique_count_) unique_normals_.resize(unique_count_);
-  const auto p = lattice_->points();
   const EdgeMath edges = edge_math(*lattice_, iso_level_);
-  const Divider by_px(static_cast<std::uint32_t>(p[0])), by_py(static_cast<std::uint32_t>(p[1]));
-  const auto n = static_cast<std::ptrdiff_t>(cells_.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t a = 0; a < n; ++a) {
-    const auto at = static_cast<std::size_t>(a);
-    const std::uint32_t point = corner_points_[at];
-    std::uint32_t row = 0, i = 0, k = 0, j = 0;
-    by_px(point, row, i);
-    by_py(row, k, j);
-    const unsigned owned = owned_edges(cases_[at]);
-    std::uint32_t u = first_unique_[at];
-    for (int axis = 0; axis < 3; ++axis) {
-      if (((owned >> axis) & 1u) == 0) continue;
-      unique_normals_[u] = edges.normal(i, j, k, point, axis, unique_[u].t);
-      ++u;
-    }
-  }
+  for_each_owned_edge([&](std::uint32_t i, std::uint32_t j, std::uint32_t k, std::uint32_t point, int axis, std::uint32_t u) {
+    unique_normals_[u] = edges.normal(i, j, k, point, axis, unique_[u].t);
+  });
 }
 
 // A triangle corner whose vertex write() computes whole (on the lattice's far faces).

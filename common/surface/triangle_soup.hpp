@@ -6,10 +6,12 @@
 /// The triangles are those of the geometry shader and of marching_cubes.comp, in the same order:
 /// the active cells ascending, each cell's triangles in table order, with the same edge
 /// interpolation and normals as extract_isosurface (the reference). What differs is the work:
-/// each crossed lattice edge's vertex is computed once, by the cell that owns the edge (the cell
-/// whose corner 0 is the edge's lower end), and then copied into each of the (about six) triangle
-/// corners that use it, where the shaders compute it for every corner. The copies look the vertex
-/// up in a per-thread table of two planes of lattice points, so the whole pass stays in cache.
+/// each crossed lattice edge's vertex position is computed once, by the cell that owns the edge
+/// (the cell whose corner 0 is the edge's lower end), and then copied into each of the (about six)
+/// triangle corners that use it, where the shaders compute it for every corner. The copies look
+/// the vertex up in a per-thread table of two planes of lattice points, so the whole pass stays in
+/// cache. Normals are computed for the triangles written: per kept corner when occlusion culling
+/// leaves most out, else once per vertex.
 
 #include <array>
 #include <cstddef>
@@ -82,6 +84,10 @@ class TriangleSoupBuilder {
   std::vector<std::array<float, 3>> unique_normals_;  // per unique vertex, when complete_normals() ran
   bool normals_complete_ = false;                      // since the last prepare()
   void complete_normals();
+  // Calls visit(i, j, k, point, axis, unique vertex) for each active cell's owned crossed edges
+  // (OpenMP over the cells).
+  template <typename Visit>
+  void for_each_owned_edge(Visit&& visit) const;
   std::vector<Range> ranges_;
   std::vector<std::size_t> row_begin_;   // per row of points j + p[1] k: its first active cell (rows + 1)
   std::size_t plane_rows_ = 0;           // p[1]: rows of points per plane

@@ -14,6 +14,7 @@
 #include "surface/marching_cubes.hpp"
 #include "surface/occlusion.hpp"
 #include "surface/triangle_soup.hpp"
+#include "soup_triangle.hpp"
 
 namespace fluidcast::surface {
 namespace {
@@ -158,21 +159,10 @@ std::vector<SoupVertex> gather(const std::vector<SoupVertex>& list, const std::v
 // Every triangle of `kept` is one of `facing`, bit for bit, normals included (a culled write
 // computes the normals of what it keeps itself).
 std::size_t triangles_not_in(const std::vector<SoupVertex>& kept, const std::vector<SoupVertex>& facing) {
-  using Triangle = std::array<float, 18>;
-  const auto triangle_at = [](const std::vector<SoupVertex>& list, std::size_t t) {
-    Triangle out{};
-    for (std::size_t v = 0; v < 3; ++v) {
-      for (std::size_t c = 0; c < 3; ++c) {
-        out[6 * v + c] = list[t + v].position[c];
-        out[6 * v + 3 + c] = list[t + v].normal[c];
-      }
-    }
-    return out;
-  };
-  std::set<Triangle> known;
-  for (std::size_t t = 0; t + 2 < facing.size(); t += 3) known.insert(triangle_at(facing, t));
+  std::set<SoupTriangle> known;
+  for (std::size_t t = 0; t + 2 < facing.size(); t += 3) known.insert(soup_triangle_at(facing, t));
   std::size_t missing = 0;
-  for (std::size_t t = 0; t + 2 < kept.size(); t += 3) missing += known.count(triangle_at(kept, t)) == 0 ? 1 : 0;
+  for (std::size_t t = 0; t + 2 < kept.size(); t += 3) missing += known.count(soup_triangle_at(kept, t)) == 0 ? 1 : 0;
   return missing;
 }
 

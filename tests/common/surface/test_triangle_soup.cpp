@@ -12,6 +12,7 @@
 #include "surface/marching_cubes.hpp"
 #include "surface/marching_cubes_table.hpp"
 #include "surface/triangle_soup.hpp"
+#include "soup_triangle.hpp"
 
 namespace fluidcast::surface {
 namespace {
@@ -115,20 +116,9 @@ TEST(TriangleSoup, CullingKeepsExactlyTheTrianglesFacingTheEyeNearFirst) {
   const std::size_t vertices = builder.prepare(lattice, 0.5f, active_cells(lattice, 0.5f));
   std::vector<SoupVertex> whole(vertices);
   (void)builder.write(whole.data());
-  using Triangle = std::array<float, 18>;
-  const auto triangle_at = [](const std::vector<SoupVertex>& list, std::size_t t) {
-    Triangle out{};
-    for (std::size_t v = 0; v < 3; ++v) {
-      for (std::size_t c = 0; c < 3; ++c) {
-        out[6 * v + c] = list[t + v].position[c];
-        out[6 * v + 3 + c] = list[t + v].normal[c];
-      }
-    }
-    return out;
-  };
   // Each triangle's cell (k, j), from the whole list's order: the active cells ascending, each
   // with its case's triangle count.
-  std::map<Triangle, std::pair<int, int>> cell_of;
+  std::map<SoupTriangle, std::pair<int, int>> cell_of;
   {
     const auto p = lattice.points();
     std::size_t t = 0;
@@ -137,14 +127,14 @@ TEST(TriangleSoup, CullingKeepsExactlyTheTrianglesFacingTheEyeNearFirst) {
       const int j = static_cast<int>((cell / static_cast<std::uint32_t>(p[0] - 1)) % static_cast<std::uint32_t>(p[1] - 1));
       const int k = static_cast<int>(cell / static_cast<std::uint32_t>((p[0] - 1) * (p[1] - 1)));
       const int count = kMarchingCubesTable.triangle_count[static_cast<std::size_t>(cell_case(lattice, i, j, k, 0.5f))];
-      for (int n = 0; n < count; ++n, t += 3) cell_of[triangle_at(whole, t)] = {k, j};
+      for (int n = 0; n < count; ++n, t += 3) cell_of[soup_triangle_at(whole, t)] = {k, j};
     }
     ASSERT_EQ(t, vertices);
   }
   // The lattice's middle is z = 0.3 + 7.5 * 0.07 = 0.825 and y = -0.2 + 8.5 * 0.07 = 0.395.
   for (const std::array<float, 3> eye : {std::array<float, 3>{3.0f, 2.0f, -4.0f}, std::array<float, 3>{0.7f, 0.5f, 0.9f},
                                          std::array<float, 3>{-2.0f, -1.0f, 5.0f}, std::array<float, 3>{1.0f, -3.0f, -4.0f}}) {
-    std::vector<Triangle> expected;
+    std::vector<SoupTriangle> expected;
     for (std::size_t t = 0; t + 2 < vertices; t += 3) {
       const auto& a = whole[t].position;
       const auto& b = whole[t + 1].position;
@@ -152,14 +142,14 @@ TEST(TriangleSoup, CullingKeepsExactlyTheTrianglesFacingTheEyeNearFirst) {
       const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
       const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
       const double facing = n[0] * (eye[0] - a[0]) + n[1] * (eye[1] - a[1]) + n[2] * (eye[2] - a[2]);
-      if (facing > 0) expected.push_back(triangle_at(whole, t));
+      if (facing > 0) expected.push_back(soup_triangle_at(whole, t));
     }
     ASSERT_GT(expected.size(), vertices / 15);
     ASSERT_LT(3 * expected.size(), vertices);
     const SoupVertex sentinel{{-7, -7, -7}, {0, 0, 0}};
     std::vector<SoupVertex> culled(vertices, sentinel);
     const auto& ranges = builder.write(culled.data(), eye.data());
-    std::vector<Triangle> kept;
+    std::vector<SoupTriangle> kept;
     std::vector<std::size_t> used(vertices, 0);
     // The cell (plane, row) of each kept triangle, in drawing order.
     std::vector<std::pair<int, int>> cells;
@@ -168,7 +158,7 @@ TEST(TriangleSoup, CullingKeepsExactlyTheTrianglesFacingTheEyeNearFirst) {
       ASSERT_LE(r.first + r.count, vertices);
       for (std::size_t t = r.first; t < r.first + r.count; t += 3) {
         for (std::size_t v = t; v < t + 3; ++v) ++used[v];
-        kept.push_back(triangle_at(culled, t));
+        kept.push_back(soup_triangle_at(culled, t));
         const auto found = cell_of.find(kept.back());
         ASSERT_NE(found, cell_of.end()) << "a triangle of the whole list";
         cells.push_back(found->second);
@@ -178,7 +168,7 @@ TEST(TriangleSoup, CullingKeepsExactlyTheTrianglesFacingTheEyeNearFirst) {
     // The single-precision test of the builder may disagree with this double one on a triangle
     // seen exactly edge-on; the eyes here have none.
     ASSERT_EQ(kept.size(), expected.size());
-    std::vector<Triangle> kept_sorted = kept, expected_sorted = expected;
+    std::vector<SoupTriangle> kept_sorted = kept, expected_sorted = expected;
     std::sort(kept_sorted.begin(), kept_sorted.end());
     std::sort(expected_sorted.begin(), expected_sorted.end());
     EXPECT_TRUE(kept_sorted == expected_sorted) << "the same triangles, bit for bit";
