@@ -89,8 +89,9 @@ bool OcclusionCuller::hides_cell(std::uint32_t i, std::uint32_t j, std::uint32_t
   // The cell's nearest point has 1 / w <= inv_low.
   const std::uint32_t behind = std::bit_cast<std::uint32_t>(inv_low * (1.0f + kDepthMargin));
   for (int py = y0; py <= y1; ++py) {
+    const std::atomic<std::uint32_t>* row = row_of(py);
     for (int px = x0; px <= x1; ++px) {
-      if (at(px, py).load(std::memory_order_relaxed) <= behind) return false;
+      if (row[in_row(px)].load(std::memory_order_relaxed) <= behind) return false;
     }
   }
   return true;  // no pixel centre, or a nearer kept triangle at each one
@@ -126,6 +127,7 @@ bool OcclusionCuller::keep(const EdgeVertex& a, const EdgeVertex& b, const EdgeV
   bool visible = false;
   for (int y = y0; y <= y1; ++y) {
     const float py = static_cast<float>(y) + 0.5f;
+    std::atomic<std::uint32_t>* row = row_of(y);
     for (int x = x0; x <= x1; ++x) {
       const float px = static_cast<float>(x) + 0.5f;
       float f[3];
@@ -138,7 +140,7 @@ bool OcclusionCuller::keep(const EdgeVertex& a, const EdgeVertex& b, const EdgeV
       if (!near_or_in) continue;
       // Barycentric weights: edge 1 (v1 -> v2) is opposite v0, and so on.
       const float depth = std::max(0.0f, (f[1] * v[0].inverse_w + f[2] * v[1].inverse_w + f[0] * v[2].inverse_w) * inv_area);
-      std::atomic<std::uint32_t>& slot = at(x, y);
+      std::atomic<std::uint32_t>& slot = row[in_row(x)];
       const std::uint32_t held = slot.load(std::memory_order_relaxed);
       if (std::bit_cast<std::uint32_t>(depth * (1.0f + kDepthMargin)) >= held) visible = true;
       if (surely_in) atomic_max(slot, std::bit_cast<std::uint32_t>(depth));
@@ -149,7 +151,7 @@ bool OcclusionCuller::keep(const EdgeVertex& a, const EdgeVertex& b, const EdgeV
 
 float OcclusionCuller::depth(int x, int y) const {
   if (!ready_ || x < 0 || y < 0 || x >= view_.width || y >= view_.height) return 0;
-  return std::bit_cast<float>(at(x, y).load(std::memory_order_relaxed));
+  return std::bit_cast<float>(row_of(y)[in_row(x)].load(std::memory_order_relaxed));
 }
 
 }  // namespace fluidcast::surface

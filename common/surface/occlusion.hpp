@@ -55,11 +55,12 @@ class OcclusionCuller {
     float x, y, inverse_w;
   };
   [[nodiscard]] bool project(const float position[3], Projected& out) const;
-  // Pixels in tiles of 4 x 4, one cache line each: a cell's or triangle's few pixels share one or two.
-  [[nodiscard]] std::atomic<std::uint32_t>& at(int x, int y) const {
-    const auto tile = static_cast<std::size_t>(y >> 2) * tiles_x_ + static_cast<std::size_t>(x >> 2);
-    return depth_[16 * tile + static_cast<std::size_t>(((y & 3) << 2) | (x & 3))];
+  // Pixels in tiles of 4 x 4, one cache line each: a cell's or triangle's few pixels share one or
+  // two. Pixel (x, y) is row_of(y)[in_row(x)].
+  [[nodiscard]] std::atomic<std::uint32_t>* row_of(int y) const {
+    return depth_.get() + 16 * static_cast<std::size_t>(y >> 2) * tiles_x_ + 4 * static_cast<std::size_t>(y & 3);
   }
+  [[nodiscard]] static std::size_t in_row(int x) { return 16 * static_cast<std::size_t>(x >> 2) + static_cast<std::size_t>(x & 3); }
 
   PixelView view_;
   bool ready_ = false;

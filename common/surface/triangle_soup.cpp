@@ -61,17 +61,38 @@ struct EdgeMath {
   float spacing;
   float iso;
 
-  // The edge from point (i, j, k) (linear index `point`) along `axis`: t and the position.
-  [[nodiscard]] EdgePoint position(std::uint32_t i, std::uint32_t j, std::uint32_t k, std::size_t point, int axis) const {
+  // Where the level crosses the edge from point `point` along `axis`, from its lower end (0) to
+  // its upper end (1).
+  [[nodiscard]] float t(std::size_t point, int axis) const {
     const float fa = v[point];
     const float fb = v[point + stride[axis]];
-    EdgePoint out{};
-    out.t = (iso - fa) / (fb - fa);
+    return (iso - fa) / (fb - fa);
+  }
+
+  // The coordinates of cell (i, j, k)'s lower and upper lattice planes, as FieldLattice::position
+  // gives them.
+  struct CellBox {
+    float low[3];
+    float high[3];
+  };
+  [[nodiscard]] CellBox box(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
     const std::uint32_t at[3] = {i, j, k};
+    CellBox out{};
     for (std::size_t d = 0; d < 3; ++d) {
-      const float pa = origin[d] + static_cast<float>(at[d]) * spacing;
-      const float pb = origin[d] + static_cast<float>(at[d] + (static_cast<int>(d) == axis ? 1u : 0u)) * spacing;
-      out.position[d] = pa + out.t * (pb - pa);
+      out.low[d] = origin[d] + static_cast<float>(at[d]) * spacing;
+      out.high[d] = origin[d] + static_cast<float>(at[d] + 1) * spacing;
+    }
+    return out;
+  }
+
+  // The position at t along the edge from the cell's corner `corner` (bit 0: upper in x, 1: y,
+  // 2: z) along `axis`, the corner being the edge's lower end.
+  [[nodiscard]] static std::array<float, 3> position(const CellBox& cell, unsigned corner, int axis, float at_t) {
+    std::array<float, 3> out{};
+    for (std::size_t d = 0; d < 3; ++d) {
+      const float pa = ((corner >> d) & 1u) != 0 ? cell.high[d] : cell.low[d];
+      const float pb = static_cast<int>(d) == axis ? cell.high[d] : pa;
+      out[d] = pa + at_t * (pb - pa);
     }
     return out;
   }
@@ -195,27 +216,20 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
   }
   vertices_ = vertices;
   unique_count_ = unique;
-  if (unique_.size() < unique) unique_.resize(unique);  // grow only: every slot used is written below
-  normals_complete_ = false;
-  const EdgeMath edges = edge_math(lattice, iso_level);
-  for_each_owned_edge([&](std::uint32_t i, std::uint32_t j, std::uint32_t k, std::uint32_t point, int axis, std::uint32_t u) {
-    unique_[u] = edges.position(i, j, k, point, axis);
-  });
+  vertices_complete_ = false;
   return vertices_;
 }
 
-void TriangleSoupBuilder::complete_normals() {
-  if (normals_complete_) return;
-  normals_complete_ = true;
-  if (unique_normals_.size() < unique_count_) unique_normals_.resize(unique_count_);
+void TriangleSoupBuilder::complete_vertices() {
+  if (vertices_complete_) return;
+  vertices_complete_ = true;
+  if (unique_.size() < unique_count_) unique_.resize(unique_count_);  // grow only: every slot used is written
   const EdgeMath edges = edge_math(*lattice_, iso_level_);
   for_each_owned_edge([&](std::uint32_t i, std::uint32_t j, std::uint32_t k, std::uint32_t point, int axis, std::uint32_t u) {
-    unique_normals_[u] = edges.normal(i, j, k, point, axis, unique_[u].t);
+    const float t = edges.t(point, axis);
+    unique_[u] = SoupVertex{EdgeMath::position(edges.box(i, j, k), 0, axis, t), edges.normal(i, j, k, point, axis, t)};
   });
 }
-
-// A triangle corner whose vertex write() computes whole (on the lattice's far faces).
-constexpr std::uint32_t kWhole = ~std::uint32_t{0};
 
 // True when triangle (a, b, c) is counter-clockwise seen from `eye`: (b - a) x (c - a) points
 // to the eye's side of its plane.
@@ -236,14 +250,23 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   const std::size_t cz = static_cast<std::size_t>(p[2] - 1);
   const std::size_t plane_points = static_cast<std::size_t>(p[0]) * static_cast<std::size_t>(p[1]);
   const std::size_t n = cells_.size();
-  // Records, in `table`, the unique vertices the cells of plane k own (on the points z = k).
+  // Culled by occlusion, most vertices are never written: the tables hold each crossed edge's t,
+  // from which a written corner's position and normal follow. Else each vertex is computed whole
+  // once, first, and the tables hold where.
+  const bool by_t = occlusion != nullptr;
+  if (!by_t) complete_vertices();
+  const EdgeMath edges = edge_math(lattice, iso_level_);
+  // Records, in `table`, the crossed edges the cells of plane k own (on the points z = k): their
+  // t's bits, or their unique vertex.
   const auto fill = [&](std::vector<std::uint32_t>& table, std::size_t k) {
     for (std::size_t a = plane_begin(k); a < plane_begin(k + 1); ++a) {
       const std::size_t point = corner_points_[a] - k * plane_points;
       const unsigned owned = owned_edges(cases_[a]);
       std::uint32_t u = first_unique_[a];
       for (unsigned axis = 0; axis < 3; ++axis) {
-        if ((owned >> axis) & 1u) table[3 * point + axis] = u++;
+        if (((owned >> axis) & 1u) == 0) continue;
+        table[3 * point + axis] = by_t ? std::bit_cast<std::uint32_t>(edges.t(corner_points_[a], static_cast<int>(axis))) : u;
+        ++u;
       }
     }
   };
@@ -280,12 +303,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   // leave one thread idle.
   const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
   const auto first_of_plane = [&](std::size_t k) { return plane_begin(k) < n ? first_vertex_[plane_begin(k)] : vertices_; };
-  // Without culling by occlusion nearly every vertex is written, most of them several times: each
-  // normal is computed once, first.
-  if (occlusion == nullptr) complete_normals();
-  const std::array<float, 3>* const normals = occlusion == nullptr ? unique_normals_.data() : nullptr;
-  const EdgeMath edges = edge_math(lattice, iso_level_);
-  const EdgePoint* const unique = unique_.data();
+  const SoupVertex* const unique = unique_.data();
   const std::uint8_t* const cases = cases_.data();
   const std::uint8_t* const far_faces = far_faces_.data();
   const std::uint32_t* const corner_points = corner_points_.data();
@@ -349,8 +367,10 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
               if (occlusion != nullptr && occlusion->hides_cell(i, j, static_cast<std::uint32_t>(k))) continue;
               const unsigned far = far_faces[a];
               const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
+              const EdgeMath::CellBox box = by_t ? edges.box(i, j, static_cast<std::uint32_t>(k)) : EdgeMath::CellBox{};
               SoupVertex triangle[3];
-              std::uint32_t source[3];  // per corner: its unique vertex, or kWhole (computed whole here)
+              std::uint32_t source[3];  // per corner: its table entry
+              bool whole[3];          // per corner: computed whole here (on the lattice's far faces)
               unsigned corner_of[3];  // per corner: its edge
               for (std::size_t e = 0; row[e] >= 0; ++e) {
                 const int edge = row[e];
@@ -365,9 +385,14 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
                 if ((corner & 3u & far) == 0 && k + dk < cz) {
                   const std::size_t owner_point = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
                   source[at] = tables[dk][3 * owner_point + axis];
-                  triangle[at].position = unique[source[at]].position;
+                  whole[at] = false;
+                  if (by_t) {
+                    triangle[at].position = EdgeMath::position(box, corner, static_cast<int>(axis), std::bit_cast<float>(source[at]));
+                  } else {
+                    triangle[at] = unique[source[at]];
+                  }
                 } else {
-                  source[at] = kWhole;
+                  whole[at] = true;
                   triangle[at] = edge_vertex(lattice, iso_level_, static_cast<int>(i + (corner & 1u)),
                                             static_cast<int>(j + ((corner >> 1) & 1u)), static_cast<int>(k + dk),
                                             static_cast<int>(axis));
@@ -377,19 +402,14 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
                                        (occlusion != nullptr && !occlusion->keep(triangle[0], triangle[1], triangle[2])))) {
                   continue;
                 }
-                // The normals of what is written: computed now for a culled list (most vertices are
-                // never written), else those complete_normals() computed once per vertex.
-                for (std::size_t d = 0; d < 3; ++d) {
-                  if (source[d] == kWhole) continue;
-                  if (normals != nullptr) {
-                    triangle[d].normal = normals[source[d]];
-                    continue;
-                  }
+                // The normals of a culled list's written corners (the others came whole).
+                for (std::size_t d = 0; by_t && d < 3; ++d) {
+                  if (whole[d]) continue;
                   const auto edge_corner = static_cast<unsigned>(kEdgeCorners[corner_of[d]][0]);
                   const unsigned di = edge_corner & 1u, dj = (edge_corner >> 1) & 1u, dz = (edge_corner >> 2) & 1u;
                   triangle[d].normal = edges.normal(i + di, j + dj, static_cast<std::uint32_t>(k) + dz,
                                                     corner_points[a] + di + p0 * dj + plane_points * dz,
-                                                    static_cast<int>(corner_of[d] >> 2), unique[source[d]].t);
+                                                    static_cast<int>(corner_of[d] >> 2), std::bit_cast<float>(source[d]));
                 }
                 packed[0] = triangle[0];
                 packed[1] = triangle[1];

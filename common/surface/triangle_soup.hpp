@@ -5,13 +5,15 @@
 ///
 /// The triangles are those of the geometry shader and of marching_cubes.comp, in the same order:
 /// the active cells ascending, each cell's triangles in table order, with the same edge
-/// interpolation and normals as extract_isosurface (the reference). What differs is the work:
-/// each crossed lattice edge's vertex position is computed once, by the cell that owns the edge
-/// (the cell whose corner 0 is the edge's lower end), and then copied into each of the (about six)
-/// triangle corners that use it, where the shaders compute it for every corner. The copies look
-/// the vertex up in a per-thread table of two planes of lattice points, so the whole pass stays in
-/// cache. Normals are computed for the triangles written: per kept corner when occlusion culling
-/// leaves most out, else once per vertex.
+/// interpolation and normals as extract_isosurface (the reference). What differs is the work.
+/// The write sweeps the cells plane by plane, and each crossed lattice edge is looked at once, by
+/// the cell that owns it (the cell whose corner 0 is the edge's lower end), into a per-thread
+/// table of two planes of lattice points, so the whole pass stays in cache; each of the (about
+/// six) triangle corners that use the edge then looks it up there, where the shaders compute it
+/// for every corner. Without occlusion culling, which writes nearly every vertex several times,
+/// the table gives a vertex computed whole once per edge. With it, which leaves most vertices out
+/// (at 10k balls it keeps 70k triangles of 860k), the table gives the edge's t, and only the
+/// corners of kept triangles get their position (a few operations from t) and their normal.
 
 #include <array>
 #include <cstddef>
@@ -27,12 +29,6 @@ namespace fluidcast::surface {
 
 /// One vertex of the list: position, then unit outward normal (24 bytes, tightly packed).
 using SoupVertex = EdgeVertex;
-
-/// A crossed edge's vertex position and its t along the edge (the normal follows from t).
-struct EdgePoint {
-  std::array<float, 3> position;
-  float t;
-};
 
 /// Reusable workspace (its buffers keep their storage from frame to frame).
 class TriangleSoupBuilder {
@@ -80,10 +76,10 @@ class TriangleSoupBuilder {
   // Per thread, two planes of points: the unique vertex on each point's x, y and z edge (written
   // for crossed edges only), for the planes z = k and z = k + 1 of the cell plane being written.
   std::vector<std::vector<std::uint32_t>> plane_edges_;
-  std::vector<EdgePoint> unique_;
-  std::vector<std::array<float, 3>> unique_normals_;  // per unique vertex, when complete_normals() ran
-  bool normals_complete_ = false;                      // since the last prepare()
-  void complete_normals();
+  // Per unique vertex, computed whole when a write without occlusion culling needs them.
+  std::vector<SoupVertex> unique_;
+  bool vertices_complete_ = false;  // since the last prepare()
+  void complete_vertices();
   // Calls visit(i, j, k, point, axis, unique vertex) for each active cell's owned crossed edges
   // (OpenMP over the cells).
   template <typename Visit>
