@@ -202,11 +202,11 @@ int main(int argc, char** argv) {
     if (stats_file != nullptr) {
       std::fprintf(stats_file,
                    "{\"frame\":%d,\"sequence\":%llu,\"particles\":%zu,\"active_cells\":%zu,\"triangles\":%zu,"
-                   "\"drawn_triangles\":%zu,\"upload_ms\":%.3f,\"field_ms\":%.3f,\"cells_ms\":%.3f,\"marching_cubes_ms\":%.3f,"
-                   "\"draw_ms\":%.3f}\n",
+                   "\"drawn_triangles\":%zu,\"occlusion_culled\":%s,\"upload_ms\":%.3f,\"field_ms\":%.3f,\"cells_ms\":%.3f,"
+                   "\"marching_cubes_ms\":%.3f,\"draw_ms\":%.3f}\n",
                    rendered, static_cast<unsigned long long>(stats.sequence), stats.particles, stats.active_cells,
-                   stats.triangles, stats.drawn_triangles, stats.upload_ms, stats.field_ms, stats.cells_ms,
-                   stats.marching_cubes_ms, stats.draw_ms);
+                   stats.triangles, stats.drawn_triangles, stats.occlusion_culled ? "true" : "false", stats.upload_ms,
+                   stats.field_ms, stats.cells_ms, stats.marching_cubes_ms, stats.draw_ms);
     }
     ++rendered;
   }

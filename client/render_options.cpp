@@ -12,9 +12,12 @@ void add_render_options(CLI::App& app, RenderOptions& options, bool with_iso) {
                  "per frame), cpu (threads, once per frame) or auto (cpu on llvmpipe, where it is fastest; geometry "
                  "elsewhere)")
       ->check(CLI::IsMember({"auto", "geometry", "compute", "cpu"}));
-  app.add_flag("--no-occlusion-culling", options.no_occlusion_culling,
-               "With --marching-cubes cpu: send the rasteriser every triangle facing the camera, not only those that "
-               "can show at some pixel (the picture is the same; for comparisons)");
+  app.add_option("--occlusion-culling", options.occlusion_culling,
+                 "With --marching-cubes cpu: on sends the rasteriser only the triangles facing the camera that can "
+                 "show at some pixel, off every triangle facing it (the picture is the same), auto culls where the "
+                 "frame has at least half a triangle per pixel, where culling costs less than drawing what it drops")
+      ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
+  app.add_flag("--no-occlusion-culling", options.no_occlusion_culling, "The same as --occlusion-culling off");
   app.add_option("--field-pass", options.field_pass, "The accelerated pipeline's field pass: cpu or compute (shaders)")
       ->check(CLI::IsMember({"cpu", "compute"}))->capture_default_str();
   app.add_option("--field", options.field, "compact, inverse_square or inverse_linear (default: the scene's)")
@@ -29,7 +32,8 @@ void apply_render_options(const RenderOptions& options, render::RenderSettings& 
   (void)render::parse_pipeline(options.pipeline, settings.pipeline);
   (void)render::parse_marching_cubes_stage(options.marching_cubes, settings.marching_cubes);
   (void)render::parse_field_pass(options.field_pass, settings.field_pass);
-  settings.occlusion_culling = !options.no_occlusion_culling;
+  (void)render::parse_occlusion_culling(options.occlusion_culling, settings.occlusion_culling);
+  if (options.no_occlusion_culling) settings.occlusion_culling = render::OcclusionCulling::off;
 }
 
 }  // namespace fluidcast::client

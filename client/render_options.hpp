@@ -1,5 +1,5 @@
 #pragma once
-/// The programs' rendering options (--grid, --pipeline, --marching-cubes, --no-occlusion-culling,
+/// The programs' rendering options (--grid, --pipeline, --marching-cubes, --occlusion-culling,
 /// --field-pass, --field, --iso), shared by the viewer and the headless client.
 
 #include <string>
@@ -15,13 +15,14 @@ struct RenderOptions {
   int grid = 80;
   std::string pipeline = "accelerated";
   std::string marching_cubes = "auto";
-  bool no_occlusion_culling = false;
+  std::string occlusion_culling = "auto";
+  bool no_occlusion_culling = false;  // the same as --occlusion-culling off
   std::string field_pass = render::field_pass_name(render::RenderSettings{}.field_pass);
   std::string field;
   float iso_level = -1;
 };
 
-/// Adds --grid, --pipeline, --marching-cubes, --no-occlusion-culling, --field-pass, --field and,
+/// Adds --grid, --pipeline, --marching-cubes, --occlusion-culling (and --no-occlusion-culling), --field-pass, --field and,
 /// with `with_iso`, --iso.
 void add_render_options(CLI::App& app, RenderOptions& options, bool with_iso);
 

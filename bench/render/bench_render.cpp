@@ -48,9 +48,10 @@ struct Row {
   std::string pipeline;
   std::string field_pass;
   std::string stage;
-  std::string occlusion;  // the cpu stage's occlusion culling: on, off; "-" for the other stages
+  std::string occlusion;  // the cpu stage's occlusion culling: auto, on, off; "-" for the other stages
   std::uint32_t balls = 0;
   int grid = 0;
+  bool culled = false;  // whether the last frame culled (auto decides per frame)
   double upload = 0, field = 0, cells = 0, marching_cubes = 0, shading = 0, total = 0;
   double draw_cpu_main = 0, frame_cpu = 0;
   std::size_t triangles = 0;
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> pipelines{"accelerated", "seed"};
   std::vector<std::string> field_passes{"cpu", "compute"};
   std::vector<std::string> stages{"geometry", "compute", "cpu"};
-  std::vector<std::string> occlusion{"on"};
+  std::vector<std::string> occlusion{"auto"};
   int frames = 5;
   int width = 640, height = 480;
   double max_seed_evaluations = 1.5e9;
@@ -84,9 +85,9 @@ int main(int argc, char** argv) {
                  "frame), cpu (threads, once per frame)")
       ->check(CLI::IsMember({"geometry", "compute", "cpu"}));
   app.add_option("--occlusion-culling", occlusion,
-                 "The cpu stage's occlusion culling (triangles behind nearer ones at every pixel centre left out): on, off, "
-                 "or both")
-      ->check(CLI::IsMember({"on", "off"}));
+                 "The cpu stage's occlusion culling (triangles behind nearer ones at every pixel centre left out): auto "
+                 "(the renderer's default: where the frame has at least half a triangle per pixel), on, off, or several")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--frames", frames, "Measured frames per case (after one warm-up)")->check(CLI::Range(1, 1000));
   app.add_option("--width", width, "Image width");
   app.add_option("--height", height, "Image height");
@@ -159,7 +160,9 @@ int main(int argc, char** argv) {
           renderer->settings().field_pass = field_pass;
           renderer->settings().marching_cubes = stage;
           renderer->settings().grid = grid;
-          renderer->settings().occlusion_culling = occlusion_name != "off";
+          if (!render::parse_occlusion_culling(occlusion_name, renderer->settings().occlusion_culling)) {
+            renderer->settings().occlusion_culling = render::OcclusionCulling::automatic;  // "-": not the cpu stage
+          }
           const double process_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
           renderer->update(*input.frame);
           const double update_cpu = cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - process_start;
@@ -195,6 +198,7 @@ int main(int argc, char** argv) {
           total.push_back(s.upload_ms + s.field_ms + s.cells_ms + s.marching_cubes_ms + s.draw_ms);
           row.triangles = s.triangles;
           row.drawn_triangles = s.drawn_triangles;
+          row.culled = s.occlusion_culled;
         }
         row.upload = median(upload);
         row.field = median(field);
@@ -227,7 +231,7 @@ int main(int argc, char** argv) {
     out["height"] = height;
     out["frames"] = frames;
     for (const Row& r : rows) {
-      out["cases"].push_back({{"pipeline", r.pipeline}, {"field_pass", r.field_pass}, {"marching_cubes_stage", r.stage}, {"occlusion_culling", r.occlusion}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
+      out["cases"].push_back({{"pipeline", r.pipeline}, {"field_pass", r.field_pass}, {"marching_cubes_stage", r.stage}, {"occlusion_culling", r.occlusion}, {"occlusion_culled", r.culled}, {"balls", r.balls}, {"grid", r.grid}, {"skipped", r.skipped},
                               {"upload_ms", r.upload}, {"field_ms", r.field}, {"cells_ms", r.cells},
                               {"marching_cubes_ms", r.marching_cubes}, {"shading_ms", r.shading},
                               {"total_ms", r.total}, {"fps", r.total > 0 ? 1000.0 / r.total : 0.0},
@@ -240,7 +244,8 @@ int main(int argc, char** argv) {
   std::printf("renderer: %s, %dx%d, median of %d frames (ms)\n", context->renderer_name().c_str(), width, height, frames);
   std::printf("| pipeline | field pass | marching cubes in | occlusion culling | balls | grid | upload | field | cells | marching cubes | shading | total | fps | triangles | drawn | draw cpu, main thread | frame cpu, all threads |\n");
   std::printf("|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const Row& r : rows) {
+  for (Row r : rows) {
+    if (r.occlusion == "auto") r.occlusion = r.culled ? "auto: on" : "auto: off";
     if (r.skipped) {
       std::printf("| %s | %s | %s | %s | %u | %d | skipped (too slow or past llvmpipe's loop cap) ||||||||||| \n",
                   r.pipeline.c_str(), r.field_pass.c_str(), r.stage.c_str(), r.occlusion.c_str(), r.balls, r.grid);

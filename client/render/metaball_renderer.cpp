@@ -99,6 +99,24 @@ bool parse_field_pass(const std::string& name, FieldPass& out) {
 
 const char* field_pass_name(FieldPass pass) { return pass == FieldPass::compute ? "compute" : "cpu"; }
 
+bool parse_occlusion_culling(const std::string& name, OcclusionCulling& out) {
+  for (OcclusionCulling culling : {OcclusionCulling::automatic, OcclusionCulling::on, OcclusionCulling::off}) {
+    if (name == occlusion_culling_name(culling)) {
+      out = culling;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* occlusion_culling_name(OcclusionCulling culling) {
+  switch (culling) {
+    case OcclusionCulling::on: return "on";
+    case OcclusionCulling::off: return "off";
+    default: return "auto";
+  }
+}
+
 std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
   using gl::ShaderStage;
   const std::string_view header = version_header();
@@ -280,9 +298,15 @@ void MetaballRenderer::run_cpu_marching_cubes() {
 
 void MetaballRenderer::write_cpu_mesh(const std::optional<CullView>& view) {
   // Occlusion culling reasons about pixel centres: a multisampled framebuffer shades other points.
-  GLint samples = 0;
-  if (view.has_value() && settings_.occlusion_culling) glGetIntegerv(GL_SAMPLES, &samples);
-  const bool occlusion = view.has_value() && settings_.occlusion_culling && samples <= 1;
+  bool occlusion = false;
+  if (view.has_value() && settings_.occlusion_culling != OcclusionCulling::off) {
+    GLint samples = 0;
+    glGetIntegerv(GL_SAMPLES, &samples);
+    const double pixels = static_cast<double>(view->width) * static_cast<double>(view->height);
+    occlusion = samples <= 1 && (settings_.occlusion_culling == OcclusionCulling::on ||
+                                 static_cast<double>(mesh_vertices_ / 3) >= kAutoCullTrianglesPerPixel * pixels);
+  }
+  stats_.occlusion_culled = occlusion;
   if (soup_written_ && written_view_ == view && written_occlusion_ == occlusion) return;  // a redraw from the same place
   const auto start = std::chrono::steady_clock::now();
   reserve_mesh(mesh_vertices_, true);

@@ -58,6 +58,20 @@ enum class MarchingCubesStage { automatic, geometry_shader, compute_shader, cpu 
 /// Where the accelerated pipeline evaluates its field and lists its active cells.
 enum class FieldPass { cpu, compute };
 
+/// Whether the cpu stage leaves out the triangles the camera cannot see (surface::OcclusionCuller:
+/// behind nearer ones at every pixel centre they cover), which the picture does not need. The
+/// test costs about as much as drawing the triangles it drops when they are few and large, so
+/// `automatic` culls only where the frame has at least kAutoCullTrianglesPerPixel triangles per
+/// pixel of the viewport (measured crossover on llvmpipe: docs/performance/render.md). Never into
+/// a multisampled framebuffer, whose samples are not the pixel centres.
+enum class OcclusionCulling { automatic, on, off };
+inline constexpr double kAutoCullTrianglesPerPixel = 0.5;
+
+/// Parses "auto", "on" or "off"; false when unknown.
+[[nodiscard]] bool parse_occlusion_culling(const std::string& name, OcclusionCulling& out);
+/// The name parse_occlusion_culling accepts.
+[[nodiscard]] const char* occlusion_culling_name(OcclusionCulling culling);
+
 /// Parses "cpu" or "compute"; false when unknown.
 [[nodiscard]] bool parse_field_pass(const std::string& name, FieldPass& out);
 /// The name parse_field_pass accepts.
@@ -87,10 +101,8 @@ struct RenderSettings {
   bool draw_box = true;
   /// Skips rasterisation (benchmarks: the marching-cubes cost alone).
   bool rasterizer_discard = false;
-  /// The cpu stage leaves out the triangles the camera cannot see (surface::OcclusionCuller: behind
-  /// nearer ones at every pixel centre they cover), which the picture does not need. Not into a
-  /// multisampled framebuffer, whose samples are not the pixel centres.
-  bool occlusion_culling = true;
+  /// The cpu stage's occlusion culling (see OcclusionCulling).
+  OcclusionCulling occlusion_culling = OcclusionCulling::automatic;
   Material material;
   glm::vec3 background{0.07f, 0.08f, 0.10f};
 };
@@ -104,6 +116,8 @@ struct FrameStats {
   /// Triangles sent to the rasteriser by the last draw: the cpu stage's front-facing, visible
   /// ones; the other stages' every triangle (the GL culls their back faces itself).
   std::size_t drawn_triangles = 0;
+  /// Whether the cpu stage's last write culled by occlusion.
+  bool occlusion_culled = false;
   double upload_ms = 0;
   double field_ms = 0;
   double cells_ms = 0;

@@ -33,6 +33,9 @@ TEST(HeadlessProgram, WritesPngsStatsAndMeshesForSyntheticFrames) {
   while (std::getline(stats, line)) {
     EXPECT_NE(line.find("\"triangles\":"), std::string::npos);
     EXPECT_NE(line.find("\"drawn_triangles\":"), std::string::npos);
+    EXPECT_TRUE(line.find("\"occlusion_culled\":true") != std::string::npos ||
+                line.find("\"occlusion_culled\":false") != std::string::npos)
+        << line;
     ++lines;
   }
   EXPECT_EQ(lines, 4);

@@ -440,7 +440,7 @@ TEST_F(RendererGl, OcclusionCullingDrawsTheSameImageWithFewerTriangles) {
   camera.frame_box({0, 0, 0}, {1, 1, 1});
   camera.orbiting = false;
   const auto render = [&](bool culling) {
-    renderer().settings().occlusion_culling = culling;
+    renderer().settings().occlusion_culling = culling ? OcclusionCulling::on : OcclusionCulling::off;
     target.bind();
     renderer().draw(camera, 320, 240);
     return target.read_rgba();
@@ -468,6 +468,45 @@ TEST_F(RendererGl, OcclusionCullingDrawsTheSameImageWithFewerTriangles) {
     EXPECT_LT(kept, facing) << "azimuth " << v.azimuth;
     if (v.distance_scale == 1.0f) {
       EXPECT_LT(kept, facing / 2) << "a dense scene from outside";
+    }
+  }
+}
+
+// By default the cpu stage culls a frame of many small triangles (the dense scene above) and sends
+// a frame of few large ones whole, each as culling on or off would, with the same image.
+TEST_F(RendererGl, AutomaticOcclusionCullingTakesOnlyFramesWithManyTrianglesPerPixel) {
+  OffscreenTarget target(320, 240);
+  ASSERT_TRUE(target.complete());
+  const double pixels = 320.0 * 240.0;
+  ASSERT_EQ(RenderSettings{}.occlusion_culling, OcclusionCulling::automatic) << "the default";
+  OrbitCamera camera;
+  camera.frame_box({0, 0, 0}, {1, 1, 1});
+  camera.orbiting = false;
+  const auto render = [&](OcclusionCulling culling) {
+    renderer().settings().occlusion_culling = culling;
+    target.bind();
+    renderer().draw(camera, 320, 240);
+    return target.read_rgba();
+  };
+  struct Case {
+    std::uint32_t balls;
+    float radius;
+    int grid;
+    bool dense;
+  };
+  for (const Case c : {Case{3000, 0.03f, 64, true}, Case{20, 0.12f, 32, false}}) {
+    load(SyntheticFrameSource(c.balls, c.radius).frame_at(2), Pipeline::accelerated, c.grid, MarchingCubesStage::cpu);
+    const auto chosen = render(OcclusionCulling::automatic);
+    const bool culled = renderer().stats().occlusion_culled;
+    const std::size_t drawn = renderer().stats().drawn_triangles;
+    const std::size_t triangles = renderer().stats().triangles;
+    ASSERT_EQ(static_cast<double>(triangles) >= kAutoCullTrianglesPerPixel * pixels, c.dense) << c.balls << " balls";
+    EXPECT_EQ(culled, c.dense) << c.balls << " balls";
+    const auto same = render(c.dense ? OcclusionCulling::on : OcclusionCulling::off);
+    EXPECT_EQ(renderer().stats().occlusion_culled, c.dense);
+    EXPECT_TRUE(chosen == same) << c.balls << " balls: the image differs";
+    if (!c.dense) {
+      EXPECT_EQ(drawn, renderer().stats().drawn_triangles) << "every facing triangle";
     }
   }
 }
