@@ -22,9 +22,12 @@ void FieldLattice::reset(const LatticeGeometry& geometry) {
   origin_ = geometry.origin;
   spacing_ = geometry.spacing;
   points_ = geometry.points;
-  values_.assign(static_cast<std::size_t>(points_[0]) * static_cast<std::size_t>(points_[1]) *
-                     static_cast<std::size_t>(points_[2]),
-                 0.0f);
+  const std::size_t plane = static_cast<std::size_t>(points_[0]) * static_cast<std::size_t>(points_[1]);
+  values_.resize(plane * static_cast<std::size_t>(points_[2]));
+  // Zeroed by the threads that will splat the planes (8 MB at 128^3: 1.4 ms on one core).
+  float* const v = values_.data();
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < points_[2]; ++k) std::fill_n(v + static_cast<std::size_t>(k) * plane, plane, 0.0f);
 }
 
 FieldLattice FieldLattice::covering(std::span<const Metaball> balls, const FieldFunction& field,
@@ -127,17 +130,22 @@ void FieldLattice::sample(std::span<const Metaball> balls, const FieldFunction& 
       case FieldKind::inverse_square: splat_plane<FieldKind::inverse_square>(*this, balls, list, field, k); break;
       case FieldKind::inverse_linear: splat_plane<FieldKind::inverse_linear>(*this, balls, list, field, k); break;
     }
+    if (close_boundary) close_plane(k);
   }
-  if (close_boundary) {
-    for (int k = 0; k < points_[2]; ++k) {
-      for (int j = 0; j < points_[1]; ++j) {
-        for (int i = 0; i < points_[0]; ++i) {
-          if (i == 0 || j == 0 || k == 0 || i == points_[0] - 1 || j == points_[1] - 1 || k == points_[2] - 1) {
-            at(i, j, k) = 0.0f;
-          }
-        }
-      }
-    }
+}
+
+void FieldLattice::close_plane(int k) {
+  const auto nx = static_cast<std::size_t>(points_[0]), ny = static_cast<std::size_t>(points_[1]);
+  float* const plane = values_.data() + nx * ny * static_cast<std::size_t>(k);
+  if (k == 0 || k == points_[2] - 1) {  // a face of the lattice: all of it
+    std::fill_n(plane, nx * ny, 0.0f);
+    return;
+  }
+  std::fill_n(plane, nx, 0.0f);                  // row j = 0
+  std::fill_n(plane + nx * (ny - 1), nx, 0.0f);  // row j = ny - 1
+  for (std::size_t j = 1; j + 1 < ny; ++j) {
+    plane[nx * j] = 0.0f;           // i = 0
+    plane[nx * j + nx - 1] = 0.0f;  // i = nx - 1
   }
 }
 

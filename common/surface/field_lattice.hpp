@@ -81,6 +81,7 @@ class FieldLattice {
   [[nodiscard]] std::span<float> values() { return values_; }
 
  private:
+  void close_plane(int k);  // zeroes plane k's points on the lattice's faces
   std::array<float, 3> origin_{0, 0, 0};
   float spacing_ = 1.0f;
   std::array<int, 3> points_{0, 0, 0};

@@ -78,5 +78,32 @@ TEST(FieldLattice, ResetGivesWhatAFreshLatticeGives) {
   }
 }
 
+// Closing the boundary zeroes exactly the points on the lattice's six faces and leaves every other
+// value as the open sample has it; the balls here reach past every face.
+TEST(FieldLattice, ClosingTheBoundaryZeroesTheFacesOnly) {
+  const FieldFunction field;
+  const std::vector<Metaball> balls{{0.02f, 0.5f, 0.5f, 0.2f}, {0.98f, 0.02f, 0.98f, 0.2f}, {0.5f, 0.98f, 0.02f, 0.2f},
+                                    {0.5f, 0.5f, 0.5f, 0.45f}};
+  for (const int grid : {2, 3, 17}) {
+    FieldLattice open = FieldLattice::covering(balls, field, Aabb{}, grid);
+    FieldLattice closed = FieldLattice::covering(balls, field, Aabb{}, grid);
+    open.sample(balls, field, false);
+    closed.sample(balls, field, true);
+    const auto p = open.points();
+    std::size_t faces = 0, nonzero_faces = 0;
+    for (int k = 0; k < p[2]; ++k) {
+      for (int j = 0; j < p[1]; ++j) {
+        for (int i = 0; i < p[0]; ++i) {
+          const bool face = i == 0 || j == 0 || k == 0 || i == p[0] - 1 || j == p[1] - 1 || k == p[2] - 1;
+          faces += face ? 1 : 0;
+          nonzero_faces += face && open.at(i, j, k) != 0.0f ? 1 : 0;
+          ASSERT_EQ(closed.at(i, j, k), face ? 0.0f : open.at(i, j, k)) << "grid " << grid << " at " << i << ", " << j << ", " << k;
+        }
+      }
+    }
+    EXPECT_GT(nonzero_faces, faces / 4) << "grid " << grid << ": the open field reaches the faces";
+  }
+}
+
 }  // namespace
 }  // namespace fluidcast::surface
