@@ -6,6 +6,10 @@
 
 #include <omp.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "surface/marching_cubes_table.hpp"
 
 namespace fluidcast::surface {
@@ -96,6 +100,33 @@ struct EdgeMath {
     }
     return out;
   }
+
+#if defined(__SSE2__)
+  // position() with the three coordinates in the lanes of one register, the same operations on
+  // each: the cell's planes, and per edge the lanes where its lower corner is on the upper plane
+  // and its axis (all bits set there).
+  struct CellBox4 {
+    __m128 low;
+    __m128 high;
+  };
+  [[nodiscard]] CellBox4 box4(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
+    const __m128 o = _mm_setr_ps(origin[0], origin[1], origin[2], 0.0f), h = _mm_set1_ps(spacing);
+    const auto at = [](std::uint32_t n) { return static_cast<int>(n); };  // lattice indices < 2^31
+    return CellBox4{_mm_add_ps(o, _mm_mul_ps(_mm_cvtepi32_ps(_mm_setr_epi32(at(i), at(j), at(k), 0)), h)),
+                    _mm_add_ps(o, _mm_mul_ps(_mm_cvtepi32_ps(_mm_setr_epi32(at(i + 1), at(j + 1), at(k + 1), 0)), h))};
+  }
+  [[nodiscard]] static std::array<float, 3> position(const CellBox4& cell, __m128 upper_lanes, __m128 axis_lane, float at_t) {
+    const __m128 pa = _mm_or_ps(_mm_and_ps(upper_lanes, cell.high), _mm_andnot_ps(upper_lanes, cell.low));
+    const __m128 pb = _mm_or_ps(_mm_and_ps(axis_lane, cell.high), _mm_andnot_ps(axis_lane, pa));
+    alignas(16) float out[4];
+    _mm_store_ps(out, _mm_add_ps(pa, _mm_mul_ps(_mm_set1_ps(at_t), _mm_sub_ps(pb, pa))));
+    return {out[0], out[1], out[2]};
+  }
+  static __m128 lanes(bool x, bool y, bool z) {
+    const auto all = [](bool on) { return on ? ~0 : 0; };
+    return _mm_castsi128_ps(_mm_setr_epi32(all(x), all(y), all(z), 0));
+  }
+#endif
 
   // Its unit outward normal, for the t position() gave: central differences at both ends when
   // both are interior points, else the reference's own code (one-sided differences on the faces).
@@ -304,6 +335,32 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
   const auto first_of_plane = [&](std::size_t k) { return plane_begin(k) < n ? first_vertex_[plane_begin(k)] : vertices_; };
   const SoupVertex* const unique = unique_.data();
+  // Per cube edge: its owner's entry in the plane tables from the cell's own (3 per point, then
+  // the axis), which of the two planes holds it, its lower corner and its axis.
+  struct EdgeLookup {
+    std::size_t entry;
+    unsigned plane;
+    unsigned corner;
+    int axis;
+#if defined(__SSE2__)
+    __m128 upper_lanes;  // for EdgeMath::position on a CellBox4
+    __m128 axis_lane;
+#endif
+  };
+  std::array<EdgeLookup, 12> lookup{};
+  for (std::size_t edge = 0; edge < 12; ++edge) {
+    const auto corner = static_cast<unsigned>(kEdgeCorners[edge][0]);
+    const auto axis = static_cast<std::size_t>(edge >> 2);  // edges 0..3 along x, 4..7 y, 8..11 z
+    EdgeLookup& look = lookup[edge];
+    look.entry = 3 * ((corner & 1u) + p0 * ((corner >> 1) & 1u)) + axis;
+    look.plane = (corner >> 2) & 1u;
+    look.corner = corner;
+    look.axis = static_cast<int>(axis);
+#if defined(__SSE2__)
+    look.upper_lanes = EdgeMath::lanes((corner & 1u) != 0, (corner & 2u) != 0, (corner & 4u) != 0);
+    look.axis_lane = EdgeMath::lanes(axis == 0, axis == 1, axis == 2);
+#endif
+  }
   const std::uint8_t* const cases = cases_.data();
   const std::uint8_t* const far_faces = far_faces_.data();
   const std::uint32_t* const corner_points = corner_points_.data();
@@ -347,6 +404,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
             fill(*above, k + 1);
           }
           const std::uint32_t* tables[2] = {here->data(), above->data()};
+          const unsigned last_plane = k + 1 == cz ? 1u : 0u;  // its cells' upper edges lie on the far face
           // Row by row (near rows first), each row's cells in [a_begin, a_end), near columns first.
           for (std::uint32_t row_step = 0; row_step < cy32; ++row_step) {
             const std::uint32_t j = back_rows ? cy32 - 1 - row_step : row_step;
@@ -367,37 +425,44 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
               if (occlusion != nullptr && occlusion->hides_cell(i, j, static_cast<std::uint32_t>(k))) continue;
               const unsigned far = far_faces[a];
               const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
+#if defined(__SSE2__)
+              const EdgeMath::CellBox4 box = by_t ? edges.box4(i, j, static_cast<std::uint32_t>(k)) : EdgeMath::CellBox4{};
+#else
               const EdgeMath::CellBox box = by_t ? edges.box(i, j, static_cast<std::uint32_t>(k)) : EdgeMath::CellBox{};
+#endif
               SoupVertex triangle[3];
               std::uint32_t source[3];  // per corner: its table entry
               bool whole[3];          // per corner: computed whole here (on the lattice's far faces)
               unsigned corner_of[3];  // per corner: its edge
+              std::size_t at = 0;     // the corner of the triangle being made
+              const std::size_t cell_entry = 3 * point;
               for (std::size_t e = 0; row[e] >= 0; ++e) {
-                const int edge = row[e];
-                const auto corner = static_cast<unsigned>(kEdgeCorners[static_cast<std::size_t>(edge)][0]);
-                const auto axis = static_cast<std::size_t>(edge >> 2);  // edges 0..3 along x, 4..7 y, 8..11 z
-                const std::size_t dk = (corner >> 2) & 1u;
-                const std::size_t at = e % 3;
-                corner_of[at] = static_cast<unsigned>(edge);
+                const auto edge = static_cast<unsigned>(row[e]);
+                const EdgeLookup& look = lookup[edge];
+                corner_of[at] = edge;
                 // The edge's owner (the cell at its lower end) is active, as its own edge is crossed,
                 // and exists unless the edge lies on the lattice's far faces, which a closed lattice
                 // never crosses: there the vertex is computed here.
-                if ((corner & 3u & far) == 0 && k + dk < cz) {
-                  const std::size_t owner_point = point + (corner & 1u) + static_cast<std::size_t>(p[0]) * ((corner >> 1) & 1u);
-                  source[at] = tables[dk][3 * owner_point + axis];
+                if (((look.corner & 3u & far) | (look.plane & last_plane)) == 0) {
+                  source[at] = tables[look.plane][cell_entry + look.entry];
                   whole[at] = false;
                   if (by_t) {
-                    triangle[at].position = EdgeMath::position(box, corner, static_cast<int>(axis), std::bit_cast<float>(source[at]));
+#if defined(__SSE2__)
+                    triangle[at].position = EdgeMath::position(box, look.upper_lanes, look.axis_lane, std::bit_cast<float>(source[at]));
+#else
+                    triangle[at].position = EdgeMath::position(box, look.corner, look.axis, std::bit_cast<float>(source[at]));
+#endif
                   } else {
                     triangle[at] = unique[source[at]];
                   }
                 } else {
                   whole[at] = true;
-                  triangle[at] = edge_vertex(lattice, iso_level_, static_cast<int>(i + (corner & 1u)),
-                                            static_cast<int>(j + ((corner >> 1) & 1u)), static_cast<int>(k + dk),
-                                            static_cast<int>(axis));
+                  triangle[at] = edge_vertex(lattice, iso_level_, static_cast<int>(i + (look.corner & 1u)),
+                                            static_cast<int>(j + ((look.corner >> 1) & 1u)),
+                                            static_cast<int>(k + look.plane), look.axis);
                 }
-                if (at != 2) continue;
+                if (++at != 3) continue;
+                at = 0;
                 if (eye != nullptr && (!faces(triangle[0], triangle[1], triangle[2], eye) ||
                                        (occlusion != nullptr && !occlusion->keep(triangle[0], triangle[1], triangle[2])))) {
                   continue;
@@ -405,11 +470,11 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
                 // The normals of a culled list's written corners (the others came whole).
                 for (std::size_t d = 0; by_t && d < 3; ++d) {
                   if (whole[d]) continue;
-                  const auto edge_corner = static_cast<unsigned>(kEdgeCorners[corner_of[d]][0]);
-                  const unsigned di = edge_corner & 1u, dj = (edge_corner >> 1) & 1u, dz = (edge_corner >> 2) & 1u;
+                  const EdgeLookup& of = lookup[corner_of[d]];
+                  const unsigned di = of.corner & 1u, dj = (of.corner >> 1) & 1u, dz = of.plane;
                   triangle[d].normal = edges.normal(i + di, j + dj, static_cast<std::uint32_t>(k) + dz,
-                                                    corner_points[a] + di + p0 * dj + plane_points * dz,
-                                                    static_cast<int>(corner_of[d] >> 2), std::bit_cast<float>(source[d]));
+                                                    corner_points[a] + di + p0 * dj + plane_points * dz, of.axis,
+                                                    std::bit_cast<float>(source[d]));
                 }
                 packed[0] = triangle[0];
                 packed[1] = triangle[1];
