@@ -4,6 +4,10 @@
 #include <bit>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace fluidcast::surface {
 
 namespace {
@@ -47,6 +51,8 @@ void OcclusionCuller::begin(const PixelView& view, const LatticeGeometry& cells)
     for (std::size_t a = 0; a < 3; ++a) reach += std::abs(step_[a][3] + sign * step_[a][2]);
     plane_reach_[s] = 0.5f * reach * (1.0f + 1e-5f);
   }
+  half_width_ = 0.5f * static_cast<float>(view.width);
+  half_height_ = 0.5f * static_cast<float>(view.height);
   tiles_x_ = static_cast<std::size_t>((view.width + 3) / 4);
   const std::size_t pixels = 16 * tiles_x_ * static_cast<std::size_t>((view.height + 3) / 4);
   if (capacity_ < pixels) {
@@ -57,10 +63,20 @@ void OcclusionCuller::begin(const PixelView& view, const LatticeGeometry& cells)
 }
 
 bool OcclusionCuller::project(const float position[3], Projected& out) const {
-  float clip[4];
+  alignas(16) float clip[4];
+#if defined(__SSE2__)
+  // The four rows at once, one per lane, with the scalar expression's operations in its order.
+  const float* m = view_.view_projection.data();  // column-major: column c at m + 4 c
+  const __m128 sum = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_loadu_ps(m), _mm_set1_ps(position[0])),
+                                                      _mm_mul_ps(_mm_loadu_ps(m + 4), _mm_set1_ps(position[1]))),
+                                           _mm_mul_ps(_mm_loadu_ps(m + 8), _mm_set1_ps(position[2]))),
+                                _mm_loadu_ps(m + 12));
+  _mm_store_ps(clip, sum);
+#else
   for (std::size_t r = 0; r < 4; ++r) {
     clip[r] = rows_[r][0] * position[0] + rows_[r][1] * position[1] + rows_[r][2] * position[2] + rows_[r][3];
   }
+#endif
   if (!inside_depth_range(clip[2], clip[3])) return false;
   out.inverse_w = 1.0f / clip[3];
   out.x = (clip[0] * out.inverse_w + 1.0f) * 0.5f * static_cast<float>(view_.width);
@@ -81,7 +97,7 @@ bool OcclusionCuller::hides_cell(std::uint32_t i, std::uint32_t j, std::uint32_t
   const float inv_w = 1.0f / centre[3], inv_low = 1.0f / w_low;
   const float x = centre[0] * inv_w, y = centre[1] * inv_w;
   const float rx = (reach_[0] + std::abs(x) * reach_[3]) * inv_low, ry = (reach_[1] + std::abs(y) * reach_[3]) * inv_low;
-  const float half_w = 0.5f * static_cast<float>(view_.width), half_h = 0.5f * static_cast<float>(view_.height);
+  const float half_w = half_width_, half_h = half_height_;
   const int x0 = std::max(0, static_cast<int>(std::ceil((x - rx + 1.0f) * half_w - 0.5f - kEdgeSpare)));
   const int x1 = std::min(view_.width - 1, static_cast<int>(std::floor((x + rx + 1.0f) * half_w - 0.5f + kEdgeSpare)));
   const int y0 = std::max(0, static_cast<int>(std::ceil((y - ry + 1.0f) * half_h - 0.5f - kEdgeSpare)));
@@ -89,9 +105,9 @@ bool OcclusionCuller::hides_cell(std::uint32_t i, std::uint32_t j, std::uint32_t
   // The cell's nearest point has 1 / w <= inv_low.
   const std::uint32_t behind = std::bit_cast<std::uint32_t>(inv_low * (1.0f + kDepthMargin));
   for (int py = y0; py <= y1; ++py) {
-    const std::atomic<std::uint32_t>* row = row_of(py);
-    for (int px = x0; px <= x1; ++px) {
-      if (row[in_row(px)].load(std::memory_order_relaxed) <= behind) return false;
+    const std::atomic<std::uint32_t>* pixel = row_of(py) + in_row(x0);
+    for (int px = x0; px <= x1; pixel += next_in_row(px), ++px) {
+      if (pixel->load(std::memory_order_relaxed) <= behind) return false;
     }
   }
   return true;  // no pixel centre, or a nearer kept triangle at each one

@@ -61,9 +61,12 @@ class OcclusionCuller {
     return depth_.get() + 16 * static_cast<std::size_t>(y >> 2) * tiles_x_ + 4 * static_cast<std::size_t>(y & 3);
   }
   [[nodiscard]] static std::size_t in_row(int x) { return 16 * static_cast<std::size_t>(x >> 2) + static_cast<std::size_t>(x & 3); }
+  // From pixel x to pixel x + 1 of a row: the next in its tile, or the first of the next tile's row.
+  [[nodiscard]] static std::size_t next_in_row(int x) { return (x & 3) == 3 ? 13 : 1; }
 
   PixelView view_;
   bool ready_ = false;
+  float half_width_ = 0, half_height_ = 0;  // of the viewport, in pixels
   std::array<std::array<float, 4>, 4> rows_{};  // the matrix's rows: clip = rows_ . (x, y, z, 1)
   // Clip coordinates of the centre of cell (i, j, k): base_ + i step_[0] + j step_[1] + k step_[2],
   // and the most any of its corners differs from them, per clip coordinate.
