@@ -289,7 +289,7 @@ void MetaballRenderer::reserve_mesh(std::size_t vertices, bool mapped) {
 
 void MetaballRenderer::run_cpu_marching_cubes() {
   const auto start = std::chrono::steady_clock::now();
-  mesh_vertices_ = soup_.prepare(lattice_, settings_.iso_level, cell_finder_.cells(), cell_finder_.cases());
+  mesh_vertices_ = soup_.prepare(lattice_, settings_.iso_level, cell_finder_);
   soup_current_ = true;
   soup_written_ = false;
   soup_prepare_ms_ = ms_since(start);

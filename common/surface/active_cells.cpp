@@ -48,6 +48,8 @@ void ActiveCellFinder::find(const FieldLattice& lattice, float iso_level) {
   const std::size_t rows = p1 * p2;
   inside_.resize(rows * stride);
   plane_first_.assign(cz + 1, 0);
+  plane_triangles_.assign(cz + 1, 0);
+  row_first_.resize(rows + 1);
   const float* values = lattice.values().data();
   std::uint64_t* const inside = inside_.data();
 
@@ -99,20 +101,33 @@ void ActiveCellFinder::find(const FieldLattice& lattice, float iso_level) {
       for (std::size_t k = 0; k < cz; ++k) plane_first_[k + 1] += plane_first_[k];
       cells_.resize(plane_first_[cz]);
       cases_.resize(plane_first_[cz]);
+      corner_points_.resize(plane_first_[cz]);
+      // The rows of the last plane of points hold no cell's corner 0.
+      std::fill(row_first_.begin() + static_cast<std::ptrdiff_t>(p1 * cz), row_first_.end(),
+                static_cast<std::uint32_t>(plane_first_[cz]));
     }
 #pragma omp for schedule(static) reduction(+ : triangles)
     for (std::size_t k = 0; k < cz; ++k) {
       std::size_t at = plane_first_[k];
+      std::size_t plane_triangles = 0;
       for (std::size_t j = 0; j < cy; ++j) {
         const auto row_cell = static_cast<std::uint32_t>(cx * (j + cy * k));
+        const auto row_point = static_cast<std::uint32_t>(p0 * (j + p1 * k));
+        row_first_[j + p1 * k] = static_cast<std::uint32_t>(at);
         visit_row(j, k, [&](std::size_t i, unsigned cube_case) {
           cells_[at] = row_cell + static_cast<std::uint32_t>(i);
           cases_[at] = static_cast<std::uint8_t>(cube_case);
-          triangles += kMarchingCubesTable.triangle_count[cube_case];
+          corner_points_[at] = row_point + static_cast<std::uint32_t>(i);
+          plane_triangles += kMarchingCubesTable.triangle_count[cube_case];
           ++at;
         });
       }
+      row_first_[cy + p1 * k] = static_cast<std::uint32_t>(at);  // the plane's last row of points
+      plane_triangles_[k + 1] = plane_triangles;
+      triangles += plane_triangles;
     }
+#pragma omp single
+    for (std::size_t k = 0; k < cz; ++k) plane_triangles_[k + 1] += plane_triangles_[k];
   }
   triangles_ = triangles;
 }

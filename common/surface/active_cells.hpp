@@ -27,6 +27,9 @@ class ActiveCellFinder {
   void clear() {
     cells_.clear();
     cases_.clear();
+    corner_points_.clear();
+    row_first_.clear();
+    plane_triangles_.clear();
     triangles_ = 0;
   }
 
@@ -38,11 +41,24 @@ class ActiveCellFinder {
   /// Triangles the marching-cubes table gives the active cells, all together.
   [[nodiscard]] std::size_t triangles() const { return triangles_; }
 
+  /// What a mesher would otherwise work out again from the list:
+  /// per active cell, the lattice point of its corner 0 (i + p[0] (j + p[1] k));
+  [[nodiscard]] std::span<const std::uint32_t> corner_points() const { return corner_points_; }
+  /// per row of points j + p[1] k (p[1] p[2] of them, then one more), its first active cell, so
+  /// that row r's cells are [row_first()[r], row_first()[r + 1]) (none on the rows j = p[1] - 1
+  /// and k = p[2] - 1, where no cell has its corner 0);
+  [[nodiscard]] std::span<const std::uint32_t> row_first() const { return row_first_; }
+  /// per cell plane k (cz of them, then one more), the triangles of the cells before it.
+  [[nodiscard]] std::span<const std::size_t> plane_triangles() const { return plane_triangles_; }
+
  private:
   std::vector<std::uint64_t> inside_;       // per row of points (j + p[1] k): its inside bits
   std::vector<std::size_t> plane_first_;    // per cell plane: its first active cell (cz + 1)
   std::vector<std::uint32_t> cells_;
   std::vector<std::uint8_t> cases_;
+  std::vector<std::uint32_t> corner_points_;
+  std::vector<std::uint32_t> row_first_;
+  std::vector<std::size_t> plane_triangles_;
   std::size_t triangles_ = 0;
 };
 

@@ -187,30 +187,19 @@ void TriangleSoupBuilder::for_each_owned_edge(Visit&& visit) const {
 
 std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_level,
                                          std::span<const std::uint32_t> cells, std::span<const std::uint8_t> cases) {
-  lattice_ = &lattice;
-  cells_ = cells;
-  iso_level_ = iso_level;
-  vertices_ = 0;
-  unique_count_ = 0;
   const auto p = lattice.points();
+  if (!start_prepare(lattice, iso_level, cells)) return 0;
   const auto n = static_cast<std::ptrdiff_t>(cells.size());
-  if (n == 0 || p[0] < 2 || p[1] < 2 || p[2] < 2) {
-    cells_ = {};
-    return 0;
-  }
   const std::size_t cx = static_cast<std::size_t>(p[0] - 1), cy = static_cast<std::size_t>(p[1] - 1);
-  cases_.resize(cells.size());
-  far_faces_.resize(cells.size());
-  corner_points_.resize(cells.size());
-  first_vertex_.resize(cells.size());
-  first_unique_.resize(cells.size());
+  const std::size_t cz = static_cast<std::size_t>(p[2] - 1);
+  own_cases_.resize(cells.size());
+  own_corner_points_.resize(cells.size());
   const float* v = lattice.values().data();
   const std::size_t sy = static_cast<std::size_t>(p[0]), sz = sy * static_cast<std::size_t>(p[1]);
-  const auto cx32 = static_cast<std::uint32_t>(cx), cy32 = static_cast<std::uint32_t>(cy);
   const auto sy32 = static_cast<std::uint32_t>(sy), sz32 = static_cast<std::uint32_t>(sz);
-  const Divider by_cx(cx32), by_cy(cy32);
+  const Divider by_cx(static_cast<std::uint32_t>(cx)), by_cy(static_cast<std::uint32_t>(cy));
   const bool known_cases = cases.size() == cells.size();
-  // Per cell: its case, its triangles' vertices and its owned crossings (counts for now).
+  // Per cell: its corner 0's lattice point and its case.
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t a = 0; a < n; ++a) {
     // No hardware divisions: they were half of this builder's time.
@@ -219,41 +208,81 @@ std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_
     by_cx(cell, row, i);
     by_cy(row, k, j);
     const std::uint32_t point = i + sy32 * j + sz32 * k;
-    const int c = known_cases ? cases[static_cast<std::size_t>(a)] : case_at(v, point, sy, sz, iso_level);
     const auto at = static_cast<std::size_t>(a);
-    cases_[at] = static_cast<std::uint8_t>(c);
-    corner_points_[at] = point;
-    far_faces_[at] = static_cast<std::uint8_t>((i + 1 == cx32 ? 1 : 0) | (j + 1 == cy32 ? 2 : 0));
-    first_vertex_[at] = 3u * kMarchingCubesTable.triangle_count[static_cast<std::size_t>(c)];
-    first_unique_[at] = static_cast<std::uint32_t>(std::popcount(owned_edges(c)));
+    own_cases_[at] = static_cast<std::uint8_t>(known_cases ? cases[at] : case_at(v, point, sy, sz, iso_level));
+    own_corner_points_[at] = point;
   }
-  // Exclusive prefix sums (about 1 ns a cell: not worth a parallel scan on two cores), and where
-  // each row of points (j + p[1] k, the point index divided by p[0]) has its first cell; plane k's
-  // cells start at row p[1] k.
-  plane_rows_ = static_cast<std::size_t>(p[1]);
-  row_begin_.assign(plane_rows_ * static_cast<std::size_t>(p[2]) + 1, cells.size());
+  // Where each row of points (j + p[1] k, the point index divided by p[0]) has its first cell,
+  // and each plane its first vertex (plane k's cells start at row p[1] k).
+  const std::size_t rows = plane_rows_ * static_cast<std::size_t>(p[2]);
+  own_row_begin_.assign(rows + 1, static_cast<std::uint32_t>(cells.size()));
+  plane_vertex_.assign(cz + 1, 0);
   const Divider by_row(sy32);
-  std::uint32_t vertices = 0, unique = 0;
-  std::size_t next_row = 0;
+  std::size_t vertices = 0, next_row = 0;
+  const auto start_row = [&](std::size_t first_cell) {
+    own_row_begin_[next_row] = static_cast<std::uint32_t>(first_cell);
+    if (next_row % plane_rows_ == 0 && next_row / plane_rows_ <= cz) plane_vertex_[next_row / plane_rows_] = vertices;
+    ++next_row;
+  };
   for (std::size_t a = 0; a < cells.size(); ++a) {
     std::uint32_t row = 0, column = 0;
-    by_row(corner_points_[a], row, column);
-    while (next_row <= row) row_begin_[next_row++] = a;
-    const std::uint32_t nv = first_vertex_[a], nu = first_unique_[a];
-    first_vertex_[a] = vertices;
-    first_unique_[a] = unique;
-    vertices += nv;
-    unique += nu;
+    by_row(own_corner_points_[a], row, column);
+    while (next_row <= row) start_row(a);
+    vertices += 3u * kMarchingCubesTable.triangle_count[own_cases_[a]];
   }
+  while (next_row <= rows) start_row(cells.size());
+  cases_ = own_cases_;
+  corner_points_ = own_corner_points_;
+  row_begin_ = own_row_begin_;
   vertices_ = vertices;
-  unique_count_ = unique;
-  vertices_complete_ = false;
   return vertices_;
+}
+
+std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_level, const ActiveCellFinder& finder) {
+  if (!start_prepare(lattice, iso_level, finder.cells())) return 0;
+  cases_ = finder.cases();
+  corner_points_ = finder.corner_points();
+  row_begin_ = finder.row_first();
+  const auto triangles = finder.plane_triangles();
+  plane_vertex_.resize(triangles.size());
+  for (std::size_t k = 0; k < triangles.size(); ++k) plane_vertex_[k] = 3 * triangles[k];
+  vertices_ = plane_vertex_.back();
+  return vertices_;
+}
+
+bool TriangleSoupBuilder::start_prepare(const FieldLattice& lattice, float iso_level, std::span<const std::uint32_t> cells) {
+  lattice_ = &lattice;
+  cells_ = cells;
+  iso_level_ = iso_level;
+  vertices_ = 0;
+  unique_count_ = 0;
+  owned_edges_numbered_ = false;
+  vertices_complete_ = false;
+  const auto p = lattice.points();
+  plane_rows_ = static_cast<std::size_t>(std::max(p[1], 0));
+  if (cells.empty() || p[0] < 2 || p[1] < 2 || p[2] < 2) {
+    cells_ = {};
+    return false;
+  }
+  return true;
+}
+
+void TriangleSoupBuilder::number_owned_edges() {
+  if (owned_edges_numbered_) return;
+  owned_edges_numbered_ = true;
+  first_unique_.resize(cells_.size());
+  std::uint32_t unique = 0;
+  for (std::size_t a = 0; a < cells_.size(); ++a) {
+    first_unique_[a] = unique;
+    unique += static_cast<std::uint32_t>(std::popcount(owned_edges(cases_[a])));
+  }
+  unique_count_ = unique;
 }
 
 void TriangleSoupBuilder::complete_vertices() {
   if (vertices_complete_) return;
   vertices_complete_ = true;
+  number_owned_edges();
   if (unique_.size() < unique_count_) unique_.resize(unique_count_);  // grow only: every slot used is written
   const EdgeMath edges = edge_math(*lattice_, iso_level_);
   for_each_owned_edge([&](std::uint32_t i, std::uint32_t j, std::uint32_t k, std::uint32_t point, int axis, std::uint32_t u) {
@@ -293,11 +322,17 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
     for (std::size_t a = plane_begin(k); a < plane_begin(k + 1); ++a) {
       const std::size_t point = corner_points_[a] - k * plane_points;
       const unsigned owned = owned_edges(cases_[a]);
+      if (by_t) {
+        for (unsigned axis = 0; axis < 3; ++axis) {
+          if (((owned >> axis) & 1u) != 0) {
+            table[3 * point + axis] = std::bit_cast<std::uint32_t>(edges.t(corner_points_[a], static_cast<int>(axis)));
+          }
+        }
+        continue;
+      }
       std::uint32_t u = first_unique_[a];
       for (unsigned axis = 0; axis < 3; ++axis) {
-        if (((owned >> axis) & 1u) == 0) continue;
-        table[3 * point + axis] = by_t ? std::bit_cast<std::uint32_t>(edges.t(corner_points_[a], static_cast<int>(axis))) : u;
-        ++u;
+        if (((owned >> axis) & 1u) != 0) table[3 * point + axis] = u++;
       }
     }
   };
@@ -333,7 +368,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   // free: culling leaves the near chunks most of the writing, so a fixed share per thread would
   // leave one thread idle.
   const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
-  const auto first_of_plane = [&](std::size_t k) { return plane_begin(k) < n ? first_vertex_[plane_begin(k)] : vertices_; };
+  const auto first_of_plane = [&](std::size_t k) { return plane_vertex_[k]; };
   const SoupVertex* const unique = unique_.data();
   // Per cube edge: its owner's entry in the plane tables from the cell's own (3 per point, then
   // the axis), which of the two planes holds it, its lower corner and its axis.
@@ -362,7 +397,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
 #endif
   }
   const std::uint8_t* const cases = cases_.data();
-  const std::uint8_t* const far_faces = far_faces_.data();
+  const auto cx32 = static_cast<std::uint32_t>(p[0] - 1);
   const std::uint32_t* const corner_points = corner_points_.data();
 #pragma omp parallel
   {
@@ -423,7 +458,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
               const std::size_t point = corner_points[a] - k * plane_points;  // in its plane
               const auto i = static_cast<std::uint32_t>(corner_points[a] - row_point);
               if (occlusion != nullptr && occlusion->hides_cell(i, j, static_cast<std::uint32_t>(k))) continue;
-              const unsigned far = far_faces[a];
+              const unsigned far = (i + 1 == cx32 ? 1u : 0u) | (j + 1 == cy32 ? 2u : 0u);  // bit 0: last in x, 1: y
               const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
 #if defined(__SSE2__)
               const EdgeMath::CellBox4 box = by_t ? edges.box4(i, j, static_cast<std::uint32_t>(k)) : EdgeMath::CellBox4{};

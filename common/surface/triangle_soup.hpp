@@ -21,6 +21,7 @@
 #include <span>
 #include <vector>
 
+#include "surface/active_cells.hpp"
 #include "surface/field_lattice.hpp"
 #include "surface/marching_cubes.hpp"
 #include "surface/occlusion.hpp"
@@ -39,6 +40,10 @@ class TriangleSoupBuilder {
   /// ActiveCellFinder gives them), which spares reading the corners again. OpenMP over the cells.
   std::size_t prepare(const FieldLattice& lattice, float iso_level, std::span<const std::uint32_t> cells,
                       std::span<const std::uint8_t> cases = {});
+  /// The same for the cells `finder` found in `lattice` at `iso_level`, taking its corner points,
+  /// row and plane layout as they are (so nothing per cell is left to do here; the finder must
+  /// stay unchanged until the last write).
+  std::size_t prepare(const FieldLattice& lattice, float iso_level, const ActiveCellFinder& finder);
 
   /// Writes the list prepare() counted into `out` (room for that many vertices: a mapped GL
   /// buffer, say). OpenMP over the cells. The lattice and cells of prepare() must still be alive.
@@ -61,18 +66,33 @@ class TriangleSoupBuilder {
   };
   const std::vector<Range>& write(SoupVertex* out, const float* eye = nullptr, OcclusionCuller* occlusion = nullptr);
 
-  /// Unique vertices computed by the last prepare() (one per crossed lattice edge).
-  [[nodiscard]] std::size_t unique_vertices() const { return unique_count_; }
+  /// The vertices of the last prepare()'s list without repeats: one per crossed lattice edge.
+  [[nodiscard]] std::size_t unique_vertices() {
+    number_owned_edges();
+    return unique_count_;
+  }
 
  private:
   const FieldLattice* lattice_ = nullptr;
   std::span<const std::uint32_t> cells_;
   float iso_level_ = 0;
-  std::vector<std::uint8_t> cases_;            // per active cell
-  std::vector<std::uint8_t> far_faces_;        // per active cell: bit 0 last in x, bit 1 last in y
-  std::vector<std::uint32_t> corner_points_;   // per active cell: its corner 0's lattice point
-  std::vector<std::uint32_t> first_vertex_;    // per active cell: its first vertex in the list
-  std::vector<std::uint32_t> first_unique_;    // per active cell: its first owned vertex in unique_
+  // Per active cell, its case and its corner 0's lattice point; per row of points j + p[1] k (and
+  // one more), its first active cell; per cell plane (and one more), its first vertex in the
+  // list. Views of the finder's arrays, or of the own ones below.
+  std::span<const std::uint8_t> cases_;
+  std::span<const std::uint32_t> corner_points_;
+  std::span<const std::uint32_t> row_begin_;
+  std::vector<std::size_t> plane_vertex_;
+  std::vector<std::uint8_t> own_cases_;
+  std::vector<std::uint32_t> own_corner_points_;
+  std::vector<std::uint32_t> own_row_begin_;
+  // Per active cell, its first owned edge's number among all (the unique vertices' order), when
+  // number_owned_edges() ran since the last prepare().
+  std::vector<std::uint32_t> first_unique_;
+  bool owned_edges_numbered_ = false;
+  void number_owned_edges();
+  // What both prepare()s begin with; false (and an empty list) when there is nothing to mesh.
+  bool start_prepare(const FieldLattice& lattice, float iso_level, std::span<const std::uint32_t> cells);
   // Per thread, two planes of points: the unique vertex on each point's x, y and z edge (written
   // for crossed edges only), for the planes z = k and z = k + 1 of the cell plane being written.
   std::vector<std::vector<std::uint32_t>> plane_edges_;
@@ -85,7 +105,6 @@ class TriangleSoupBuilder {
   template <typename Visit>
   void for_each_owned_edge(Visit&& visit) const;
   std::vector<Range> ranges_;
-  std::vector<std::size_t> row_begin_;   // per row of points j + p[1] k: its first active cell (rows + 1)
   std::size_t plane_rows_ = 0;           // p[1]: rows of points per plane
   // Plane k's first active cell (k <= cz: the cells of planes k and after start there).
   [[nodiscard]] std::size_t plane_begin(std::size_t k) const { return row_begin_[k * plane_rows_]; }

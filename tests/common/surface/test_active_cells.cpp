@@ -31,6 +31,37 @@ void expect_reference(const ActiveCellFinder& finder, const FieldLattice& lattic
   EXPECT_EQ(wrong_cells, 0u) << what;
   EXPECT_EQ(wrong_cases, 0u) << what;
   EXPECT_EQ(finder.triangles(), triangles) << what;
+  // The layout a mesher takes as it is: each cell's corner point, each row of points' first
+  // cell, each plane's triangles before it.
+  const auto p0 = static_cast<std::uint32_t>(p[0]), p1 = static_cast<std::uint32_t>(p[1]);
+  const std::size_t rows = static_cast<std::size_t>(p[1]) * static_cast<std::size_t>(p[2]);
+  ASSERT_EQ(finder.corner_points().size(), reference.size()) << what;
+  ASSERT_EQ(finder.row_first().size(), rows + 1) << what;
+  ASSERT_EQ(finder.plane_triangles().size(), static_cast<std::size_t>(p[2])) << what;  // cz + 1
+  std::size_t wrong_points = 0, wrong_rows = 0, wrong_planes = 0, before = 0;
+  std::size_t a = 0;
+  for (std::size_t r = 0; r <= rows; ++r) {
+    // Row r starts at the first cell whose corner point lies on row r or after it.
+    while (a < reference.size() && (reference[a] % cx + p0 * (reference[a] / cx % cy + p1 * (reference[a] / cx / cy))) / p0 < r) {
+      ++a;
+    }
+    if (finder.row_first()[r] != a) ++wrong_rows;
+  }
+  for (std::size_t c = 0; c < reference.size(); ++c) {
+    const std::uint32_t cell = reference[c];
+    const std::uint32_t i = cell % cx, j = cell / cx % cy, k = cell / cx / cy;
+    if (finder.corner_points()[c] != i + p0 * (j + p1 * k)) ++wrong_points;
+  }
+  for (std::size_t k = 0; k < finder.plane_triangles().size(); ++k) {
+    if (finder.plane_triangles()[k] != before) ++wrong_planes;
+    for (std::size_t c = 0; c < reference.size(); ++c) {
+      if (reference[c] / cx / cy == k) before += kMarchingCubesTable.triangle_count[finder.cases()[c]];
+    }
+  }
+  EXPECT_EQ(wrong_points, 0u) << what;
+  EXPECT_EQ(wrong_rows, 0u) << what;
+  EXPECT_EQ(wrong_planes, 0u) << what;
+  EXPECT_EQ(finder.plane_triangles().back(), triangles) << what;
 }
 
 // Rows of points across the 64-bit words' boundaries (63, 64, 65 points and more), values on

@@ -238,6 +238,12 @@ TEST(OcclusionCulling, KeepsTheListsOwnTrianglesOnNoiseFieldsClosedAndOpen) {
     }
     const std::size_t vertices = builder.prepare(lattice, 0.5f, active_cells(lattice, 0.5f));
     std::vector<SoupVertex> list(vertices);
+    // The same culled write from the cell pass's own layout (the renderer's way).
+    ActiveCellFinder finder;
+    finder.find(lattice, 0.5f);
+    TriangleSoupBuilder from_finder;
+    ASSERT_EQ(from_finder.prepare(lattice, 0.5f, finder), vertices);
+    std::vector<SoupVertex> list_from_finder(vertices);
     for (const Vec eye : {Vec{2.1, 1.7, 2.4}, Vec{-1.2, 0.4, -1.5}}) {
       const Camera camera(eye, {0.5, 0.45, 0.38}, 64, 48);
       const float e[3] = {static_cast<float>(eye[0]), static_cast<float>(eye[1]), static_cast<float>(eye[2])};
@@ -247,6 +253,11 @@ TEST(OcclusionCulling, KeepsTheListsOwnTrianglesOnNoiseFieldsClosedAndOpen) {
       ASSERT_GT(kept.size(), 30u);
       ASSERT_LT(kept.size(), facing.size());
       EXPECT_EQ(triangles_not_in(kept, facing), 0u) << (closed ? "closed" : "open");
+      culler.begin(camera.view(), lattice.geometry());
+      const std::vector<SoupVertex> kept_from_finder =
+          gather(list_from_finder, from_finder.write(list_from_finder.data(), e, &culler));
+      ASSERT_GT(kept_from_finder.size(), 30u);
+      EXPECT_EQ(triangles_not_in(kept_from_finder, facing), 0u) << (closed ? "closed" : "open") << ", the finder's layout";
     }
   }
 }

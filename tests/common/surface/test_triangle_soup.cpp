@@ -104,6 +104,11 @@ TEST(TriangleSoup, EqualsTheReferenceOnMetaballFields) {
     std::fill(out.begin(), out.end(), SoupVertex{});
     (void)builder.write(out.data());
     expect_same_vertices(out.data(), reference.data(), vertices, "metaballs, cases given");
+    // Taking the finder's whole layout (corner points, rows, planes).
+    ASSERT_EQ(builder.prepare(lattice, 0.25f, finder), reference.size());
+    std::fill(out.begin(), out.end(), SoupVertex{});
+    (void)builder.write(out.data());
+    expect_same_vertices(out.data(), reference.data(), vertices, "metaballs, the finder's layout");
   }
 }
 
@@ -197,8 +202,15 @@ TEST(TriangleSoup, EmptyInputsGiveNothing) {
   EXPECT_EQ(builder.prepare(zero, 0.25f, active_cells(zero, 0.25f)), 0u);
   EXPECT_TRUE(builder.write(nullptr).empty());
   const FieldLattice empty;
-  EXPECT_EQ(builder.prepare(empty, 0.25f, {}), 0u);
+  EXPECT_EQ(builder.prepare(empty, 0.25f, std::span<const std::uint32_t>{}), 0u);
   EXPECT_TRUE(builder.write(nullptr, std::array<float, 3>{1, 1, 1}.data()).empty());
+  ActiveCellFinder finder;
+  for (const FieldLattice* lattice : {&zero, &empty}) {
+    finder.find(*lattice, 0.25f);
+    EXPECT_EQ(builder.prepare(*lattice, 0.25f, finder), 0u);
+    EXPECT_TRUE(builder.write(nullptr).empty());
+    EXPECT_EQ(builder.unique_vertices(), 0u);
+  }
 }
 
 }  // namespace
