@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 #include <string_view>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -50,6 +51,18 @@ surface::FieldKind to_field_kind(wire::FieldFunction f) {
   }
 }
 
+// Sets `out` to the value among `values` whose name (name_of) is `name`; false when none is.
+template <typename Enum>
+bool parse_by_name(const std::string& name, std::initializer_list<Enum> values, const char* (*name_of)(Enum), Enum& out) {
+  for (const Enum value : values) {
+    if (name == name_of(value)) {
+      out = value;
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 bool parse_pipeline(const std::string& name, Pipeline& out) {
@@ -64,18 +77,10 @@ bool parse_pipeline(const std::string& name, Pipeline& out) {
 }
 
 bool parse_marching_cubes_stage(const std::string& name, MarchingCubesStage& out) {
-  if (name == "auto") {
-    out = MarchingCubesStage::automatic;
-  } else if (name == "geometry") {
-    out = MarchingCubesStage::geometry_shader;
-  } else if (name == "compute") {
-    out = MarchingCubesStage::compute_shader;
-  } else if (name == "cpu") {
-    out = MarchingCubesStage::cpu;
-  } else {
-    return false;
-  }
-  return true;
+  return parse_by_name(name,
+                       {MarchingCubesStage::automatic, MarchingCubesStage::geometry_shader, MarchingCubesStage::compute_shader,
+                        MarchingCubesStage::cpu},
+                       marching_cubes_stage_name, out);
 }
 
 const char* marching_cubes_stage_name(MarchingCubesStage stage) {
@@ -88,25 +93,14 @@ const char* marching_cubes_stage_name(MarchingCubesStage stage) {
 }
 
 bool parse_field_pass(const std::string& name, FieldPass& out) {
-  for (FieldPass pass : {FieldPass::cpu, FieldPass::compute}) {
-    if (name == field_pass_name(pass)) {
-      out = pass;
-      return true;
-    }
-  }
-  return false;
+  return parse_by_name(name, {FieldPass::cpu, FieldPass::compute}, field_pass_name, out);
 }
 
 const char* field_pass_name(FieldPass pass) { return pass == FieldPass::compute ? "compute" : "cpu"; }
 
 bool parse_occlusion_culling(const std::string& name, OcclusionCulling& out) {
-  for (OcclusionCulling culling : {OcclusionCulling::automatic, OcclusionCulling::on, OcclusionCulling::off}) {
-    if (name == occlusion_culling_name(culling)) {
-      out = culling;
-      return true;
-    }
-  }
-  return false;
+  return parse_by_name(name, {OcclusionCulling::automatic, OcclusionCulling::on, OcclusionCulling::off},
+                       occlusion_culling_name, out);
 }
 
 const char* occlusion_culling_name(OcclusionCulling culling) {

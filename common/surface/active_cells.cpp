@@ -53,31 +53,38 @@ void ActiveCellFinder::find(const FieldLattice& lattice, float iso_level) {
   const float* values = lattice.values().data();
   std::uint64_t* const inside = inside_.data();
 
-  // Visits the active cells of cell row (j, k) in ascending i with their cases.
-  const auto visit_row = [&](std::size_t j, std::size_t k, auto&& on_cell) {
+  // Calls on_word(w, active, corners) for each word w of cell row (j, k): bit t of `active` set
+  // when cell 64 w + t is active, and corners[c] the word of corner c's inside bits.
+  const auto visit_words = [&](std::size_t j, std::size_t k, auto&& on_word) {
     const std::uint64_t* a = inside + (j + p1 * k) * stride;  // corners 0, 1
     const std::uint64_t* b = a + stride;                      // corners 2, 3: j + 1
     const std::uint64_t* c = a + p1 * stride;                 // corners 4, 5: k + 1
     const std::uint64_t* d = c + stride;                      // corners 6, 7
     for (std::size_t w = 0; w < cell_words; ++w) {
-      const std::uint64_t a0 = a[w], a1 = next_point(a, w), b0 = b[w], b1 = next_point(b, w);
-      const std::uint64_t c0 = c[w], c1 = next_point(c, w), d0 = d[w], d1 = next_point(d, w);
-      const std::uint64_t any = a0 | a1 | b0 | b1 | c0 | c1 | d0 | d1;
-      const std::uint64_t all = a0 & a1 & b0 & b1 & c0 & c1 & d0 & d1;
-      std::uint64_t active = any & ~all;
-      if (w + 1 == cell_words) active &= last_mask;
+      const std::uint64_t corners[8] = {a[w], next_point(a, w), b[w], next_point(b, w),
+                                        c[w], next_point(c, w), d[w], next_point(d, w)};
+      std::uint64_t any = 0, all = ~std::uint64_t{0};
+      for (const std::uint64_t word : corners) {
+        any |= word;
+        all &= word;
+      }
+      const std::uint64_t active = any & ~all & (w + 1 == cell_words ? last_mask : ~std::uint64_t{0});
+      on_word(w, active, corners);
+    }
+  };
+  // Visits the active cells of cell row (j, k) in ascending i with their cases.
+  const auto visit_row = [&](std::size_t j, std::size_t k, auto&& on_cell) {
+    visit_words(j, k, [&](std::size_t w, std::uint64_t active, const std::uint64_t(&corners)[8]) {
       while (active != 0) {
         const auto t = static_cast<unsigned>(std::countr_zero(active));
         active &= active - 1;
-        const auto bit = [t](std::uint64_t word, unsigned corner) { return static_cast<unsigned>((word >> t) & 1u) << corner; };
-        const unsigned cube_case =
-            bit(a0, 0) | bit(a1, 1) | bit(b0, 2) | bit(b1, 3) | bit(c0, 4) | bit(c1, 5) | bit(d0, 6) | bit(d1, 7);
+        unsigned cube_case = 0;
+        for (unsigned corner = 0; corner < 8; ++corner) cube_case |= static_cast<unsigned>((corners[corner] >> t) & 1u) << corner;
         on_cell(64 * w + t, cube_case);
       }
-    }
+    });
   };
 
-  std::size_t triangles = 0;
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
@@ -93,7 +100,11 @@ void ActiveCellFinder::find(const FieldLattice& lattice, float iso_level) {
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < cz; ++k) {
       std::size_t count = 0;
-      for (std::size_t j = 0; j < cy; ++j) visit_row(j, k, [&](std::size_t, unsigned) { ++count; });
+      for (std::size_t j = 0; j < cy; ++j) {
+        visit_words(j, k, [&](std::size_t, std::uint64_t active, const std::uint64_t(&)[8]) {
+          count += static_cast<std::size_t>(std::popcount(active));
+        });
+      }
       plane_first_[k + 1] = count;
     }
 #pragma omp single
@@ -106,7 +117,7 @@ void ActiveCellFinder::find(const FieldLattice& lattice, float iso_level) {
       std::fill(row_first_.begin() + static_cast<std::ptrdiff_t>(p1 * cz), row_first_.end(),
                 static_cast<std::uint32_t>(plane_first_[cz]));
     }
-#pragma omp for schedule(static) reduction(+ : triangles)
+#pragma omp for schedule(static)
     for (std::size_t k = 0; k < cz; ++k) {
       std::size_t at = plane_first_[k];
       std::size_t plane_triangles = 0;
@@ -124,12 +135,10 @@ void ActiveCellFinder::find(const FieldLattice& lattice, float iso_level) {
       }
       row_first_[cy + p1 * k] = static_cast<std::uint32_t>(at);  // the plane's last row of points
       plane_triangles_[k + 1] = plane_triangles;
-      triangles += plane_triangles;
     }
 #pragma omp single
     for (std::size_t k = 0; k < cz; ++k) plane_triangles_[k + 1] += plane_triangles_[k];
   }
-  triangles_ = triangles;
 }
 
 }  // namespace fluidcast::surface

@@ -30,7 +30,6 @@ class ActiveCellFinder {
     corner_points_.clear();
     row_first_.clear();
     plane_triangles_.clear();
-    triangles_ = 0;
   }
 
   /// Linear indices (i + cx (j + cy k), c = points - 1) of the active cells, ascending: the
@@ -39,7 +38,7 @@ class ActiveCellFinder {
   /// Per active cell, its case (bit c set when corner c >= iso): cell_case's.
   [[nodiscard]] std::span<const std::uint8_t> cases() const { return cases_; }
   /// Triangles the marching-cubes table gives the active cells, all together.
-  [[nodiscard]] std::size_t triangles() const { return triangles_; }
+  [[nodiscard]] std::size_t triangles() const { return plane_triangles_.empty() ? 0 : plane_triangles_.back(); }
 
   /// What a mesher would otherwise work out again from the list:
   /// per active cell, the lattice point of its corner 0 (i + p[0] (j + p[1] k));
@@ -59,7 +58,6 @@ class ActiveCellFinder {
   std::vector<std::uint32_t> corner_points_;
   std::vector<std::uint32_t> row_first_;
   std::vector<std::size_t> plane_triangles_;
-  std::size_t triangles_ = 0;
 };
 
 }  // namespace fluidcast::surface

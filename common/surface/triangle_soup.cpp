@@ -165,26 +165,6 @@ EdgeMath edge_math(const FieldLattice& lattice, float iso) {
 
 }  // namespace
 
-template <typename Visit>
-void TriangleSoupBuilder::for_each_owned_edge(Visit&& visit) const {
-  const auto p = lattice_->points();
-  const Divider by_px(static_cast<std::uint32_t>(p[0])), by_py(static_cast<std::uint32_t>(p[1]));
-  const auto n = static_cast<std::ptrdiff_t>(cells_.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t a = 0; a < n; ++a) {
-    const auto at = static_cast<std::size_t>(a);
-    const std::uint32_t point = corner_points_[at];
-    std::uint32_t row = 0, i = 0, k = 0, j = 0;
-    by_px(point, row, i);
-    by_py(row, k, j);
-    const unsigned owned = owned_edges(cases_[at]);
-    std::uint32_t u = first_unique_[at];
-    for (int axis = 0; axis < 3; ++axis) {
-      if (((owned >> axis) & 1u) != 0) visit(i, j, k, point, axis, u++);
-    }
-  }
-}
-
 std::size_t TriangleSoupBuilder::prepare(const FieldLattice& lattice, float iso_level,
                                          std::span<const std::uint32_t> cells, std::span<const std::uint8_t> cases) {
   const auto p = lattice.points();
@@ -285,10 +265,25 @@ void TriangleSoupBuilder::complete_vertices() {
   number_owned_edges();
   if (unique_.size() < unique_count_) unique_.resize(unique_count_);  // grow only: every slot used is written
   const EdgeMath edges = edge_math(*lattice_, iso_level_);
-  for_each_owned_edge([&](std::uint32_t i, std::uint32_t j, std::uint32_t k, std::uint32_t point, int axis, std::uint32_t u) {
-    const float t = edges.t(point, axis);
-    unique_[u] = SoupVertex{EdgeMath::position(edges.box(i, j, k), 0, axis, t), edges.normal(i, j, k, point, axis, t)};
-  });
+  const auto p = lattice_->points();
+  const Divider by_px(static_cast<std::uint32_t>(p[0])), by_py(static_cast<std::uint32_t>(p[1]));
+  const auto n = static_cast<std::ptrdiff_t>(cells_.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t a = 0; a < n; ++a) {
+    const auto at = static_cast<std::size_t>(a);
+    const std::uint32_t point = corner_points_[at];
+    std::uint32_t row = 0, i = 0, k = 0, j = 0;
+    by_px(point, row, i);
+    by_py(row, k, j);
+    const unsigned owned = owned_edges(cases_[at]);
+    const EdgeMath::CellBox box = edges.box(i, j, k);
+    SoupVertex* vertex = unique_.data() + first_unique_[at];
+    for (int axis = 0; axis < 3; ++axis) {
+      if (((owned >> axis) & 1u) == 0) continue;
+      const float t = edges.t(point, axis);
+      *vertex++ = SoupVertex{EdgeMath::position(box, 0, axis, t), edges.normal(i, j, k, point, axis, t)};
+    }
+  }
 }
 
 // True when triangle (a, b, c) is counter-clockwise seen from `eye`: (b - a) x (c - a) points
@@ -368,7 +363,6 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   // free: culling leaves the near chunks most of the writing, so a fixed share per thread would
   // leave one thread idle.
   const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
-  const auto first_of_plane = [&](std::size_t k) { return plane_vertex_[k]; };
   const SoupVertex* const unique = unique_.data();
   // Per cube edge: its owner's entry in the plane tables from the cell's own (3 per point, then
   // the axis), which of the two planes holds it, its lower corner and its axis.
@@ -428,7 +422,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
         if (!down) fill(*above, k_begin);
         if (down && k_end < cz) fill(*here, k_end);
         // A chunk's slabs follow one another in the room the whole list gives its planes.
-        const std::size_t start = slab == 0 ? first_of_plane(k_begin) : chunk_end_[q];
+        const std::size_t start = slab == 0 ? plane_vertex_[k_begin] : chunk_end_[q];
         SoupVertex* packed = out + start;  // where this chunk's next kept triangle goes
         for (std::size_t step = 0; step < k_end - k_begin; ++step) {
           const std::size_t k = down ? k_end - 1 - step : k_begin + step;

@@ -93,17 +93,14 @@ class TriangleSoupBuilder {
   void number_owned_edges();
   // What both prepare()s begin with; false (and an empty list) when there is nothing to mesh.
   bool start_prepare(const FieldLattice& lattice, float iso_level, std::span<const std::uint32_t> cells);
-  // Per thread, two planes of points: the unique vertex on each point's x, y and z edge (written
-  // for crossed edges only), for the planes z = k and z = k + 1 of the cell plane being written.
+  // Per thread, two planes of points: for each point's x, y and z edge (written for crossed edges
+  // only), its t's bits or its unique vertex (see write()), for the planes z = k and z = k + 1 of
+  // the cell plane being written.
   std::vector<std::vector<std::uint32_t>> plane_edges_;
   // Per unique vertex, computed whole when a write without occlusion culling needs them.
   std::vector<SoupVertex> unique_;
   bool vertices_complete_ = false;  // since the last prepare()
   void complete_vertices();
-  // Calls visit(i, j, k, point, axis, unique vertex) for each active cell's owned crossed edges
-  // (OpenMP over the cells).
-  template <typename Visit>
-  void for_each_owned_edge(Visit&& visit) const;
   std::vector<Range> ranges_;
   std::size_t plane_rows_ = 0;           // p[1]: rows of points per plane
   // Plane k's first active cell (k <= cz: the cells of planes k and after start there).
