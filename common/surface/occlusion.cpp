@@ -12,9 +12,13 @@ namespace fluidcast::surface {
 
 namespace {
 
-// Pixels of doubt at a triangle's edges: more than llvmpipe's snapping of vertices to 1/256 px
-// and float rounding. A pixel centre this close to an edge may or may not be covered.
-constexpr float kEdgeSpare = 1.0f / 64.0f;
+// How far the GL's window-space vertices may lie from ours, in pixels, in x and in y: llvmpipe
+// snaps each to the nearest 1/256 px (FIXED_ORDER 8 in lp_rast.h), at most 1/512 px away, and our
+// projection differs from its vertex shader's by float rounding, a few units in the last place of
+// the normalised coordinates, which the viewport scales: 4e-6 of its larger side covers that many
+// times over (0.0026 px at 640 wide).
+constexpr float kSnap = 1.0f / 512.0f;
+constexpr float kRoundingPerPixel = 4e-6f;
 // Relative depth margin: a triangle is hidden at a pixel only behind one nearer by this much
 // (far above float rounding and a 24-bit depth buffer's step at the camera's distances).
 constexpr float kDepthMargin = 1e-4f;
@@ -51,6 +55,14 @@ void OcclusionCuller::begin(const PixelView& view, const LatticeGeometry& cells)
     for (std::size_t a = 0; a < 3; ++a) reach += std::abs(step_[a][3] + sign * step_[a][2]);
     plane_reach_[s] = 0.5f * reach * (1.0f + 1e-5f);
   }
+  // Pixels of doubt at a triangle's edges, per unit of the edge's |dx| + |dy|. Outward (may the GL
+  // cover this pixel centre?): a triangle whose vertices each move by at most d in x and in y lies
+  // inside its unmoved self grown by d in x and y, where each edge function f_e >= -d (|dx_e| +
+  // |dy_e|), so d itself never misses a covered centre. Inward (does the GL surely cover it?):
+  // moving the vertices also turns each edge, so a centre far along it from its ends needs more:
+  // four times as much.
+  may_spare_ = kSnap + kRoundingPerPixel * static_cast<float>(std::max(view.width, view.height));
+  sure_spare_ = 4.0f * may_spare_;
   half_width_ = 0.5f * static_cast<float>(view.width);
   half_height_ = 0.5f * static_cast<float>(view.height);
   tiles_x_ = static_cast<std::size_t>((view.width + 3) / 4);
@@ -98,10 +110,10 @@ bool OcclusionCuller::hides_cell(std::uint32_t i, std::uint32_t j, std::uint32_t
   const float x = centre[0] * inv_w, y = centre[1] * inv_w;
   const float rx = (reach_[0] + std::abs(x) * reach_[3]) * inv_low, ry = (reach_[1] + std::abs(y) * reach_[3]) * inv_low;
   const float half_w = half_width_, half_h = half_height_;
-  const int x0 = std::max(0, static_cast<int>(std::ceil((x - rx + 1.0f) * half_w - 0.5f - kEdgeSpare)));
-  const int x1 = std::min(view_.width - 1, static_cast<int>(std::floor((x + rx + 1.0f) * half_w - 0.5f + kEdgeSpare)));
-  const int y0 = std::max(0, static_cast<int>(std::ceil((y - ry + 1.0f) * half_h - 0.5f - kEdgeSpare)));
-  const int y1 = std::min(view_.height - 1, static_cast<int>(std::floor((y + ry + 1.0f) * half_h - 0.5f + kEdgeSpare)));
+  const int x0 = std::max(0, static_cast<int>(std::ceil((x - rx + 1.0f) * half_w - 0.5f - may_spare_)));
+  const int x1 = std::min(view_.width - 1, static_cast<int>(std::floor((x + rx + 1.0f) * half_w - 0.5f + may_spare_)));
+  const int y0 = std::max(0, static_cast<int>(std::ceil((y - ry + 1.0f) * half_h - 0.5f - may_spare_)));
+  const int y1 = std::min(view_.height - 1, static_cast<int>(std::floor((y + ry + 1.0f) * half_h - 0.5f + may_spare_)));
   // The cell's nearest point has 1 / w <= inv_low.
   const std::uint32_t behind = std::bit_cast<std::uint32_t>(inv_low * (1.0f + kDepthMargin));
   for (int py = y0; py <= y1; ++py) {
@@ -124,20 +136,22 @@ bool OcclusionCuller::keep(const EdgeVertex& a, const EdgeVertex& b, const EdgeV
   if (!(area > 0)) return true;  // edge-on or seen from behind after rounding: leave it to the GL
   const float xmin = std::min({v[0].x, v[1].x, v[2].x}), xmax = std::max({v[0].x, v[1].x, v[2].x});
   const float ymin = std::min({v[0].y, v[1].y, v[2].y}), ymax = std::max({v[0].y, v[1].y, v[2].y});
-  const int x0 = std::max(0, static_cast<int>(std::ceil(xmin - 0.5f - kEdgeSpare)));
-  const int x1 = std::min(view_.width - 1, static_cast<int>(std::floor(xmax - 0.5f + kEdgeSpare)));
-  const int y0 = std::max(0, static_cast<int>(std::ceil(ymin - 0.5f - kEdgeSpare)));
-  const int y1 = std::min(view_.height - 1, static_cast<int>(std::floor(ymax - 0.5f + kEdgeSpare)));
+  const int x0 = std::max(0, static_cast<int>(std::ceil(xmin - 0.5f - may_spare_)));
+  const int x1 = std::min(view_.width - 1, static_cast<int>(std::floor(xmax - 0.5f + may_spare_)));
+  const int y0 = std::max(0, static_cast<int>(std::ceil(ymin - 0.5f - may_spare_)));
+  const int y1 = std::min(view_.height - 1, static_cast<int>(std::floor(ymax - 0.5f + may_spare_)));
   if (x0 > x1 || y0 > y1) return false;  // covers no pixel centre: the GL draws nothing of it
-  // Edge e runs from v[e] to v[e + 1]; its function is positive inside. Per pixel of doubt
-  // along each edge: kEdgeSpare times the edge's length.
-  float ex[3], ey[3], spare[3];
+  // Edge e runs from v[e] to v[e + 1]; its function is positive inside. Its doubt outward and
+  // inward, in the function's units.
+  float ex[3], ey[3], may_spare[3], sure_spare[3];
   for (int e = 0; e < 3; ++e) {
     const Projected& p = v[e];
     const Projected& q = v[(e + 1) % 3];
     ex[e] = q.x - p.x;
     ey[e] = q.y - p.y;
-    spare[e] = kEdgeSpare * (std::abs(ex[e]) + std::abs(ey[e]));  // at least kEdgeSpare times its length
+    const float length = std::abs(ex[e]) + std::abs(ey[e]);
+    may_spare[e] = may_spare_ * length;
+    sure_spare[e] = sure_spare_ * length;
   }
   const float inv_area = 1.0f / area;
   bool visible = false;
@@ -150,8 +164,8 @@ bool OcclusionCuller::keep(const EdgeVertex& a, const EdgeVertex& b, const EdgeV
       bool near_or_in = true, surely_in = true;
       for (int e = 0; e < 3; ++e) {
         f[e] = ex[e] * (py - v[e].y) - ey[e] * (px - v[e].x);
-        near_or_in = near_or_in && f[e] >= -spare[e];
-        surely_in = surely_in && f[e] > spare[e];
+        near_or_in = near_or_in && f[e] >= -may_spare[e];
+        surely_in = surely_in && f[e] > sure_spare[e];
       }
       if (!near_or_in) continue;
       // Barycentric weights: edge 1 (v1 -> v2) is opposite v0, and so on.
