@@ -15,8 +15,8 @@ namespace {
 // How far the GL's window-space vertices may lie from ours, in pixels, in x and in y: llvmpipe
 // snaps each to the nearest 1/256 px (FIXED_ORDER 8 in lp_rast.h), at most 1/512 px away, and our
 // projection differs from its vertex shader's by float rounding, a few units in the last place of
-// the normalised coordinates, which the viewport scales: 4e-6 of its larger side covers that many
-// times over (0.0026 px at 640 wide).
+// the normalised coordinates, which the viewport scales: 4e-6 of its larger side covers that (and
+// the rounding of our own edge functions) several times over (0.0026 px at 640 wide).
 constexpr float kSnap = 1.0f / 512.0f;
 constexpr float kRoundingPerPixel = 4e-6f;
 // Relative depth margin: a triangle is hidden at a pixel only behind one nearer by this much
@@ -55,14 +55,7 @@ void OcclusionCuller::begin(const PixelView& view, const LatticeGeometry& cells)
     for (std::size_t a = 0; a < 3; ++a) reach += std::abs(step_[a][3] + sign * step_[a][2]);
     plane_reach_[s] = 0.5f * reach * (1.0f + 1e-5f);
   }
-  // Pixels of doubt at a triangle's edges, per unit of the edge's |dx| + |dy|. Outward (may the GL
-  // cover this pixel centre?): a triangle whose vertices each move by at most d in x and in y lies
-  // inside its unmoved self grown by d in x and y, where each edge function f_e >= -d (|dx_e| +
-  // |dy_e|), so d itself never misses a covered centre. Inward (does the GL surely cover it?):
-  // moving the vertices also turns each edge, so a centre far along it from its ends needs more:
-  // four times as much.
   may_spare_ = kSnap + kRoundingPerPixel * static_cast<float>(std::max(view.width, view.height));
-  sure_spare_ = 4.0f * may_spare_;
   half_width_ = 0.5f * static_cast<float>(view.width);
   half_height_ = 0.5f * static_cast<float>(view.height);
   tiles_x_ = static_cast<std::size_t>((view.width + 3) / 4);
@@ -141,17 +134,26 @@ bool OcclusionCuller::keep(const EdgeVertex& a, const EdgeVertex& b, const EdgeV
   const int y0 = std::max(0, static_cast<int>(std::ceil(ymin - 0.5f - may_spare_)));
   const int y1 = std::min(view_.height - 1, static_cast<int>(std::floor(ymax - 0.5f + may_spare_)));
   if (x0 > x1 || y0 > y1) return false;  // covers no pixel centre: the GL draws nothing of it
-  // Edge e runs from v[e] to v[e + 1]; its function is positive inside. Its doubt outward and
-  // inward, in the function's units.
-  float ex[3], ey[3], may_spare[3], sure_spare[3];
+  // Edge e runs from p = v[e] to q = v[e + 1]; its function f_e(P) = (q - p) x (P - p) is
+  // positive inside. The GL's vertices lie up to d (may_spare_) from ours in x and in y: p + a,
+  // q + b. Its edge function differs from ours by -(q - p) x a + (b - a) x (P - p) - (b - a) x a,
+  // at most d L1(e) + 2 d |P - p|_1 + 4 d^2 (L1: |dx| + |dy|), and p may be either end.
+  // Outward (may the GL cover P?): the moved triangle lies in ours grown by d in x and y, where
+  // f_e >= -d L1(e). Inward (does it surely cover P?): for P in the triangle, the nearer end of e
+  // is at most max(L1(e), the shorter other edge's L1) away, the farthest a vertex can be.
+  float ex[3], ey[3], length[3], may_spare[3], sure_spare[3];
   for (int e = 0; e < 3; ++e) {
     const Projected& p = v[e];
     const Projected& q = v[(e + 1) % 3];
     ex[e] = q.x - p.x;
     ey[e] = q.y - p.y;
-    const float length = std::abs(ex[e]) + std::abs(ey[e]);
-    may_spare[e] = may_spare_ * length;
-    sure_spare[e] = sure_spare_ * length;
+    length[e] = std::abs(ex[e]) + std::abs(ey[e]);
+  }
+  const float d = may_spare_;
+  for (int e = 0; e < 3; ++e) {
+    may_spare[e] = d * length[e];
+    const float reach = std::max(length[e], std::min(length[(e + 1) % 3], length[(e + 2) % 3]));
+    sure_spare[e] = d * (length[e] + 2.0f * reach) + 4.0f * d * d;
   }
   const float inv_area = 1.0f / area;
   bool visible = false;

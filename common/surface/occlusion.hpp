@@ -67,7 +67,7 @@ class OcclusionCuller {
   PixelView view_;
   bool ready_ = false;
   float half_width_ = 0, half_height_ = 0;  // of the viewport, in pixels
-  float may_spare_ = 0, sure_spare_ = 0;     // pixels of doubt at an edge, outward and inward
+  float may_spare_ = 0;  // how far the GL's window-space vertices may lie from ours, in x and in y
   std::array<std::array<float, 4>, 4> rows_{};  // the matrix's rows: clip = rows_ . (x, y, z, 1)
   // Clip coordinates of the centre of cell (i, j, k): base_ + i step_[0] + j step_[1] + k step_[2],
   // and the most any of its corners differs from them, per clip coordinate.
