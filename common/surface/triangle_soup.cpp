@@ -361,7 +361,11 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   const auto p0 = static_cast<std::size_t>(p[0]), p1 = static_cast<std::size_t>(p[1]);
   // Chunks of consecutive planes, balanced by active cells, taken by the threads as they come
   // free: culling leaves the near chunks most of the writing, so a fixed share per thread would
-  // leave one thread idle.
+  // leave one thread idle. Small ones (two planes or so): a chunk's cells are culled against what
+  // the chunks in front have kept so far, and the threads work on neighbouring chunks at once, so
+  // the deeper the chunks the more a thread keeps that the other's nearer planes will hide (at
+  // 10k balls/128^3 on two threads: 69.3k triangles kept with 16 chunks, 64.6k with 64, 64.4k on
+  // one thread).
   const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
   const SoupVertex* const unique = unique_.data();
   // Per cube edge: its owner's entry in the plane tables from the cell's own (3 per point, then
@@ -396,7 +400,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
 #pragma omp parallel
   {
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t chunks = eye == nullptr ? threads : std::min<std::size_t>(8 * threads, cz);
+    const std::size_t chunks = eye == nullptr ? threads : std::min<std::size_t>(32 * threads, cz);
 #pragma omp single
     {
       plane_edges_.resize(2 * threads);
