@@ -15,10 +15,10 @@ namespace {
 // How far the GL's window-space vertices may lie from ours, in pixels, in x and in y: llvmpipe
 // snaps each to the nearest 1/256 px (FIXED_ORDER 8 in lp_rast.h), at most 1/512 px away, and our
 // projection differs from its vertex shader's by float rounding, a few units in the last place of
-// the normalised coordinates, which the viewport scales: 4e-6 of its larger side covers that (and
-// the rounding of our own edge functions) several times over (0.0026 px at 640 wide).
+// the normalised coordinates, which the viewport scales: kProjectionRoundingPerPixel of its larger
+// side (0.00064 px at 640 wide), twice the largest difference the GL test measures, covers that and
+// the rounding of our own edge functions.
 constexpr float kSnap = 1.0f / 512.0f;
-constexpr float kRoundingPerPixel = 4e-6f;
 // Relative depth margin: a triangle is hidden at a pixel only behind one nearer by this much
 // (far above float rounding and a 24-bit depth buffer's step at the camera's distances).
 constexpr float kDepthMargin = 1e-4f;
@@ -55,7 +55,7 @@ void OcclusionCuller::begin(const PixelView& view, const LatticeGeometry& cells)
     for (std::size_t a = 0; a < 3; ++a) reach += std::abs(step_[a][3] + sign * step_[a][2]);
     plane_reach_[s] = 0.5f * reach * (1.0f + 1e-5f);
   }
-  may_spare_ = kSnap + kRoundingPerPixel * static_cast<float>(std::max(view.width, view.height));
+  may_spare_ = kSnap + kProjectionRoundingPerPixel * static_cast<float>(std::max(view.width, view.height));
   half_width_ = 0.5f * static_cast<float>(view.width);
   half_height_ = 0.5f * static_cast<float>(view.height);
   tiles_x_ = static_cast<std::size_t>((view.width + 3) / 4);
@@ -179,6 +179,14 @@ bool OcclusionCuller::keep(const EdgeVertex& a, const EdgeVertex& b, const EdgeV
     }
   }
   return visible;
+}
+
+bool OcclusionCuller::window_position(const float position[3], float& x, float& y) const {
+  Projected p{};
+  if (!ready_ || !project(position, p)) return false;
+  x = p.x;
+  y = p.y;
+  return true;
 }
 
 float OcclusionCuller::depth(int x, int y) const {

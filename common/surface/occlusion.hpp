@@ -50,6 +50,15 @@ class OcclusionCuller {
   /// The nearest kept depth at pixel (x, y) from the lower left, as 1 / clip w (0: nothing).
   [[nodiscard]] float depth(int x, int y) const;
 
+  /// Where the culler puts a point in window coordinates (pixels from the lower left corner),
+  /// false when it lies outside the near and far planes.
+  [[nodiscard]] bool window_position(const float position[3], float& x, float& y) const;
+
+  /// How far, per pixel of the viewport's larger side, the culler allows its window coordinates
+  /// to differ from the GL's by float rounding (on top of llvmpipe's snapping of vertices to
+  /// 1/256 px); the GL test OcclusionCullersProjectionAgreesWithTheGls measures the difference.
+  static constexpr float kProjectionRoundingPerPixel = 1e-6f;
+
  private:
   struct Projected {
     float x, y, inverse_w;

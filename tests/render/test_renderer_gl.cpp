@@ -16,6 +16,7 @@
 #include "protocol/message_parser.hpp"
 #include "render/synthetic_frame_source.hpp"
 #include "surface/marching_cubes.hpp"
+#include "surface/occlusion.hpp"
 
 namespace fluidcast::render {
 namespace {
@@ -469,6 +470,91 @@ TEST_F(RendererGl, OcclusionCullingDrawsTheSameImageWithFewerTriangles) {
     if (v.distance_scale == 1.0f) {
       EXPECT_LT(kept, facing / 2) << "a dense scene from outside";
     }
+  }
+}
+
+// The culler's edge margins assume that it puts a point in window coordinates within
+// kProjectionRoundingPerPixel (per pixel of the viewport's larger side) of where the GL does, on
+// top of llvmpipe's 1/512 px vertex snapping (which the image test above checks). Measured here
+// against the GL's own clip coordinates (transform feedback of a vertex shader's gl_Position,
+// as the mesh program computes it) for points all over the box, from several views at two
+// viewport sizes, mapped to the window in double precision: the culler's difference stays under
+// half its allowance, leaving the other half for the GL's own float viewport transform (a unit or
+// two in the last place of the window coordinate).
+TEST_F(RendererGl, OcclusionCullersProjectionAgreesWithTheGls) {
+  constexpr std::string_view kProject =
+      "layout(location = 0) in vec3 position;\n"
+      "uniform mat4 view_projection;\n"
+      "void main() { gl_Position = view_projection * vec4(position, 1.0); }\n";
+  auto built = gl::Program::build({gl::ShaderStage{GL_VERTEX_SHADER, "project.vert", {"#version 450 core\n", kProject}}},
+                                  {"gl_Position"});
+  ASSERT_TRUE(built.program) << built.error;
+  const gl::Program& program = *built.program;
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::vector<float> points;
+  for (int n = 0; n < 30000; ++n) {
+    for (int c = 0; c < 3; ++c) points.push_back(unit(random));
+  }
+  const auto count = static_cast<GLsizei>(points.size() / 3);
+  gl::Buffer input, output;
+  glNamedBufferStorage(input.name(), static_cast<GLsizeiptr>(points.size() * sizeof(float)), points.data(), 0);
+  glNamedBufferStorage(output.name(), static_cast<GLsizeiptr>(4 * count * sizeof(float)), nullptr, GL_MAP_READ_BIT);
+  gl::VertexArray vao;
+  glVertexArrayVertexBuffer(vao.name(), 0, input.name(), 0, 3 * sizeof(float));
+  glVertexArrayAttribFormat(vao.name(), 0, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao.name(), 0, 0);
+  glEnableVertexArrayAttrib(vao.name(), 0);
+  OffscreenTarget target(1, 1);  // a draw needs a complete framebuffer (surfaceless EGL has none)
+  ASSERT_TRUE(target.complete());
+  target.bind();
+  OrbitCamera camera;
+  camera.frame_box({0, 0, 0}, {1, 1, 1});
+  struct Viewport {
+    int width, height;
+  };
+  for (const Viewport size : {Viewport{640, 480}, Viewport{1920, 1080}}) {
+    double worst = 0;
+    std::size_t compared = 0;
+    for (const float azimuth : {0.6f, 2.4f, 4.0f, 5.5f}) {
+      camera.reset();
+      camera.azimuth = azimuth;
+      const glm::mat4 view_projection =
+          camera.projection(static_cast<float>(size.width) / static_cast<float>(size.height)) * camera.view();
+      program.use();
+      glUniformMatrix4fv(program.uniform("view_projection"), 1, GL_FALSE, &view_projection[0][0]);
+      glBindVertexArray(vao.name());
+      glEnable(GL_RASTERIZER_DISCARD);
+      glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, output.name());
+      glBeginTransformFeedback(GL_POINTS);
+      glDrawArrays(GL_POINTS, 0, count);
+      glEndTransformFeedback();
+      glDisable(GL_RASTERIZER_DISCARD);
+      glBindVertexArray(0);
+      std::vector<float> clip(4 * static_cast<std::size_t>(count));
+      glGetNamedBufferSubData(output.name(), 0, static_cast<GLsizeiptr>(clip.size() * sizeof(float)), clip.data());
+      surface::PixelView view;
+      std::copy_n(&view_projection[0][0], 16, view.view_projection.begin());
+      view.width = size.width;
+      view.height = size.height;
+      surface::OcclusionCuller culler;
+      culler.begin(view, surface::LatticeGeometry{{0, 0, 0}, 1.0f / 64, {65, 65, 65}});
+      for (std::size_t p = 0; p < static_cast<std::size_t>(count); ++p) {
+        float x = 0, y = 0;
+        if (!culler.window_position(&points[3 * p], x, y)) continue;
+        const double w = clip[4 * p + 3];
+        ASSERT_GT(w, 0.0) << "point " << p << ": transform feedback captured no gl_Position";
+        const double gl_x = (clip[4 * p] / w + 1.0) * 0.5 * size.width;
+        const double gl_y = (clip[4 * p + 1] / w + 1.0) * 0.5 * size.height;
+        worst = std::max({worst, std::abs(x - gl_x), std::abs(y - gl_y)});
+        ++compared;
+      }
+    }
+    ASSERT_GT(compared, 100000u);
+    const double allowance = static_cast<double>(surface::OcclusionCuller::kProjectionRoundingPerPixel) * std::max(size.width, size.height);
+    std::printf("  %dx%d: the culler's window coordinates within %.2g px of the GL's (allowance %.2g px)\n", size.width,
+                size.height, worst, allowance);
+    EXPECT_LT(worst, 0.5 * allowance) << size.width << "x" << size.height;
   }
 }
 
