@@ -15,7 +15,7 @@ void add_render_options(CLI::App& app, RenderOptions& options, bool with_iso) {
   app.add_option("--occlusion-culling", options.occlusion_culling,
                  "With --marching-cubes cpu: on sends the rasteriser only the triangles facing the camera that can "
                  "show at some pixel, off every triangle facing it (the picture is the same), auto culls where the "
-                 "frame has at least half a triangle per pixel, where culling costs less than drawing what it drops")
+                 "frame has at least a quarter of a triangle per pixel, where culling costs less than drawing what it drops")
       ->check(CLI::IsMember({"auto", "on", "off"}))->capture_default_str();
   app.add_flag("--no-occlusion-culling", options.no_occlusion_culling, "The same as --occlusion-culling off");
   app.add_option("--field-pass", options.field_pass, "The accelerated pipeline's field pass: cpu or compute (shaders)")

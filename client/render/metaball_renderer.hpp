@@ -65,7 +65,7 @@ enum class FieldPass { cpu, compute };
 /// pixel of the viewport (measured crossover on llvmpipe: docs/performance/render.md). Never into
 /// a multisampled framebuffer, whose samples are not the pixel centres.
 enum class OcclusionCulling { automatic, on, off };
-inline constexpr double kAutoCullTrianglesPerPixel = 0.5;
+inline constexpr double kAutoCullTrianglesPerPixel = 0.25;
 
 /// Parses "auto", "on" or "off"; false when unknown.
 [[nodiscard]] bool parse_occlusion_culling(const std::string& name, OcclusionCulling& out);
