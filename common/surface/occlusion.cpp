@@ -4,7 +4,9 @@
 #include <bit>
 #include <cmath>
 
-#if defined(__SSE2__)
+#if defined(__SSE4_1__)
+#include <smmintrin.h>
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
@@ -90,29 +92,98 @@ bool OcclusionCuller::project(const float position[3], Projected& out) const {
 }
 
 bool OcclusionCuller::hides_cell(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
-  if (!ready_) return false;
-  const float fi = static_cast<float>(i), fj = static_cast<float>(j), fk = static_cast<float>(k);
-  float centre[4];
-  for (std::size_t r = 0; r < 4; ++r) centre[r] = base_[r] + fi * step_[0][r] + fj * step_[1][r] + fk * step_[2][r];
-  // Every corner has w >= w_low, and lies between the near and far planes.
-  const float w_low = centre[3] - reach_[3];
-  if (!(w_low > 0) || centre[3] + centre[2] < plane_reach_[0] || centre[3] - centre[2] < plane_reach_[1]) return false;
-  // A corner (X + dX) / (W + dW) differs from the centre's X / W by (dX W - X dW) / (W (W + dW)),
-  // at most (reach_x + |X / W| reach_w) / w_low: two divisions instead of one per corner.
-  const float inv_w = 1.0f / centre[3], inv_low = 1.0f / w_low;
-  const float x = centre[0] * inv_w, y = centre[1] * inv_w;
-  const float rx = (reach_[0] + std::abs(x) * reach_[3]) * inv_low, ry = (reach_[1] + std::abs(y) * reach_[3]) * inv_low;
+  CellTest test{};
+  cell_tests(&i, 1, j, k, &test);
+  return hides(test);
+}
+
+void OcclusionCuller::cell_tests(const std::uint32_t* i, std::size_t n, std::uint32_t j, std::uint32_t k,
+                                 CellTest* out) const {
+  constexpr CellTest kNoClaim{0, -1, 0, -1, 0, true};
+  if (!ready_) {
+    std::fill(out, out + n, kNoClaim);
+    return;
+  }
+  const float fj = static_cast<float>(j), fk = static_cast<float>(k);
+  // The centre's clip coordinates, less the part that changes with i.
+  float row[4];
+  for (std::size_t r = 0; r < 4; ++r) row[r] = fj * step_[1][r] + fk * step_[2][r];
   const float half_w = half_width_, half_h = half_height_;
-  const int x0 = std::max(0, static_cast<int>(std::ceil((x - rx + 1.0f) * half_w - 0.5f - may_spare_)));
-  const int x1 = std::min(view_.width - 1, static_cast<int>(std::floor((x + rx + 1.0f) * half_w - 0.5f + may_spare_)));
-  const int y0 = std::max(0, static_cast<int>(std::ceil((y - ry + 1.0f) * half_h - 0.5f - may_spare_)));
-  const int y1 = std::min(view_.height - 1, static_cast<int>(std::floor((y + ry + 1.0f) * half_h - 0.5f + may_spare_)));
-  // The cell's nearest point has 1 / w <= inv_low.
-  const std::uint32_t behind = std::bit_cast<std::uint32_t>(inv_low * (1.0f + kDepthMargin));
-  for (int py = y0; py <= y1; ++py) {
-    const std::atomic<std::uint32_t>* pixel = row_of(py) + in_row(x0);
-    for (int px = x0; px <= x1; pixel += next_in_row(px), ++px) {
-      if (pixel->load(std::memory_order_relaxed) <= behind) return false;
+  std::size_t c = 0;
+#if defined(__SSE4_1__)
+  // Four cells at once, each lane the scalar expressions below in their order.
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), half_pixel = _mm_set1_ps(0.5f);
+  const __m128 spare = _mm_set1_ps(may_spare_), margin = _mm_set1_ps(1.0f + kDepthMargin);
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128i last_x = _mm_set1_epi32(view_.width - 1), last_y = _mm_set1_epi32(view_.height - 1);
+  for (; c + 4 <= n; c += 4) {
+    const __m128 fi = _mm_cvtepi32_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(i + c)));  // i < 2^31
+    __m128 centre[4];
+    for (std::size_t r = 0; r < 4; ++r) {
+      centre[r] = _mm_add_ps(_mm_add_ps(_mm_set1_ps(base_[r]), _mm_mul_ps(fi, _mm_set1_ps(step_[0][r]))), _mm_set1_ps(row[r]));
+    }
+    const __m128 w_low = _mm_sub_ps(centre[3], _mm_set1_ps(reach_[3]));
+    const __m128 claim = _mm_and_ps(
+        _mm_cmpgt_ps(w_low, zero),
+        _mm_and_ps(_mm_cmpnlt_ps(_mm_add_ps(centre[3], centre[2]), _mm_set1_ps(plane_reach_[0])),
+                   _mm_cmpnlt_ps(_mm_sub_ps(centre[3], centre[2]), _mm_set1_ps(plane_reach_[1]))));
+    const __m128 inv_w = _mm_div_ps(one, centre[3]), inv_low = _mm_div_ps(one, w_low);
+    const __m128 x = _mm_mul_ps(centre[0], inv_w), y = _mm_mul_ps(centre[1], inv_w);
+    const __m128 rx = _mm_mul_ps(_mm_add_ps(_mm_set1_ps(reach_[0]), _mm_mul_ps(_mm_andnot_ps(sign, x), _mm_set1_ps(reach_[3]))), inv_low);
+    const __m128 ry = _mm_mul_ps(_mm_add_ps(_mm_set1_ps(reach_[1]), _mm_mul_ps(_mm_andnot_ps(sign, y), _mm_set1_ps(reach_[3]))), inv_low);
+    const auto low = [&](__m128 at, __m128 reach, float scale) {
+      return _mm_cvttps_epi32(_mm_ceil_ps(_mm_sub_ps(
+          _mm_sub_ps(_mm_mul_ps(_mm_add_ps(_mm_sub_ps(at, reach), one), _mm_set1_ps(scale)), half_pixel), spare)));
+    };
+    const auto high = [&](__m128 at, __m128 reach, float scale) {
+      return _mm_cvttps_epi32(_mm_floor_ps(_mm_add_ps(
+          _mm_sub_ps(_mm_mul_ps(_mm_add_ps(_mm_add_ps(at, reach), one), _mm_set1_ps(scale)), half_pixel), spare)));
+    };
+    alignas(16) std::int32_t x0[4], x1[4], y0[4], y1[4];
+    alignas(16) std::uint32_t behind[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(x0), _mm_max_epi32(_mm_setzero_si128(), low(x, rx, half_w)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(x1), _mm_min_epi32(last_x, high(x, rx, half_w)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(y0), _mm_max_epi32(_mm_setzero_si128(), low(y, ry, half_h)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(y1), _mm_min_epi32(last_y, high(y, ry, half_h)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(behind), _mm_castps_si128(_mm_mul_ps(inv_low, margin)));
+    const int claims = _mm_movemask_ps(claim);
+    for (std::size_t l = 0; l < 4; ++l) {
+      out[c + l] = ((claims >> l) & 1) != 0 ? CellTest{x0[l], x1[l], y0[l], y1[l], behind[l], false} : kNoClaim;
+    }
+  }
+#endif
+  for (; c < n; ++c) {
+    const float fi = static_cast<float>(i[c]);
+    float centre[4];
+    for (std::size_t r = 0; r < 4; ++r) centre[r] = (base_[r] + fi * step_[0][r]) + row[r];
+    // Every corner has w >= w_low, and lies between the near and far planes.
+    const float w_low = centre[3] - reach_[3];
+    if (!(w_low > 0) || centre[3] + centre[2] < plane_reach_[0] || centre[3] - centre[2] < plane_reach_[1]) {
+      out[c] = kNoClaim;
+      continue;
+    }
+    // A corner (X + dX) / (W + dW) differs from the centre's X / W by (dX W - X dW) / (W (W + dW)),
+    // at most (reach_x + |X / W| reach_w) / w_low: two divisions instead of one per corner.
+    const float inv_w = 1.0f / centre[3], inv_low = 1.0f / w_low;
+    const float x = centre[0] * inv_w, y = centre[1] * inv_w;
+    const float rx = (reach_[0] + std::abs(x) * reach_[3]) * inv_low, ry = (reach_[1] + std::abs(y) * reach_[3]) * inv_low;
+    CellTest& t = out[c];
+    t.x0 = std::max(0, static_cast<int>(std::ceil((x - rx + 1.0f) * half_w - 0.5f - may_spare_)));
+    t.x1 = std::min(view_.width - 1, static_cast<int>(std::floor((x + rx + 1.0f) * half_w - 0.5f + may_spare_)));
+    t.y0 = std::max(0, static_cast<int>(std::ceil((y - ry + 1.0f) * half_h - 0.5f - may_spare_)));
+    t.y1 = std::min(view_.height - 1, static_cast<int>(std::floor((y + ry + 1.0f) * half_h - 0.5f + may_spare_)));
+    // The cell's nearest point has 1 / w <= inv_low.
+    t.behind = std::bit_cast<std::uint32_t>(inv_low * (1.0f + kDepthMargin));
+    t.never_hidden = false;
+  }
+}
+
+bool OcclusionCuller::hides(const CellTest& test) const {
+  if (test.never_hidden) return false;
+  for (int py = test.y0; py <= test.y1; ++py) {
+    const std::atomic<std::uint32_t>* pixel = row_of(py) + in_row(test.x0);
+    for (int px = test.x0; px <= test.x1; pixel += next_in_row(px), ++px) {
+      if (pixel->load(std::memory_order_relaxed) <= test.behind) return false;
     }
   }
   return true;  // no pixel centre, or a nearer kept triangle at each one

@@ -42,6 +42,19 @@ class OcclusionCuller {
   /// projection, or a kept triangle is nearer than the whole cell there.
   [[nodiscard]] bool hides_cell(std::uint32_t i, std::uint32_t j, std::uint32_t k) const;
 
+  /// hides_cell() in two steps, so that the projection can be made for a row of cells at once
+  /// (four at a time with SSE4.1) before their turns come: the pixel centres a cell's projection
+  /// may cover and its nearest depth.
+  struct CellTest {
+    int x0, x1, y0, y1;      // pixel centres (x0..x1, y0..y1); none when x0 > x1 or y0 > y1
+    std::uint32_t behind;    // the bits of the cell's nearest 1 / w, with the depth margin
+    bool never_hidden;       // it crosses the near or far plane (or no view began): no claim
+  };
+  /// The tests of cells (i[c], j, k), c < n, into out[c].
+  void cell_tests(const std::uint32_t* i, std::size_t n, std::uint32_t j, std::uint32_t k, CellTest* out) const;
+  /// hides_cell() for a test cell_tests() made, against the depths kept by now.
+  [[nodiscard]] bool hides(const CellTest& test) const;
+
   /// True when triangle (a, b, c), counter-clockwise seen from the eye, may show at some pixel
   /// centre; its depth is then recorded where it surely covers pixel centres. Safe from several
   /// threads at once.

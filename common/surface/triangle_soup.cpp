@@ -412,6 +412,9 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
     std::vector<std::uint32_t>* above = &plane_edges_[2 * t + 1];
     here->resize(3 * plane_points);
     above->resize(3 * plane_points);
+    // The occlusion tests of a row's cells, made for the whole row before its first cell's turn.
+    std::vector<std::uint32_t> row_cells;
+    std::vector<OcclusionCuller::CellTest> row_tests;
     for (std::size_t slab = 0; slab < slabs; ++slab) {
       // The cells of this slab: coordinate along slab_axis in [slab_lo, slab_hi) (all of them in z).
       const std::size_t s = slabs_down ? slabs - 1 - slab : slab;
@@ -451,11 +454,19 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
               a_end = static_cast<std::size_t>(std::lower_bound(corner_points + a_begin, corner_points + a_end,
                                                                 row_point + slab_hi) - corner_points);
             }
+            if (occlusion != nullptr) {
+              row_cells.resize(a_end - a_begin);
+              row_tests.resize(a_end - a_begin);
+              for (std::size_t c = a_begin; c < a_end; ++c) {
+                row_cells[c - a_begin] = static_cast<std::uint32_t>(corner_points[c] - row_point);
+              }
+              occlusion->cell_tests(row_cells.data(), row_cells.size(), j, static_cast<std::uint32_t>(k), row_tests.data());
+            }
             for (std::size_t c = a_begin; c < a_end; ++c) {
               const std::size_t a = back_columns ? a_end - 1 - (c - a_begin) : c;
               const std::size_t point = corner_points[a] - k * plane_points;  // in its plane
               const auto i = static_cast<std::uint32_t>(corner_points[a] - row_point);
-              if (occlusion != nullptr && occlusion->hides_cell(i, j, static_cast<std::uint32_t>(k))) continue;
+              if (occlusion != nullptr && occlusion->hides(row_tests[a - a_begin])) continue;
               const unsigned far = (i + 1 == cx32 ? 1u : 0u) | (j + 1 == cy32 ? 2u : 0u);  // bit 0: last in x, 1: y
               const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
 #if defined(__SSE2__)

@@ -289,5 +289,48 @@ TEST(OcclusionCulling, DropsWhatIsBehindAndWhatCoversNoPixelCentre) {
   EXPECT_FALSE(culler.hides_cell(10, 10, 13)); // around (0, 0, 0.35): in front of it
 }
 
+// A row's cell tests made four at a time (SSE4.1) are those each cell's own call makes (the
+// scalar code), bit for bit: the pixel rectangle, the depth, and "no claim" for cells that cross
+// the near plane (the eye inside the lattice) or lie behind the eye.
+TEST(OcclusionCulling, ARowsCellTestsAreEachCellsOwn) {
+  const LatticeGeometry cells{{-1, -1, -1}, 2.0f / 64, {65, 65, 65}};
+  std::vector<std::uint32_t> row(64);
+  for (std::uint32_t i = 0; i < 64; ++i) row[i] = i;
+  std::size_t claims = 0, none = 0, empty = 0;
+  for (const Vec eye : {Vec{0.3, 1.2, 4.0}, Vec{-3.0, -0.5, 1.0}, Vec{0.1, 0.05, 0.2}}) {
+    const Camera camera(eye, {0, 0, 0}, 160, 120);
+    OcclusionCuller culler;
+    culler.begin(camera.view(), cells);
+    std::vector<OcclusionCuller::CellTest> tests(row.size());
+    for (std::uint32_t k = 0; k < 64; k += 7) {
+      for (std::uint32_t j = 0; j < 64; j += 5) {
+        culler.cell_tests(row.data(), row.size(), j, k, tests.data());
+        for (std::uint32_t i = 0; i < 64; ++i) {
+          OcclusionCuller::CellTest own{};
+          culler.cell_tests(&i, 1, j, k, &own);
+          const OcclusionCuller::CellTest& t = tests[i];
+          ASSERT_EQ(t.never_hidden, own.never_hidden) << i << " " << j << " " << k;
+          if (own.never_hidden) {
+            ++none;
+            continue;
+          }
+          ++claims;
+          empty += own.x0 > own.x1 || own.y0 > own.y1 ? 1 : 0;
+          EXPECT_EQ(t.x0, own.x0);
+          EXPECT_EQ(t.x1, own.x1);
+          EXPECT_EQ(t.y0, own.y0);
+          EXPECT_EQ(t.y1, own.y1);
+          EXPECT_EQ(t.behind, own.behind);
+          EXPECT_EQ(culler.hides(t), culler.hides_cell(i, j, k));
+        }
+      }
+    }
+  }
+  // All three kinds occur: cells seen, cells off the screen, cells across the near plane.
+  EXPECT_GT(claims - empty, 1000u);
+  EXPECT_GT(empty, 100u);
+  EXPECT_GT(none, 10u);
+}
+
 }  // namespace
 }  // namespace fluidcast::surface
