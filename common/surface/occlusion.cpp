@@ -86,8 +86,8 @@ bool OcclusionCuller::project(const float position[3], Projected& out) const {
 #endif
   if (!inside_depth_range(clip[2], clip[3])) return false;
   out.inverse_w = 1.0f / clip[3];
-  out.x = (clip[0] * out.inverse_w + 1.0f) * 0.5f * static_cast<float>(view_.width);
-  out.y = (clip[1] * out.inverse_w + 1.0f) * 0.5f * static_cast<float>(view_.height);
+  out.x = (clip[0] * out.inverse_w + 1.0f) * half_width_;
+  out.y = (clip[1] * out.inverse_w + 1.0f) * half_height_;
   return true;
 }
 
@@ -108,7 +108,6 @@ void OcclusionCuller::cell_tests(const std::uint32_t* i, std::size_t n, std::uin
   // The centre's clip coordinates, less the part that changes with i.
   float row[4];
   for (std::size_t r = 0; r < 4; ++r) row[r] = fj * step_[1][r] + fk * step_[2][r];
-  const float half_w = half_width_, half_h = half_height_;
   std::size_t c = 0;
 #if defined(__SSE4_1__)
   // Four cells at once, each lane the scalar expressions below in their order.
@@ -141,10 +140,10 @@ void OcclusionCuller::cell_tests(const std::uint32_t* i, std::size_t n, std::uin
     };
     alignas(16) std::int32_t x0[4], x1[4], y0[4], y1[4];
     alignas(16) std::uint32_t behind[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(x0), _mm_max_epi32(_mm_setzero_si128(), low(x, rx, half_w)));
-    _mm_store_si128(reinterpret_cast<__m128i*>(x1), _mm_min_epi32(last_x, high(x, rx, half_w)));
-    _mm_store_si128(reinterpret_cast<__m128i*>(y0), _mm_max_epi32(_mm_setzero_si128(), low(y, ry, half_h)));
-    _mm_store_si128(reinterpret_cast<__m128i*>(y1), _mm_min_epi32(last_y, high(y, ry, half_h)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(x0), _mm_max_epi32(_mm_setzero_si128(), low(x, rx, half_width_)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(x1), _mm_min_epi32(last_x, high(x, rx, half_width_)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(y0), _mm_max_epi32(_mm_setzero_si128(), low(y, ry, half_height_)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(y1), _mm_min_epi32(last_y, high(y, ry, half_height_)));
     _mm_store_si128(reinterpret_cast<__m128i*>(behind), _mm_castps_si128(_mm_mul_ps(inv_low, margin)));
     const int claims = _mm_movemask_ps(claim);
     for (std::size_t l = 0; l < 4; ++l) {
@@ -168,10 +167,10 @@ void OcclusionCuller::cell_tests(const std::uint32_t* i, std::size_t n, std::uin
     const float x = centre[0] * inv_w, y = centre[1] * inv_w;
     const float rx = (reach_[0] + std::abs(x) * reach_[3]) * inv_low, ry = (reach_[1] + std::abs(y) * reach_[3]) * inv_low;
     CellTest& t = out[c];
-    t.x0 = std::max(0, static_cast<int>(std::ceil((x - rx + 1.0f) * half_w - 0.5f - may_spare_)));
-    t.x1 = std::min(view_.width - 1, static_cast<int>(std::floor((x + rx + 1.0f) * half_w - 0.5f + may_spare_)));
-    t.y0 = std::max(0, static_cast<int>(std::ceil((y - ry + 1.0f) * half_h - 0.5f - may_spare_)));
-    t.y1 = std::min(view_.height - 1, static_cast<int>(std::floor((y + ry + 1.0f) * half_h - 0.5f + may_spare_)));
+    t.x0 = std::max(0, static_cast<int>(std::ceil((x - rx + 1.0f) * half_width_ - 0.5f - may_spare_)));
+    t.x1 = std::min(view_.width - 1, static_cast<int>(std::floor((x + rx + 1.0f) * half_width_ - 0.5f + may_spare_)));
+    t.y0 = std::max(0, static_cast<int>(std::ceil((y - ry + 1.0f) * half_height_ - 0.5f - may_spare_)));
+    t.y1 = std::min(view_.height - 1, static_cast<int>(std::floor((y + ry + 1.0f) * half_height_ - 0.5f + may_spare_)));
     // The cell's nearest point has 1 / w <= inv_low.
     t.behind = std::bit_cast<std::uint32_t>(inv_low * (1.0f + kDepthMargin));
     t.never_hidden = false;
