@@ -108,6 +108,13 @@ class ObjectReader {
     out = value->get<std::size_t>();
   }
 
+  void boolean(std::string_view key, bool& out) {
+    const json* value = find(key);
+    if (value == nullptr) return;
+    if (!value->is_boolean()) fail(key, "must be true or false (got " + describe(*value) + ")");
+    out = value->get<bool>();
+  }
+
   void string(std::string_view key, std::string& out) {
     const json* value = find(key);
     if (value == nullptr) return;
@@ -251,6 +258,8 @@ void read_physics(ObjectReader& root, Physics& physics, std::string_view source)
   r.number("viscosity", physics.viscosity,
            [](double v) { return v >= 0 && v <= 10 ? "" : "must be in [0, 10]"; });
   r.unit_interval("xsph", physics.xsph);
+  r.number("kinematic_viscosity", physics.kinematic_viscosity,
+           [](double v) { return v >= 0 && v <= 1 ? "" : "must be in [0, 1] m^2/s"; });
   r.finish();
 }
 
@@ -277,6 +286,32 @@ void read_time_stepping(ObjectReader& root, TimeStepping& ts, std::string_view s
   r.non_negative("max_time_step", ts.max_time_step);
   r.non_negative("speed_limit", ts.speed_limit);
   r.finish();
+}
+
+void read_dfsph(ObjectReader& root, DfsphSettings& d, std::string_view source) {
+  const json* value = root.find("dfsph");
+  if (value == nullptr) return;
+  ObjectReader r(*value, source, root.child_path("dfsph"));
+  r.number("cfl_number", d.cfl_number,
+           [](double v) { return v > 0 && v <= 2 ? "" : "must be in (0, 2]"; });
+  r.number("min_time_step", d.min_time_step,
+           [](double v) { return v >= 1e-7 && v <= 1 ? "" : "must be in [1e-7, 1] s"; });
+  r.non_negative("max_time_step", d.max_time_step);
+  r.number("max_density_error", d.max_density_error,
+           [](double v) { return v > 0 && v <= 10 ? "" : "must be in (0, 10] percent"; });
+  r.number("max_divergence_error", d.max_divergence_error,
+           [](double v) { return v > 0 && v <= 1000 ? "" : "must be in (0, 1000] percent per second"; });
+  r.count("min_iterations", d.min_iterations);
+  r.count("max_iterations", d.max_iterations);
+  if (d.max_iterations > 100000) r.fail("max_iterations", "must be at most 100000");
+  if (d.min_iterations > d.max_iterations)
+    r.fail("min_iterations", "must not exceed max_iterations (" + std::to_string(d.max_iterations) + ")");
+  r.boolean("divergence_solve", d.divergence_solve);
+  r.boolean("warm_start", d.warm_start);
+  r.finish();
+  if (d.max_time_step > 0 && d.max_time_step < d.min_time_step)
+    throw SceneError(source, root.child_path("dfsph") + "/max_time_step",
+                     "must be 0 or at least min_time_step");
 }
 
 void read_render(ObjectReader& root, RenderHints& render, std::string_view source) {
@@ -368,7 +403,9 @@ Scene parse_scene(std::string_view json_text, std::string_view source_name) {
   read_fluid(root, scene, source_name);
   read_physics(root, scene.physics, source_name);
   read_boundary(root, scene.boundary, source_name);
+  root.choice("solver", scene.solver, {{"wcsph", SolverKind::Wcsph}, {"dfsph", SolverKind::Dfsph}});
   read_time_stepping(root, scene.time_stepping, source_name);
+  read_dfsph(root, scene.dfsph, source_name);
   read_render(root, scene.render, source_name);
   root.finish();
 

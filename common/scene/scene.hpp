@@ -69,6 +69,9 @@ struct Physics {
   float viscosity = 0.02f;
   /// XSPH velocity smoothing epsilon (Monaghan 1989); 0 switches it off.
   float xsph = 0.0f;
+  /// Kinematic viscosity nu, m^2/s, of the DFSPH solver's explicit viscosity (the WCSPH solver
+  /// uses the artificial `viscosity` alpha instead); 0 switches it off.
+  float kinematic_viscosity = 0.0f;
   friend bool operator==(const Physics&, const Physics&) = default;
 };
 
@@ -89,6 +92,40 @@ struct TimeStepping {
   /// Safety clamp on particle speed, m/s; 0 means the speed of sound.
   float speed_limit = 0.0f;
   friend bool operator==(const TimeStepping&, const TimeStepping&) = default;
+};
+
+/// Which pressure solver steps the fluid.
+enum class SolverKind {
+  /// Weakly compressible SPH (Becker & Teschner 2007): explicit, the step set by a speed of sound.
+  Wcsph,
+  /// Divergence-free SPH (Bender & Koschier 2015/2017): implicit pressure, the step set by the
+  /// flow speed (CFL on the particle diameter).
+  Dfsph,
+};
+
+/// The settings of the DFSPH solver (`"dfsph"` object): its CFL step, error targets and
+/// iteration limits.
+struct DfsphSettings {
+  /// dt = cfl_number x particle spacing / v_max, within [min_time_step, max_time_step].
+  float cfl_number = 0.4f;
+  /// Smallest substep, s (a frame then needs at most (1 / frame_rate) / min_time_step steps).
+  float min_time_step = 1.0e-4f;
+  /// Largest substep, s; 0 means one output interval.
+  float max_time_step = 0.005f;
+  /// Target of the constant-density solve: mean compression max(rho*/rho0 - 1, 0), percent.
+  float max_density_error = 0.01f;
+  /// Target of the divergence solve, percent: the mean compression the remaining divergence
+  /// would cause over one step, dt max(D(rho/rho0)/Dt, 0) (SPlisHSPlasH's measure of its
+  /// "maxErrorV"; 0.1 % per step).
+  float max_divergence_error = 0.1f;
+  /// Iteration bounds of the density solve (the divergence solve runs at least one).
+  std::size_t min_iterations = 2;
+  std::size_t max_iterations = 100;
+  /// Runs the divergence solve after every position update (off: constant density only).
+  bool divergence_solve = true;
+  /// Starts each solve from a part of the previous step's pressure (warm start).
+  bool warm_start = true;
+  friend bool operator==(const DfsphSettings&, const DfsphSettings&) = default;
 };
 
 /// How viewers should draw the particles as metaballs.
@@ -114,7 +151,11 @@ struct Scene {
   std::vector<ExplicitParticle> particles;
   Physics physics;
   Boundary boundary;
+  SolverKind solver = SolverKind::Wcsph;
+  /// WCSPH's time step (ignored by DFSPH).
   TimeStepping time_stepping;
+  /// DFSPH's time step, error targets and iteration limits (ignored by WCSPH).
+  DfsphSettings dfsph;
   /// Output frames per simulated second, Hz.
   float frame_rate = 60.0f;
   RenderHints render;

@@ -23,6 +23,22 @@ float FluidParameters::lattice_particle_mass(float rest_density, float spacing,
   return static_cast<float>(rest_density / sum);
 }
 
+float FluidParameters::lattice_particle_mass_cubic(float rest_density, float spacing,
+                                                   float support_radius) {
+  const Kernels kernels(support_radius);
+  const int n = static_cast<int>(std::ceil(support_radius / spacing));
+  double sum = 0.0;
+  for (int k = -n; k <= n; ++k)
+    for (int j = -n; j <= n; ++j)
+      for (int i = -n; i <= n; ++i) {
+        const float dx = static_cast<float>(i) * spacing;
+        const float dy = static_cast<float>(j) * spacing;
+        const float dz = static_cast<float>(k) * spacing;
+        sum += kernels.cubic(std::sqrt(dx * dx + dy * dy + dz * dz));
+      }
+  return static_cast<float>(rest_density / sum);
+}
+
 float FluidParameters::lattice_gradient_correction(float spacing, float support_radius) {
   const Kernels kernels(support_radius);
   const int n = static_cast<int>(std::ceil(support_radius / spacing));
@@ -98,6 +114,23 @@ FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
   p.boundary_model = scene.boundary.model;
   p.restitution = scene.boundary.restitution;
   p.friction = scene.boundary.friction;
+  p.solver = scene.solver;
+  if (p.solver == scene::SolverKind::Dfsph) {
+    p.particle_mass = lattice_particle_mass_cubic(p.rest_density, p.particle_spacing, p.support_radius);
+    p.pressure_gradient_correction = 1.0f;
+  }
+  const scene::DfsphSettings& d = scene.dfsph;
+  p.dfsph_cfl = d.cfl_number;
+  p.dfsph_min_time_step = d.min_time_step;
+  p.dfsph_max_time_step = d.max_time_step > 0 ? std::min(d.max_time_step, frame_interval) : frame_interval;
+  p.dfsph_min_time_step = std::min(p.dfsph_min_time_step, p.dfsph_max_time_step);
+  p.max_density_error = d.max_density_error * 0.01f;
+  p.max_divergence_error = d.max_divergence_error * 0.01f;
+  p.min_iterations = static_cast<int>(d.min_iterations);
+  p.max_iterations = static_cast<int>(d.max_iterations);
+  p.divergence_solve = d.divergence_solve;
+  p.warm_start = d.warm_start;
+  p.kinematic_viscosity = scene.physics.kinematic_viscosity;
   return p;
 }
 

@@ -43,6 +43,24 @@ struct FluidParameters {
   float friction = 0.0f;
   float frame_rate = 60.0f;
 
+  /// Which solver steps the fluid; DFSPH uses the cubic spline for density and gradients, so its
+  /// particle mass is the cubic-spline lattice mass.
+  scene::SolverKind solver = scene::SolverKind::Wcsph;
+  /// DFSPH: dt = dfsph_cfl dx / v_max within [dfsph_min_time_step, dfsph_max_time_step].
+  float dfsph_cfl = 0.4f;
+  float dfsph_min_time_step = 1.0e-4f;
+  float dfsph_max_time_step = 0.005f;
+  /// DFSPH targets as fractions: mean max(rho*/rho0 - 1, 0), and the mean compression the
+  /// remaining divergence causes over one step, dt max(D(rho/rho0)/Dt, 0).
+  float max_density_error = 1.0e-4f;
+  float max_divergence_error = 1.0e-3f;
+  int min_iterations = 2;
+  int max_iterations = 100;
+  bool divergence_solve = true;
+  bool warm_start = true;
+  /// DFSPH's kinematic viscosity nu (m^2/s).
+  float kinematic_viscosity = 0.0f;
+
   /// Derives every number from the scene; `initial_positions` and `initial_velocities` give the
   /// fluid height and initial speeds for the default speed of sound (10 x sqrt(2 g H)).
   static FluidParameters from_scene(const scene::Scene& scene,
@@ -51,6 +69,9 @@ struct FluidParameters {
 
   /// rho0 / sum of poly6 over a cubic lattice of `spacing` around one particle (itself included).
   static float lattice_particle_mass(float rest_density, float spacing, float support_radius);
+
+  /// rho0 / sum of the cubic spline over a cubic lattice of `spacing` (itself included).
+  static float lattice_particle_mass_cubic(float rest_density, float spacing, float support_radius);
 
   /// 1 / kappa on a cubic lattice of `spacing` (see pressure_gradient_correction).
   static float lattice_gradient_correction(float spacing, float support_radius);

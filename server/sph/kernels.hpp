@@ -21,7 +21,11 @@ class Kernels {
         spiky_norm_(static_cast<float>(15.0 / (std::numbers::pi * pow6(support_radius)))),
         spiky_gradient_norm_(static_cast<float>(-45.0 / (std::numbers::pi * pow6(support_radius)))),
         viscosity_laplacian_norm_(
-            static_cast<float>(45.0 / (std::numbers::pi * pow6(support_radius)))) {}
+            static_cast<float>(45.0 / (std::numbers::pi * pow6(support_radius)))),
+        cubic_norm_(static_cast<float>(8.0 / (std::numbers::pi * support_radius * support_radius *
+                                              support_radius))),
+        cubic_gradient_norm_(static_cast<float>(
+            48.0 / (std::numbers::pi * support_radius * support_radius * support_radius))) {}
 
   /// The support radius h.
   [[nodiscard]] float support_radius() const { return h_; }
@@ -59,9 +63,32 @@ class Kernels {
     return viscosity_laplacian_norm_ * (h_ - r);
   }
 
+  /// The cubic spline (Monaghan & Lattanzio 1985) with support h, as DFSPH uses it (Bender &
+  /// Koschier 2017): with q = r / h, W = 8 / (pi h^3) (6 q^3 - 6 q^2 + 1) for q <= 1/2 and
+  /// 16 / (pi h^3) (1 - q)^3 for 1/2 < q < 1. One kernel for density and its gradient, so that the
+  /// solver's predicted density change is the change of the density it then measures.
+  [[nodiscard]] float cubic(float r) const {
+    const float q = r / h_;
+    if (!(q < 1.0f)) return 0.0f;
+    if (q <= 0.5f) return cubic_norm_ * (6.0f * q * q * (q - 1.0f) + 1.0f);
+    const float d = 1.0f - q;
+    return cubic_norm_ * 2.0f * d * d * d;
+  }
+  /// grad W_cubic = factor * (x_i - x_j): 48 / (pi h^3) q (3 q - 2) / (r h) for q <= 1/2 and
+  /// -48 / (pi h^3) (1 - q)^2 / (r h) beyond; 0 at r = 0.
+  [[nodiscard]] float cubic_gradient_factor(float r) const {
+    const float q = r / h_;
+    if (!(q < 1.0f) || !(r > 0.0f)) return 0.0f;
+    if (q <= 0.5f) return cubic_gradient_norm_ * (3.0f * q - 2.0f) / h2_;
+    const float d = 1.0f - q;
+    return -cubic_gradient_norm_ * d * d / (r * h_);
+  }
+
   /// The raw constants, for hot loops that inline the formulas above.
   [[nodiscard]] float poly6_norm() const { return poly6_norm_; }
   [[nodiscard]] float spiky_gradient_norm() const { return spiky_gradient_norm_; }
+  [[nodiscard]] float cubic_norm() const { return cubic_norm_; }
+  [[nodiscard]] float cubic_gradient_norm() const { return cubic_gradient_norm_; }
 
  private:
   static double pow6(double h) { return h * h * h * h * h * h; }
@@ -69,7 +96,7 @@ class Kernels {
 
   float h_, h2_;
   float poly6_norm_, poly6_gradient_norm_, spiky_norm_, spiky_gradient_norm_,
-      viscosity_laplacian_norm_;
+      viscosity_laplacian_norm_, cubic_norm_, cubic_gradient_norm_;
 };
 
 }  // namespace fluidcast::sph

@@ -16,7 +16,8 @@ void ParticleSet::permute(std::span<const std::uint32_t> order) {
   assert(order.size() == size());
   const auto count = static_cast<std::int64_t>(order.size());
   scratch_.resize(order.size());
-  for (auto* a : {&x, &y, &z, &vx, &vy, &vz}) {
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &kappa_density, &kappa_divergence}) {
+    if (a->size() != order.size()) continue;
     const float* source = a->data();
     float* target = scratch_.data();
 #pragma omp parallel for schedule(static) if(count > kParallelStreamingLoop)
@@ -33,7 +34,7 @@ void ParticleSet::permute(std::span<const std::uint32_t> order) {
 std::size_t ParticleSet::bytes() const {
   std::size_t floats = scratch_.capacity();
   for (const auto* a : {&x, &y, &z, &vx, &vy, &vz, &density, &pressure, &pressure_term, &ax, &ay, &az, &xsph_x,
-                        &xsph_y, &xsph_z})
+                        &xsph_y, &xsph_z, &kappa_density, &kappa_divergence})
     floats += a->capacity();
   return floats * sizeof(float) +
          (id.capacity() + scratch_ids_.capacity() + neighbour_word_offset.capacity()) * sizeof(std::uint32_t) +

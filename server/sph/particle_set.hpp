@@ -29,6 +29,9 @@ struct ParticleSet {
   /// the 216 distances, or 4 bytes per stored neighbour index.
   std::vector<std::uint32_t> neighbour_word_offset;
   std::vector<std::uint64_t> neighbour_words;
+  /// DFSPH: the pressure k (m^2/s^2) each solve applied in the last step (density, divergence),
+  /// the next step's warm start; empty with WCSPH. Permuted with the state.
+  std::vector<float> kappa_density, kappa_divergence;
 
   /// Number of particles.
   [[nodiscard]] std::size_t size() const { return x.size(); }

@@ -47,6 +47,9 @@ Solver::Solver(const scene::Scene& scene, int threads)
     : initial_(scene::generate_particles(scene)),
       boundary_(boundary_for(parameters_for(scene, initial_))),
       step_(parameters_for(scene, initial_), boundary_.get()),
+      dfsph_(step_.parameters().solver == scene::SolverKind::Dfsph
+                 ? std::make_unique<DfsphStep>(step_.parameters(), boundary_.get())
+                 : nullptr),
       grid_(grid_bounds(step_.parameters()), step_.parameters().support_radius),
       threads_(threads) {
   load_initial_state();
@@ -55,6 +58,8 @@ Solver::Solver(const scene::Scene& scene, int threads)
 void Solver::load_initial_state() {
   const std::size_t n = initial_.positions.size();
   particles_.resize(n, step_.parameters().xsph_epsilon > 0.0f);
+  particles_.kappa_density.assign(dfsph_ ? n : 0, 0.0f);
+  particles_.kappa_divergence.assign(dfsph_ ? n : 0, 0.0f);
   for (std::size_t i = 0; i < n; ++i) {
     particles_.x[i] = initial_.positions[i].x;
     particles_.y[i] = initial_.positions[i].y;
@@ -68,6 +73,7 @@ void Solver::load_initial_state() {
   frame_index_ = 0;
   evaluated_ = false;
   stats_ = {};
+  totals_ = {};
   with_threads(threads_, [&] { evaluate(); });
 }
 
@@ -75,19 +81,59 @@ void Solver::reset() { load_initial_state(); }
 
 void Solver::evaluate() {
   step_.sort_by_cell(particles_, grid_);
-  step_.compute_density(particles_, grid_);
-  step_.compute_forces(particles_, grid_);
+  if (dfsph_) {
+    dfsph_->update_neighbours(particles_, grid_);
+  } else {
+    step_.compute_density(particles_, grid_);
+    step_.compute_forces(particles_, grid_);
+  }
   evaluated_ = true;
 }
 
+double Solver::choose_dt(double remaining) const {
+  if (dfsph_) return dfsph_->time_step(particles_, remaining);
+  return step_.time_step(step_.extremes(particles_), remaining);
+}
+
+void Solver::dfsph_substep(float dt, FrameStats& stats) {
+  dfsph_->apply_non_pressure_forces(particles_, dt);
+  const SolveResult density = dfsph_->solve_density(particles_, dt);
+  dfsph_->advect(particles_, dt);
+  step_.sort_by_cell(particles_, grid_);
+  dfsph_->update_neighbours(particles_, grid_);
+  const SolveResult divergence = dfsph_->solve_divergence(particles_, dt);
+  stats.density_iterations += density.iterations;
+  stats.divergence_iterations += divergence.iterations;
+  stats.max_density_iterations = std::max(stats.max_density_iterations, density.iterations);
+  stats.max_divergence_iterations = std::max(stats.max_divergence_iterations, divergence.iterations);
+  // Summed here, divided by the substeps at the end of the frame.
+  stats.density_error += density.error;
+  stats.divergence_error += divergence.error;
+  const int unconverged = (density.converged ? 0 : 1) + (divergence.converged ? 0 : 1);
+  stats.unconverged_solves += unconverged;
+  totals_.density_iterations += static_cast<std::uint64_t>(density.iterations);
+  totals_.divergence_iterations += static_cast<std::uint64_t>(divergence.iterations);
+  totals_.unconverged_solves += static_cast<std::uint64_t>(unconverged);
+  totals_.positions_clamped = dfsph_->positions_clamped();
+}
+
+void Solver::substep(double dt, FrameStats& stats) {
+  if (dfsph_) {
+    dfsph_substep(static_cast<float>(dt), stats);
+  } else {
+    step_.integrate(particles_, static_cast<float>(dt));
+    evaluate();
+  }
+  ++totals_.substeps;
+}
+
 void Solver::advance_substep(double max_dt) {
+  FrameStats stats;
   with_threads(threads_, [&] {
     if (!evaluated_) evaluate();
-    const MotionExtremes e = step_.extremes(particles_);
-    const double dt = step_.time_step(e, max_dt);
-    step_.integrate(particles_, static_cast<float>(dt));
+    const double dt = choose_dt(max_dt);
+    substep(dt, stats);
     time_ += dt;
-    evaluate();
   });
 }
 
@@ -98,11 +144,9 @@ void Solver::advance_frame() {
   stats.min_dt = 1e30;
   with_threads(threads_, [&] {
     while (time_ < frame_end) {
-      const MotionExtremes e = step_.extremes(particles_);
-      const double dt = step_.time_step(e, frame_end - time_);
-      step_.integrate(particles_, static_cast<float>(dt));
+      const double dt = choose_dt(frame_end - time_);
+      substep(dt, stats);
       time_ = (frame_end - time_ <= dt) ? frame_end : time_ + dt;
-      evaluate();
       ++stats.substeps;
       stats.min_dt = std::min(stats.min_dt, dt);
       stats.max_dt = std::max(stats.max_dt, dt);
@@ -116,6 +160,15 @@ void Solver::advance_frame() {
       max_density = std::max(max_density, particles_.density[static_cast<std::size_t>(i)]);
     stats.max_density_ratio = max_density / step_.parameters().rest_density;
   });
+  // In particle order on one thread: the same sum for any thread count.
+  const double rho0 = step_.parameters().rest_density;
+  double compression = 0;
+  for (const float rho : particles_.density) compression += std::max(0.0, rho / rho0 - 1.0);
+  stats.mean_compression = particles_.size() > 0 ? compression / static_cast<double>(particles_.size()) : 0;
+  if (stats.substeps > 0) {
+    stats.density_error /= stats.substeps;
+    stats.divergence_error /= stats.substeps;
+  }
   if (stats.substeps == 0) stats.min_dt = 0;
   stats_ = stats;
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// The SPH solver the server drives: a scene's fluid stepped with weakly compressible SPH
-/// (Becker & Teschner 2007, see wcsph_step.hpp) in adaptive substeps up to each output time.
+/// (Becker & Teschner 2007, see wcsph_step.hpp) or divergence-free SPH (Bender & Koschier 2015,
+/// see dfsph_step.hpp), as the scene's "solver" says, in adaptive substeps up to each output time.
 /// Pure library: no I/O, no logging, no globals. Bit-identical results for any thread count.
 
 #include <cstddef>
@@ -12,6 +13,7 @@
 
 #include "scene/scene.hpp"
 #include "sph/boundary_particles.hpp"
+#include "sph/dfsph_step.hpp"
 #include "sph/fluid_parameters.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particle_set.hpp"
@@ -59,8 +61,29 @@ class Solver {
     double min_dt = 0, max_dt = 0;
     double max_speed = 0;
     double max_density_ratio = 0;
+    /// Mean over fluid particles of max(rho / rho0 - 1, 0) at the end of the frame.
+    double mean_compression = 0;
+    /// DFSPH (zero with WCSPH): iterations of the density and divergence solves summed over the
+    /// frame's substeps, the largest of one solve, the mean error each solve reached (fraction;
+    /// 1/s), and the solves that stopped at the iteration limit above their target.
+    int density_iterations = 0, divergence_iterations = 0;
+    int max_density_iterations = 0, max_divergence_iterations = 0;
+    double density_error = 0, divergence_error = 0;
+    int unconverged_solves = 0;
   };
   [[nodiscard]] const FrameStats& last_frame_stats() const { return stats_; }
+
+  /// Counts since the start (or the last reset()).
+  struct Totals {
+    std::uint64_t substeps = 0;
+    std::uint64_t density_iterations = 0, divergence_iterations = 0;
+    std::uint64_t unconverged_solves = 0;
+    /// Positions the bouncing box put back into the domain (DFSPH).
+    std::uint64_t positions_clamped = 0;
+  };
+  [[nodiscard]] const Totals& totals() const { return totals_; }
+  /// Which solver steps this scene.
+  [[nodiscard]] scene::SolverKind solver_kind() const { return step_.parameters().solver; }
 
   /// The derived numbers (mass, speed of sound, ...).
   [[nodiscard]] const FluidParameters& parameters() const { return step_.parameters(); }
@@ -77,10 +100,16 @@ class Solver {
   void load_initial_state();
   /// Sort, density and forces at the current state (accelerations ready for the next dt).
   void evaluate();
+  /// One substep of `dt` (the solver's own choice) and its statistics.
+  void substep(double dt, FrameStats& stats);
+  /// DFSPH's substep: non-pressure forces, density solve, advection, neighbours, divergence solve.
+  void dfsph_substep(float dt, FrameStats& stats);
+  [[nodiscard]] double choose_dt(double remaining) const;
 
   scene::InitialParticles initial_;
   std::unique_ptr<BoundaryParticles> boundary_;
   WcsphStep step_;
+  std::unique_ptr<DfsphStep> dfsph_;
   NeighbourGrid grid_;
   ParticleSet particles_;
   int threads_;
@@ -88,6 +117,7 @@ class Solver {
   std::uint64_t frame_index_ = 0;
   bool evaluated_ = false;
   FrameStats stats_;
+  Totals totals_;
 };
 
 }  // namespace fluidcast::sph

@@ -1,0 +1,671 @@
+#include "sph/dfsph_step.hpp"
+
+#include "sph/parallel_thresholds.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+namespace fluidcast::sph {
+
+namespace {
+using Index = std::int64_t;
+inline std::size_t at(Index i) { return static_cast<std::size_t>(i); }
+
+/// Particles per block of the deterministic error sums (and per task of the residual loops).
+constexpr std::size_t kBlock = 512;
+/// Share of the previous step's pressure each solve starts from (Bender & Koschier 2017 warm-start
+/// both solvers). The density solve's pressure is mostly the hydrostatic field, the same from step
+/// to step, which a Jacobi solve would otherwise rebuild over ~depth^2 iterations; the divergence
+/// solve's changes sign between steps, so it starts from half (as SPlisHSPlasH does).
+constexpr float kDensityWarmStart = 1.0f;
+constexpr float kDivergenceWarmStart = 0.5f;
+/// Share of a Jacobi step taken when it lowers a pressure (see compute_residual).
+constexpr float kLowering = 0.25f;
+/// Below this share of a full interior neighbourhood a particle is taken to be at the free
+/// surface, where the divergence solve leaves it alone (20 of ~33 at h = 2 dx, as SPlisHSPlasH).
+constexpr double kSurfaceNeighbourShare = 0.6;
+
+/// Lattice points within `support` of one lattice point (itself included).
+std::uint32_t lattice_neighbours(float spacing, float support) {
+  const int n = static_cast<int>(std::ceil(support / spacing));
+  std::uint32_t count = 0;
+  for (int k = -n; k <= n; ++k)
+    for (int j = -n; j <= n; ++j)
+      for (int i = -n; i <= n; ++i) {
+        const float r2 = spacing * spacing * static_cast<float>(i * i + j * j + k * k);
+        if (r2 < support * support) ++count;
+      }
+  return count;
+}
+}  // namespace
+
+DfsphStep::DfsphStep(const FluidParameters& parameters, const BoundaryParticles* boundary)
+    : parameters_(parameters),
+      kernels_(parameters.support_radius),
+      boundary_(boundary),
+      volume_(parameters.particle_mass / parameters.rest_density),
+      surface_neighbours_(static_cast<std::uint32_t>(
+          kSurfaceNeighbourShare *
+          lattice_neighbours(parameters.particle_spacing, parameters.support_radius))) {
+  if (boundary_ == nullptr) return;
+  // Each wall particle's density from the other wall particles: constant, computed once.
+  const std::size_t m = boundary_->size();
+  wall_self_density_.assign(m, 0.0f);
+  const float* bx = boundary_->x().data();
+  const float* by = boundary_->y().data();
+  const float* bz = boundary_->z().data();
+  const float h2 = kernels_.support_radius_squared();
+  for (std::size_t b = 0; b < m; ++b) {
+    float rho = 0.0f;
+    boundary_->grid().for_each_candidate_range(bx[b], by[b], bz[b], [&](std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t c = begin; c < end; ++c) {
+        const float dx = bx[b] - bx[c], dy = by[b] - by[c], dz = bz[b] - bz[c];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        if (r2 < h2) rho += volume_ * kernels_.cubic(std::sqrt(r2));
+      }
+    });
+    wall_self_density_[b] = rho;
+  }
+  wall_density_.assign(m, 0.0f);
+  wall_alpha_.assign(m, 0.0f);
+  // sum_i |V grad W_ib|^2 of a first-layer wall particle under a fluid lattice half-space.
+  double s2 = 0.0;
+  const float dx = parameters_.particle_spacing;
+  const int reach = static_cast<int>(std::ceil(parameters_.support_radius / dx));
+  for (int k = -reach; k <= reach; ++k)
+    for (int j = 0; j <= reach; ++j)
+      for (int i = -reach; i <= reach; ++i) {
+        const float ox = dx * static_cast<float>(i), oy = dx * (static_cast<float>(j) + 1.0f),
+                    oz = dx * static_cast<float>(k);
+        const float r = std::sqrt(ox * ox + oy * oy + oz * oz);
+        const double f = volume_ * kernels_.cubic_gradient_factor(r);
+        s2 += f * f * r * r;
+      }
+  wall_alpha_floor_ = static_cast<float>(s2);
+  wall_kappa_density_.assign(m, 0.0f);
+  wall_kappa_divergence_.assign(m, 0.0f);
+  wall_k_.assign(m, 0.0f);
+  wall_pair_start_.assign(m + 1, 0);
+  wall_cursor_.assign(m, 0);
+}
+
+namespace {
+
+/// Squared distances from (xi, yi, zi) to the candidates of the grid ranges around it, compacted
+/// to those inside the support (r^2 < h^2): their slots in `slot`, r^2 in `r2`; returns the count.
+/// Candidates are visited in the grid's fixed range order.
+template <class Grid>
+std::size_t inside_candidates(const Grid& grid, const float* px, const float* py, const float* pz,
+                              float xi, float yi, float zi, float h2, std::vector<float>& r2,
+                              std::vector<std::uint32_t>& slot) {
+  std::size_t count = 0;
+  grid.for_each_candidate_range(xi, yi, zi, [&](std::uint32_t b, std::uint32_t e) {
+    if (r2.size() < count + (e - b)) {
+      r2.resize(2 * (count + (e - b)) + 64);
+      slot.resize(r2.size());
+    }
+    float* out = r2.data() + count;
+    std::uint32_t* index = slot.data() + count;
+    std::size_t kept = 0;
+    // Written unconditionally, advanced only when inside: no branch to mispredict.
+    for (std::uint32_t j = b; j < e; ++j) {
+      const float dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
+      const float d2 = dx * dx + dy * dy + dz * dz;
+      out[kept] = d2;
+      index[kept] = j;
+      kept += d2 < h2 ? 1 : 0;
+    }
+    count += kept;
+  });
+  return count;
+}
+
+/// The cubic spline (times V) and its gradient factor (times V) for `count` squared distances,
+/// without branches so that the loop vectorises; r = 0 gets a zero gradient factor.
+void cubic_kernels(const float* r2, std::size_t count, float inv_h, float w_norm, float g_norm,
+                   float* w, float* f) {
+  const float inv_h2 = inv_h * inv_h;
+  for (std::size_t c = 0; c < count; ++c) {
+    const float r = std::sqrt(r2[c]);
+    const float q = r * inv_h;
+    const float d = 1.0f - q;
+    const float inner_w = 6.0f * q * q * (q - 1.0f) + 1.0f;
+    const float outer_w = 2.0f * d * d * d;
+    const float inner_f = (3.0f * q - 2.0f) * inv_h2;
+    const float outer_f = r > 0.0f ? -d * d * inv_h / r : 0.0f;
+    const bool inner = q <= 0.5f;
+    w[c] = w_norm * (inner ? inner_w : outer_w);
+    f[c] = g_norm * (inner ? inner_f : outer_f);
+  }
+}
+
+}  // namespace
+
+void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& grid) {
+  const std::size_t n = particles.size();
+  const float h2 = kernels_.support_radius_squared();
+  const float inv_h = 1.0f / kernels_.support_radius();
+  const float w_norm = kernels_.cubic_norm() * volume_;
+  const float g_norm = kernels_.cubic_gradient_norm() * volume_;
+  const float* px = particles.x.data();
+  const float* py = particles.y.data();
+  const float* pz = particles.z.data();
+  for (auto* a : {&density_, &alpha_, &k_}) a->resize(n);
+  neighbour_count_.resize(n);
+  offset_.resize(n + 1);
+  wall_offset_.resize(n + 1);
+  if (particles.kappa_density.size() != n) particles.kappa_density.assign(n, 0.0f);
+  if (particles.kappa_divergence.size() != n) particles.kappa_divergence.assign(n, 0.0f);
+  const bool parallel = static_cast<Index>(n) > kParallelNeighbourLoop;
+  thread_lists_.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
+  const float alpha_floor = 1e-6f / (parameters_.particle_spacing * parameters_.particle_spacing);
+
+#pragma omp parallel if (parallel)
+  {
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t begin = n * t / team, end = n * (t + 1) / team;
+    ThreadLists& lists = thread_lists_[t];
+    std::size_t length = 0, wall_length = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const float xi = px[i], yi = py[i], zi = pz[i];
+      const std::size_t inside = inside_candidates(grid, px, py, pz, xi, yi, zi, h2, lists.r2, lists.candidate);
+      if (lists.w.size() < inside) {
+        lists.w.resize(2 * inside);
+        lists.f.resize(2 * inside);
+      }
+      cubic_kernels(lists.r2.data(), inside, inv_h, w_norm, g_norm, lists.w.data(), lists.f.data());
+      if (lists.neighbour.size() < length + inside) {
+        const std::size_t capacity = 2 * (length + inside) + 1024;
+        lists.neighbour.resize(capacity);
+        lists.gx.resize(capacity);
+        lists.gy.resize(capacity);
+        lists.gz.resize(capacity);
+      }
+      float w_sum = 0.0f, sx = 0.0f, sy = 0.0f, sz = 0.0f, s2 = 0.0f;
+      std::uint32_t* out_j = lists.neighbour.data() + length;
+      float* out_x = lists.gx.data() + length;
+      float* out_y = lists.gy.data() + length;
+      float* out_z = lists.gz.data() + length;
+      std::uint32_t count = 0;
+      for (std::size_t c = 0; c < inside; ++c) {
+        w_sum += lists.w[c];
+        const std::uint32_t j = lists.candidate[c];
+        const float f = lists.f[c];
+        const float gx = f * (xi - px[j]), gy = f * (yi - py[j]), gz = f * (zi - pz[j]);
+        out_j[count] = j;
+        out_x[count] = gx;
+        out_y[count] = gy;
+        out_z[count] = gz;
+        // Itself (and a particle at the same point) carries no gradient and is not a neighbour.
+        const bool neighbour = j != i && lists.r2[c] > 0.0f;
+        count += neighbour ? 1 : 0;
+        sx += gx;
+        sy += gy;
+        sz += gz;
+        s2 += gx * gx + gy * gy + gz * gz;
+      }
+      length += count;
+      float bw = 0.0f;
+      std::uint32_t near = 0;
+      if (boundary_ != nullptr) {
+        const float* qx = boundary_->x().data();
+        const float* qy = boundary_->y().data();
+        const float* qz = boundary_->z().data();
+        near = static_cast<std::uint32_t>(inside_candidates(boundary_->grid(), qx, qy, qz, xi, yi, zi, h2,
+                                                            lists.r2, lists.candidate));
+        if (lists.w.size() < near) {
+          lists.w.resize(2 * near);
+          lists.f.resize(2 * near);
+        }
+        cubic_kernels(lists.r2.data(), near, inv_h, w_norm, g_norm, lists.w.data(), lists.f.data());
+        if (lists.wall.size() < wall_length + near) {
+          const std::size_t capacity = 2 * (wall_length + near) + 1024;
+          lists.wall.resize(capacity);
+          lists.wall_gx.resize(capacity);
+          lists.wall_gy.resize(capacity);
+          lists.wall_gz.resize(capacity);
+          lists.wall_w.resize(capacity);
+        }
+        for (std::size_t c = 0; c < near; ++c) {
+          const std::uint32_t b = lists.candidate[c];
+          const float f = lists.f[c];
+          const float gx = f * (xi - qx[b]), gy = f * (yi - qy[b]), gz = f * (zi - qz[b]);
+          bw += lists.w[c];
+          lists.wall[wall_length + c] = b;
+          lists.wall_gx[wall_length + c] = gx;
+          lists.wall_gy[wall_length + c] = gy;
+          lists.wall_gz[wall_length + c] = gz;
+          lists.wall_w[wall_length + c] = lists.w[c];
+          sx += gx;
+          sy += gy;
+          sz += gz;
+        }
+        wall_length += near;
+      }
+      const float rho = w_sum + bw;
+      density_[i] = rho;
+      particles.density[i] = rho * parameters_.rest_density;
+      neighbour_count_[i] = count + near;
+      const float denominator = sx * sx + sy * sy + sz * sz + s2;
+      alpha_[i] = denominator > alpha_floor ? 1.0f / denominator : 0.0f;
+      offset_[i + 1] = count;
+      wall_offset_[i + 1] = near;
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      offset_[0] = 0;
+      wall_offset_[0] = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        offset_[i + 1] += offset_[i];
+        wall_offset_[i + 1] += wall_offset_[i];
+      }
+      neighbour_.resize(offset_[n]);
+      grad_x_.resize(offset_[n]);
+      grad_y_.resize(offset_[n]);
+      grad_z_.resize(offset_[n]);
+      for (auto* a : {&wall_grad_x_, &wall_grad_y_, &wall_grad_z_, &wall_w_}) a->resize(wall_offset_[n]);
+      wall_neighbour_.resize(wall_offset_[n]);
+    }
+    const std::size_t first = offset_[begin];
+    if (length > 0) {
+      std::memcpy(neighbour_.data() + first, lists.neighbour.data(), length * sizeof(std::uint32_t));
+      std::memcpy(grad_x_.data() + first, lists.gx.data(), length * sizeof(float));
+      std::memcpy(grad_y_.data() + first, lists.gy.data(), length * sizeof(float));
+      std::memcpy(grad_z_.data() + first, lists.gz.data(), length * sizeof(float));
+    }
+    const std::size_t wall_first = wall_offset_[begin];
+    if (wall_length > 0) {
+      std::memcpy(wall_neighbour_.data() + wall_first, lists.wall.data(), wall_length * sizeof(std::uint32_t));
+      std::memcpy(wall_grad_x_.data() + wall_first, lists.wall_gx.data(), wall_length * sizeof(float));
+      std::memcpy(wall_grad_y_.data() + wall_first, lists.wall_gy.data(), wall_length * sizeof(float));
+      std::memcpy(wall_grad_z_.data() + wall_first, lists.wall_gz.data(), wall_length * sizeof(float));
+      std::memcpy(wall_w_.data() + wall_first, lists.wall_w.data(), wall_length * sizeof(float));
+    }
+  }
+  if (boundary_ != nullptr) update_walls(n);
+  // The particles' pressure p = k rho^2 / rho0 from the last density solve.
+  for (std::size_t i = 0; i < n; ++i)
+    particles.pressure[i] = particles.kappa_density[i] * density_[i] * density_[i] * parameters_.rest_density;
+}
+
+void DfsphStep::update_walls(std::size_t n) {
+  // The fluid-wall pairs by wall particle (a counting sort in fluid order: deterministic), the
+  // wall particles' densities and alphas, and the list of those next to the fluid.
+  const std::size_t m = boundary_->size();
+  const std::size_t pairs = wall_neighbour_.size();
+  std::fill(wall_pair_start_.begin(), wall_pair_start_.end(), 0u);
+  for (std::size_t p = 0; p < pairs; ++p) ++wall_pair_start_[wall_neighbour_[p] + 1];
+  for (std::size_t b = 0; b < m; ++b) wall_pair_start_[b + 1] += wall_pair_start_[b];
+  wall_fluid_.resize(pairs);
+  for (auto* a : {&wall_fluid_gx_, &wall_fluid_gy_, &wall_fluid_gz_}) a->resize(pairs);
+  std::copy(wall_pair_start_.begin(), wall_pair_start_.end() - 1, wall_cursor_.begin());
+  wall_active_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) {
+      const std::uint32_t b = wall_neighbour_[p];
+      const std::uint32_t slot = wall_cursor_[b]++;
+      wall_fluid_[slot] = static_cast<std::uint32_t>(i);
+      wall_fluid_gx_[slot] = wall_grad_x_[p];
+      wall_fluid_gy_[slot] = wall_grad_y_[p];
+      wall_fluid_gz_[slot] = wall_grad_z_[p];
+    }
+  }
+  // Densities: the constant wall part plus each fluid neighbour's W (the same pairs).
+  for (std::size_t b = 0; b < m; ++b) wall_density_[b] = wall_self_density_[b];
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) wall_density_[wall_neighbour_[p]] += wall_w_[p];
+  for (std::size_t b = 0; b < m; ++b) {
+    const std::uint32_t first = wall_pair_start_[b], last = wall_pair_start_[b + 1];
+    if (first == last) {
+      // No fluid near: its pressure is released (the next contact starts from zero).
+      wall_kappa_density_[b] = 0.0f;
+      wall_kappa_divergence_[b] = 0.0f;
+      wall_k_[b] = 0.0f;
+      continue;
+    }
+    float s2 = 0.0f;
+    for (std::uint32_t p = first; p < last; ++p)
+      s2 += wall_fluid_gx_[p] * wall_fluid_gx_[p] + wall_fluid_gy_[p] * wall_fluid_gy_[p] +
+            wall_fluid_gz_[p] * wall_fluid_gz_[p];
+    // A wall particle that the fluid barely reaches has a tiny diagonal, and a full Jacobi step on
+    // it would throw the few fluid particles it touches: its step is limited to that of a wall
+    // particle under a full fluid half-space.
+    wall_alpha_[b] = 1.0f / std::max(s2, wall_alpha_floor_);
+    wall_active_.push_back(static_cast<std::uint32_t>(b));
+  }
+}
+
+double DfsphStep::time_step(const ParticleSet& particles, double remaining) const {
+  float max_v2 = 0.0f;
+  const Index n = static_cast<Index>(particles.size());
+#pragma omp parallel for schedule(static) reduction(max : max_v2) if (n > kParallelStreamingLoop)
+  for (Index ii = 0; ii < n; ++ii) {
+    const std::size_t i = at(ii);
+    max_v2 = std::max(max_v2, particles.vx[i] * particles.vx[i] + particles.vy[i] * particles.vy[i] +
+                                  particles.vz[i] * particles.vz[i]);
+  }
+  const double v = std::sqrt(static_cast<double>(max_v2));
+  double dt = parameters_.dfsph_max_time_step;
+  if (v > 0 && std::isfinite(v)) dt = std::min(dt, parameters_.dfsph_cfl * parameters_.particle_spacing / v);
+  dt = std::max(dt, static_cast<double>(parameters_.dfsph_min_time_step));
+  if (dt >= remaining) return remaining;
+  if (2.0 * dt > remaining) return 0.5 * remaining;
+  return dt;
+}
+
+void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
+  const Vec3f g = parameters_.gravity;
+  const float nu = parameters_.kinematic_viscosity;
+  const float xsph = parameters_.xsph_epsilon;
+  const Index n = static_cast<Index>(particles.size());
+  if (nu > 0.0f || xsph > 0.0f) {
+    const float h = kernels_.support_radius();
+    const float eta2 = 0.01f * h * h;
+    // Viscosity after Monaghan 2005 / Morris et al. 1997 (SPlisHSPlasH's "standard" one):
+    // a_i = 2 (d + 2) nu sum_j V / rho^_ij (v_ij . x_ij) / (r^2 + 0.01 h^2) grad W_ij; XSPH as a
+    // velocity correction eps sum_j V / rho^_ij (v_j - v_i) W_ij, rho^_ij the pair's mean.
+    const float viscosity = 10.0f * nu;
+    const float xsph_factor = xsph * volume_;
+    const float* px = particles.x.data();
+    const float* py = particles.y.data();
+    const float* pz = particles.z.data();
+    const float* vx = particles.vx.data();
+    const float* vy = particles.vy.data();
+    const float* vz = particles.vz.data();
+#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
+    for (Index ii = 0; ii < n; ++ii) {
+      const std::size_t i = at(ii);
+      float ax = 0.0f, ay = 0.0f, az = 0.0f, cx = 0.0f, cy = 0.0f, cz = 0.0f;
+      for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
+        const std::uint32_t j = neighbour_[p];
+        const float dx = px[i] - px[j], dy = py[i] - py[j], dz = pz[i] - pz[j];
+        const float dvx = vx[i] - vx[j], dvy = vy[i] - vy[j], dvz = vz[i] - vz[j];
+        const float r2 = dx * dx + dy * dy + dz * dz;
+        // 2 / (rho_i + rho_j) instead of 1 / rho_j: the pair terms stay antisymmetric, so
+        // viscosity and XSPH conserve momentum.
+        const float inv_rho = 2.0f / (density_[i] + density_[j]);
+        const float s = viscosity * inv_rho * (dvx * dx + dvy * dy + dvz * dz) / (r2 + eta2);
+        ax += s * grad_x_[p];
+        ay += s * grad_y_[p];
+        az += s * grad_z_[p];
+        if (xsph > 0.0f) {
+          const float w = xsph_factor * inv_rho * kernels_.cubic(std::sqrt(r2));
+          cx -= w * dvx;
+          cy -= w * dvy;
+          cz -= w * dvz;
+        }
+      }
+      particles.ax[i] = ax;
+      particles.ay[i] = ay;
+      particles.az[i] = az;
+      if (xsph > 0.0f) {
+        particles.xsph_x[i] = cx;
+        particles.xsph_y[i] = cy;
+        particles.xsph_z[i] = cz;
+      }
+    }
+  } else {
+    std::fill(particles.ax.begin(), particles.ax.end(), 0.0f);
+    std::fill(particles.ay.begin(), particles.ay.end(), 0.0f);
+    std::fill(particles.az.begin(), particles.az.end(), 0.0f);
+  }
+#pragma omp parallel for schedule(static) if (n > kParallelStreamingLoop)
+  for (Index ii = 0; ii < n; ++ii) {
+    const std::size_t i = at(ii);
+    particles.ax[i] += g.x;
+    particles.ay[i] += g.y;
+    particles.az[i] += g.z;
+    particles.vx[i] += dt * particles.ax[i] + (xsph > 0.0f ? particles.xsph_x[i] : 0.0f);
+    particles.vy[i] += dt * particles.ay[i] + (xsph > 0.0f ? particles.xsph_y[i] : 0.0f);
+    particles.vz[i] += dt * particles.az[i] + (xsph > 0.0f ? particles.xsph_z[i] : 0.0f);
+  }
+}
+
+double DfsphStep::compute_residual(const ParticleSet& particles, const std::vector<float>& kappa,
+                                   const std::vector<float>& wall_kappa, float dt, bool divergence) {
+  const std::size_t n = particles.size();
+  const float* vx = particles.vx.data();
+  const float* vy = particles.vy.data();
+  const float* vz = particles.vz.data();
+  const auto blocks = static_cast<Index>((n + kBlock - 1) / kBlock);
+  block_sums_.resize(static_cast<std::size_t>(blocks));
+  const std::uint32_t surface = surface_neighbours_;
+  // k = residual alpha / dt^2 (density) or residual alpha / dt (divergence).
+  const float k_scale = divergence ? 1.0f / dt : 1.0f / (dt * dt);
+  // The divergence residual is reported as the compression it would cause over the step,
+  // dt D(rho/rho0)/Dt (SPlisHSPlasH's measure), so that both targets are fractions of rho0.
+  const float rate_to_error = divergence ? dt : 1.0f;
+  // The residual keeps its sign: where the pressure is positive, too little density lowers it
+  // again. The pressure itself is projected onto k >= 0 (projected Jacobi, the clamp IISPH puts
+  // on its pressure), so the solver never pulls (no tension at a free surface). Raising a
+  // pressure takes the full Jacobi step, lowering it a quarter: the iteration matrix has
+  // eigenvalues up to ~3 (measured: plain Jacobi at 0.7 diverges, at 0.6 converges), and the
+  // quarter step keeps the pair of steps contracting for eigenvalues up to 5.
+  const auto project = [](float total, float step, bool active) {
+    const float next = total + (step > 0.0f ? step : kLowering * step);
+    return active ? std::max(next, 0.0f) - total : -total;
+  };
+#pragma omp parallel for schedule(static) if (static_cast<Index>(n) > kParallelNeighbourLoop)
+  for (Index b = 0; b < blocks; ++b) {
+    double sum = 0.0;
+    const std::size_t end = std::min(n, (at(b) + 1) * kBlock);
+    for (std::size_t i = at(b) * kBlock; i < end; ++i) {
+      float s = 0.0f;
+      for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
+        const std::uint32_t j = neighbour_[p];
+        s += (vx[i] - vx[j]) * grad_x_[p] + (vy[i] - vy[j]) * grad_y_[p] + (vz[i] - vz[j]) * grad_z_[p];
+      }
+      for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p)
+        s += vx[i] * wall_grad_x_[p] + vy[i] * wall_grad_y_[p] + vz[i] * wall_grad_z_[p];
+      float e;
+      bool active = true;
+      if (divergence) {
+        e = s;
+        active = neighbour_count_[i] >= surface;
+      } else {
+        e = density_[i] + dt * s - 1.0f;
+      }
+      k_[i] = project(kappa[i], e * alpha_[i] * k_scale, active);
+      sum += active && e > 0.0f ? e * rate_to_error : 0.0f;
+    }
+    block_sums_[at(b)] = sum;
+  }
+  double total = 0.0;
+  for (const double s : block_sums_) total += s;
+  // The walls' constraints: rho_b* = rho_b + dt sum_i (0 - v_i) . grad W_bi = rho_b + dt sum_i
+  // v_i . V grad W_ib. Active for the divergence only where the fluid covers the particle
+  // (rho_b >= rho0), as the free-surface rule does for the fluid.
+  const auto walls = static_cast<Index>(wall_active_.size());
+  const auto wall_blocks = (walls + static_cast<Index>(kBlock) - 1) / static_cast<Index>(kBlock);
+  wall_block_sums_.resize(static_cast<std::size_t>(wall_blocks));
+#pragma omp parallel for schedule(static) if (walls > kParallelNeighbourLoop)
+  for (Index wb = 0; wb < wall_blocks; ++wb) {
+    double sum = 0.0;
+    const auto end = std::min(walls, (wb + 1) * static_cast<Index>(kBlock));
+    for (Index a = wb * static_cast<Index>(kBlock); a < end; ++a) {
+      const std::uint32_t b = wall_active_[at(a)];
+      float s = 0.0f;
+      for (std::uint32_t p = wall_pair_start_[b]; p < wall_pair_start_[b + 1]; ++p) {
+        const std::uint32_t i = wall_fluid_[p];
+        s += vx[i] * wall_fluid_gx_[p] + vy[i] * wall_fluid_gy_[p] + vz[i] * wall_fluid_gz_[p];
+      }
+      float e;
+      bool active = true;
+      if (divergence) {
+        e = s;
+        active = wall_density_[b] >= 1.0f;
+      } else {
+        e = wall_density_[b] + dt * s - 1.0f;
+      }
+      wall_k_[b] = project(wall_kappa[b], e * wall_alpha_[b] * k_scale, active);
+      sum += active && e > 0.0f ? e * rate_to_error : 0.0f;
+    }
+    wall_block_sums_[at(wb)] = sum;
+  }
+  for (const double s : wall_block_sums_) total += s;
+  return n > 0 ? total / static_cast<double>(n) : 0.0;
+}
+
+void DfsphStep::apply_pressure(ParticleSet& particles, const std::vector<float>& k,
+                               const std::vector<float>& wall_k, std::vector<float>* kappa,
+                               std::vector<float>* wall_kappa, float dt) {
+  const Index n = static_cast<Index>(particles.size());
+  const float* kk = k.data();
+  const float* wk = wall_k.data();
+#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
+  for (Index ii = 0; ii < n; ++ii) {
+    const std::size_t i = at(ii);
+    const float ki = kk[i];
+    float sx = 0.0f, sy = 0.0f, sz = 0.0f;
+    for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
+      const float s = ki + kk[neighbour_[p]];
+      sx += s * grad_x_[p];
+      sy += s * grad_y_[p];
+      sz += s * grad_z_[p];
+    }
+    for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) {
+      const float s = ki + wk[wall_neighbour_[p]];
+      sx += s * wall_grad_x_[p];
+      sy += s * wall_grad_y_[p];
+      sz += s * wall_grad_z_[p];
+    }
+    particles.vx[i] -= dt * sx;
+    particles.vy[i] -= dt * sy;
+    particles.vz[i] -= dt * sz;
+    if (kappa != nullptr) (*kappa)[i] += ki;
+  }
+  if (wall_kappa != nullptr)
+    for (const std::uint32_t b : wall_active_) (*wall_kappa)[b] += wk[b];
+}
+
+namespace {
+/// The iteration both solves share: warm start, then corrections until the mean residual is at
+/// most `target` after at least `min_iterations`, or `max_iterations` are spent. The pressures
+/// hold what was applied over the step (the next step's warm start); `residual` leaves the change
+/// of each particle's pressure that the next correction applies.
+template <class Scale, class Residual, class Apply>
+SolveResult iterate(float warm_start, double target, int min_iterations, int max_iterations,
+                    Scale&& scale, Residual&& residual, Apply&& apply) {
+  if (warm_start > 0.0f) {
+    scale(warm_start);
+    apply(false);
+  } else {
+    scale(0.0f);
+  }
+  SolveResult result;
+  result.error = residual();
+  while ((result.error > target || result.iterations < min_iterations) &&
+         result.iterations < max_iterations) {
+    apply(true);
+    result.error = residual();
+    ++result.iterations;
+  }
+  result.converged = result.error <= target;
+  return result;
+}
+}  // namespace
+
+SolveResult DfsphStep::solve(ParticleSet& particles, std::vector<float>& kappa, std::vector<float>& wall_kappa,
+                              float warm_start, double target, int min_iterations, float dt, bool divergence) {
+  return iterate(
+      parameters_.warm_start ? warm_start : 0.0f, target, min_iterations, parameters_.max_iterations,
+      [&](float share) {
+        for (float& k : kappa) k *= share;
+        for (float& k : wall_kappa) k *= share;
+      },
+      [&] { return compute_residual(particles, kappa, wall_kappa, dt, divergence); },
+      [&](bool increment) {
+        if (increment)
+          apply_pressure(particles, k_, wall_k_, &kappa, &wall_kappa, dt);
+        else
+          apply_pressure(particles, kappa, wall_kappa, nullptr, nullptr, dt);
+      });
+}
+
+SolveResult DfsphStep::solve_density(ParticleSet& particles, float dt) {
+  return solve(particles, particles.kappa_density, wall_kappa_density_, kDensityWarmStart,
+               parameters_.max_density_error, parameters_.min_iterations, dt, false);
+}
+
+SolveResult DfsphStep::solve_divergence(ParticleSet& particles, float dt) {
+  if (!parameters_.divergence_solve) return {};
+  return solve(particles, particles.kappa_divergence, wall_kappa_divergence_, kDivergenceWarmStart,
+               parameters_.max_divergence_error, 1, dt, true);
+}
+
+void DfsphStep::advect(ParticleSet& particles, float dt) {
+  const Box3f box = parameters_.domain;
+  const float restitution = parameters_.restitution;
+  const float keep_tangential = 1.0f - parameters_.friction;
+  const Index n = static_cast<Index>(particles.size());
+  std::uint64_t clamped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : clamped) if (n > kParallelStreamingLoop)
+  for (Index ii = 0; ii < n; ++ii) {
+    const std::size_t i = at(ii);
+    float v[3] = {particles.vx[i], particles.vy[i], particles.vz[i]};
+    float x[3] = {particles.x[i] + dt * v[0], particles.y[i] + dt * v[1], particles.z[i] + dt * v[2]};
+    const float lo[3] = {box.min.x, box.min.y, box.min.z};
+    const float hi[3] = {box.max.x, box.max.y, box.max.z};
+    bool hit = false;
+    int normal_axis[3] = {0, 0, 0};
+    for (int a = 0; a < 3; ++a) {
+      if (!(x[a] >= lo[a])) {  // NaN lands on the wall too
+        x[a] = lo[a];
+        if (!(v[a] >= 0.0f)) v[a] = -restitution * (std::isfinite(v[a]) ? v[a] : 0.0f);
+        hit = true;
+        normal_axis[a] = 1;
+      } else if (x[a] > hi[a]) {
+        x[a] = hi[a];
+        if (v[a] > 0.0f) v[a] = -restitution * v[a];
+        hit = true;
+        normal_axis[a] = 1;
+      }
+    }
+    if (hit) {
+      ++clamped;
+      if (keep_tangential < 1.0f)
+        for (int a = 0; a < 3; ++a)
+          if (normal_axis[a] == 0) v[a] *= keep_tangential;
+    }
+    particles.x[i] = x[0];
+    particles.y[i] = x[1];
+    particles.z[i] = x[2];
+    particles.vx[i] = v[0];
+    particles.vy[i] = v[1];
+    particles.vz[i] = v[2];
+  }
+  positions_clamped_ += clamped;
+}
+
+double DfsphStep::mean_compression() const {
+  double sum = 0.0;
+  for (const float rho : density_) sum += rho > 1.0f ? rho - 1.0f : 0.0f;
+  return density_.empty() ? 0.0 : sum / static_cast<double>(density_.size());
+}
+
+double DfsphStep::wall_compression() const {
+  double sum = 0.0;
+  for (const std::uint32_t b : wall_active_) sum += wall_density_[b] > 1.0f ? wall_density_[b] - 1.0f : 0.0f;
+  return wall_active_.empty() ? 0.0 : sum / static_cast<double>(wall_active_.size());
+}
+
+std::size_t DfsphStep::bytes() const {
+  std::size_t bytes = 0;
+  for (const auto* a : {&offset_, &neighbour_, &neighbour_count_, &wall_offset_, &wall_neighbour_,
+                        &wall_pair_start_, &wall_fluid_, &wall_cursor_, &wall_active_})
+    bytes += a->capacity() * sizeof(std::uint32_t);
+  for (const auto* a : {&grad_x_, &grad_y_, &grad_z_, &density_, &alpha_, &k_, &wall_grad_x_, &wall_grad_y_,
+                        &wall_grad_z_, &wall_w_, &wall_fluid_gx_, &wall_fluid_gy_, &wall_fluid_gz_,
+                        &wall_self_density_, &wall_density_, &wall_alpha_, &wall_kappa_density_,
+                        &wall_kappa_divergence_, &wall_k_})
+    bytes += a->capacity() * sizeof(float);
+  return bytes;
+}
+
+}  // namespace fluidcast::sph

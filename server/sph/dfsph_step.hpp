@@ -1,0 +1,148 @@
+#pragma once
+/// One substep of divergence-free SPH after Bender & Koschier 2015 ("Divergence-free smoothed
+/// particle hydrodynamics", SCA) and 2017 (IEEE TVCG 23(3)): the factor alpha_i per particle, a
+/// constant-density solve that corrects the predicted velocities before the position update and a
+/// divergence solve that makes the new velocity field divergence-free, both warm-started from the
+/// previous step, with a CFL step on the particle diameter.
+///
+/// Densities are kept relative to rho0 (rho^ = rho / rho0) and every sum is written with the
+/// particle volume V = m / rho0. A "pressure" k_i (m^2/s^2, p_i = k_i rho_i^2 / rho0) changes the
+/// velocities by dv_i = -dt (sum_j (k_i + k_j) V grad W_ij + k_i sum_b V_b grad W_ib). Solving
+/// particle by particle for the k_i that cancels its own compression (neighbours' k fixed) gives
+/// k_i = (rho^*_i - 1) alpha_i / dt^2 for the density and k_i = (D rho^_i / Dt) alpha_i / dt for the
+/// divergence, alpha_i = 1 / (|sum_j V grad W_ij + sum_b V_b grad W_ib|^2 + sum_j |V grad W_ij|^2).
+///
+/// Walls: the static boundary particles of the WCSPH solver (Akinci et al. 2012 sampling, the
+/// fluid lattice continued for ceil(h / dx) layers, volume V each). A wall particle b near the
+/// fluid gets a density constraint of its own, rho_b = rho0 (its density from the fluid and the
+/// other wall particles), and a pressure k_b >= 0 that pushes the fluid away from it: the fluid's
+/// velocity changes by -dt sum_b (k_i + k_b) V grad W_ib. Wall particles do not move, so the
+/// operator stays symmetric (J J^T, with J the constraints' velocity Jacobian) and the Jacobi
+/// iteration that solves it stays stable. Two simpler walls were measured and dropped
+/// (docs/performance/sph.md): the mirrored k_b = k_i once (Bender & Koschier 2017, SPlisHSPlasH)
+/// cannot hold a pressure on the layered lattice, whose gradient sum equals the missing fluid's
+/// (under a uniform pressure the first fluid layer is pushed into the wall, a resting column
+/// compresses at its floor and starts to churn); mirrored twice (the symmetric SPH force) makes
+/// the operator non-symmetric and the iteration diverged on a closed box.
+///
+/// Neighbour data are built once per step: each particle's fluid neighbours with V grad W_ij,
+/// and the iteration passes only gather. Every loop gathers per particle in a fixed neighbour
+/// order, and errors are summed in fixed blocks, so results are bit-identical for any thread count.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "sph/boundary_particles.hpp"
+#include "sph/fluid_parameters.hpp"
+#include "sph/kernels.hpp"
+#include "sph/neighbour_grid.hpp"
+#include "sph/particle_set.hpp"
+
+namespace fluidcast::sph {
+
+/// What one pressure solve did.
+struct SolveResult {
+  int iterations = 0;
+  /// The mean error the last iteration reached (fraction, or compression over one step for the divergence).
+  double error = 0;
+  /// False when the iteration limit stopped it above its target.
+  bool converged = true;
+};
+
+class DfsphStep {
+ public:
+  /// `boundary` may be null (bouncing box only); it must outlive the step.
+  DfsphStep(const FluidParameters& parameters, const BoundaryParticles* boundary);
+
+  /// Neighbour lists with V grad W_ij, the boundary sums, density and alpha at the current
+  /// positions; `particles` must be sorted by cell in `grid` (WcsphStep::sort_by_cell).
+  void update_neighbours(ParticleSet& particles, const NeighbourGrid& grid);
+  /// The CFL step dfsph_cfl dx / max |v| within [min, max] step, at most `remaining` and cut so
+  /// that no sliver of a step is left before the output time.
+  [[nodiscard]] double time_step(const ParticleSet& particles, double remaining) const;
+  /// v += dt (gravity + viscosity), then the XSPH correction, at the current neighbours.
+  void apply_non_pressure_forces(ParticleSet& particles, float dt);
+  /// Corrects the velocities so that the positions after dt have density rho0.
+  SolveResult solve_density(ParticleSet& particles, float dt);
+  /// x += dt v, the bouncing box as last guard (its hits are counted).
+  void advect(ParticleSet& particles, float dt);
+  /// Corrects the velocities at the new positions to a divergence-free field; `dt` is the step
+  /// just taken (it scales the warm start and the solver's k).
+  SolveResult solve_divergence(ParticleSet& particles, float dt);
+
+  /// Mean over fluid particles of max(rho / rho0 - 1, 0) at the last update_neighbours().
+  [[nodiscard]] double mean_compression() const;
+  /// Positions the bouncing box put back into the domain since the start.
+  [[nodiscard]] std::uint64_t positions_clamped() const { return positions_clamped_; }
+  /// Stored fluid neighbour pairs of the last update, and fluid-wall pairs.
+  [[nodiscard]] std::size_t pair_count() const { return neighbour_.size(); }
+  [[nodiscard]] std::size_t wall_pair_count() const { return wall_neighbour_.size(); }
+  /// Mean over the wall particles next to the fluid of max(rho_b / rho0 - 1, 0) at the last update.
+  [[nodiscard]] double wall_compression() const;
+  [[nodiscard]] const FluidParameters& parameters() const { return parameters_; }
+  /// Bytes of the per-step neighbour data.
+  [[nodiscard]] std::size_t bytes() const;
+
+ private:
+  /// Predicted compression (rho* - 1) or compression rate from the current velocities, into
+  /// its mean over the fluid (walls included, per fluid particle).
+  /// Also leaves in `k_` and `wall_k_` the projected pressure change max(kappa + w e alpha /
+  /// dt^n, 0) - kappa of every fluid and active wall particle.
+  double compute_residual(const ParticleSet& particles, const std::vector<float>& kappa,
+                          const std::vector<float>& wall_kappa, float dt, bool divergence);
+  /// v_i -= dt (sum_j (k_i + k_j) grad_ij + sum_b (k_i + k_b) grad_ib) for the k in `k` and
+  /// `wall_k`; adds them to `kappa` and `wall_kappa` when given.
+  void apply_pressure(ParticleSet& particles, const std::vector<float>& k,
+                      const std::vector<float>& wall_k, std::vector<float>* kappa,
+                      std::vector<float>* wall_kappa, float dt);
+  /// The wall pairs by wall particle, the walls' densities, alphas and active list.
+  void update_walls(std::size_t n);
+  SolveResult solve(ParticleSet& particles, std::vector<float>& kappa, std::vector<float>& wall_kappa,
+                    float warm_start, double target, int min_iterations, float dt, bool divergence);
+
+  FluidParameters parameters_;
+  Kernels kernels_;
+  const BoundaryParticles* boundary_;
+  float volume_;
+  /// Fewer neighbours than this (fluid and boundary): a free-surface particle.
+  std::uint32_t surface_neighbours_;
+  /// Per step: pair offsets, neighbour slots and V grad W_ij per pair (structure of arrays).
+  std::vector<std::uint32_t> offset_;
+  std::vector<std::uint32_t> neighbour_;
+  std::vector<float> grad_x_, grad_y_, grad_z_;
+  /// Per particle: rho / rho0, alpha and the number of neighbours (fluid and wall).
+  std::vector<float> density_, alpha_;
+  std::vector<std::uint32_t> neighbour_count_;
+  /// Per step: each fluid particle's wall neighbours (wall slot, V grad W_ib), and their transpose,
+  /// each wall particle's fluid neighbours (fluid slot, V grad W_ib), in fluid order.
+  std::vector<std::uint32_t> wall_offset_, wall_neighbour_;
+  std::vector<float> wall_grad_x_, wall_grad_y_, wall_grad_z_, wall_w_;
+  std::vector<std::uint32_t> wall_pair_start_, wall_fluid_, wall_cursor_;
+  std::vector<float> wall_fluid_gx_, wall_fluid_gy_, wall_fluid_gz_;
+  /// Per wall particle (all of them, in the wall's own fixed order): rho_b / rho0 from the other
+  /// wall particles (constant), this step's rho_b / rho0, alpha_b, and the pressures of both solves.
+  std::vector<float> wall_self_density_, wall_density_, wall_alpha_;
+  /// The smallest diagonal a wall particle's step uses (see update_walls).
+  float wall_alpha_floor_ = 0.0f;
+  std::vector<float> wall_kappa_density_, wall_kappa_divergence_;
+  /// The wall particles with fluid neighbours this step (the solve's wall unknowns).
+  std::vector<std::uint32_t> wall_active_;
+  /// Per particle scratch: this iteration's k (fluid, and wall in wall order).
+  std::vector<float> k_, wall_k_;
+  std::vector<double> wall_block_sums_;
+  std::vector<double> block_sums_;
+  /// Per-thread neighbour lists while building.
+  struct ThreadLists {
+    std::vector<std::uint32_t> neighbour;
+    std::vector<float> gx, gy, gz;
+    std::vector<std::uint32_t> wall;
+    std::vector<float> wall_gx, wall_gy, wall_gz, wall_w;
+    std::vector<float> r2, w, f;
+    std::vector<std::uint32_t> candidate;
+  };
+  std::vector<ThreadLists> thread_lists_;
+  std::uint64_t positions_clamped_ = 0;
+};
+
+}  // namespace fluidcast::sph

@@ -1,0 +1,196 @@
+// The divergence-free solver: momentum conservation, thread determinism, the solves' own
+// contracts (targets met, pressure never negative, walls hold), the scene keys, and agreement
+// with WCSPH on a gentle case.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "scene/scene.hpp"
+#include "sph/solver.hpp"
+#include "sph_test_scenes.hpp"
+
+namespace fluidcast::sph {
+namespace {
+
+using testing::box_scene;
+
+scene::Scene dfsph(scene::Scene s) {
+  s.solver = scene::SolverKind::Dfsph;
+  return s;
+}
+
+std::array<double, 3> momentum(const Solver& s) {
+  std::array<double, 3> p{0, 0, 0};
+  const double m = s.parameters().particle_mass;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    p[0] += m * s.vx()[i];
+    p[1] += m * s.vy()[i];
+    p[2] += m * s.vz()[i];
+  }
+  return p;
+}
+
+// Without gravity and walls, every pressure, viscosity and XSPH term is a pair term with
+// opposite signs for i and j: total momentum stays. A lattice block at rest density with random
+// velocities makes the solves work hard on every step (a one-sided term would drift). (A
+// compressed start, as the WCSPH test uses, is no test here: DFSPH removes the compression within
+// one step, which at 0.1 ms steps throws the particles apart at tens of m/s.)
+TEST(Dfsph, MomentumConservedWithoutGravityAndWalls) {
+  auto scene = dfsph(box_scene({{-1, -1, -1}, {1, 1, 1}}, 0.02f));
+  scene.physics.gravity = {0, 0, 0};
+  scene.physics.kinematic_viscosity = 1e-4f;
+  scene.physics.xsph = 0.05f;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> jitter(-0.5f, 0.5f);
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i)
+        scene.particles.push_back(
+            {{0.02f * static_cast<float>(i), 0.02f * static_cast<float>(j), 0.02f * static_cast<float>(k)},
+             {1.0f + jitter(rng), jitter(rng), jitter(rng)}});
+  Solver solver(scene, 1);
+  const auto p0 = momentum(solver);
+  const double norm = std::sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
+  ASSERT_GT(norm, 0.0);
+  double max_pressure = 0;
+  for (int step = 0; step < 1000; ++step) {
+    solver.advance_substep(1e-4);
+    for (const float p : solver.pressures()) max_pressure = std::max<double>(max_pressure, p);
+  }
+  const auto p1 = momentum(solver);
+  const double drift = std::sqrt((p1[0] - p0[0]) * (p1[0] - p0[0]) + (p1[1] - p0[1]) * (p1[1] - p0[1]) +
+                                 (p1[2] - p0[2]) * (p1[2] - p0[2]));
+  EXPECT_LE(drift / norm, 1e-6) << "p0 (" << p0[0] << ", " << p0[1] << ", " << p0[2] << ") p1 (" << p1[0]
+                                << ", " << p1[1] << ", " << p1[2] << ")";
+  EXPECT_EQ(solver.totals().positions_clamped, 0u) << "no wall was reached";
+  EXPECT_GT(max_pressure, 100.0) << "the solves pushed";
+  EXPECT_GE(solver.totals().divergence_iterations, 1000u);
+}
+
+// 10 x 20 x 6 = 1200 particles, above the size where the loops go parallel, with wall particles.
+scene::Scene small_dam_break() {
+  auto scene = dfsph(box_scene({{0, 0, 0}, {0.4f, 0.3f, 0.06f}}, 0.01f));
+  scene.blocks.push_back({{{0, 0, 0}, {0.1f, 0.2f, 0.06f}}, {}});
+  scene.boundary.model = scene::BoundaryModel::BoundaryParticles;
+  scene.physics.kinematic_viscosity = 1e-4f;
+  return scene;
+}
+
+TEST(Dfsph, BitIdenticalForOneAndTwoThreads) {
+  const auto scene = small_dam_break();
+  Solver one(scene, 1), two(scene, 2);
+  ASSERT_GT(one.size(), 1024u);
+  for (int frame = 0; frame < 12; ++frame) {
+    one.advance_frame();
+    two.advance_frame();
+    ASSERT_EQ(one.last_frame_stats().density_iterations, two.last_frame_stats().density_iterations);
+    ASSERT_EQ(one.last_frame_stats().divergence_iterations, two.last_frame_stats().divergence_iterations);
+  }
+  ASSERT_EQ(one.size(), two.size());
+  EXPECT_EQ(0, std::memcmp(one.x().data(), two.x().data(), one.size() * sizeof(float)));
+  EXPECT_EQ(0, std::memcmp(one.y().data(), two.y().data(), one.size() * sizeof(float)));
+  EXPECT_EQ(0, std::memcmp(one.vz().data(), two.vz().data(), one.size() * sizeof(float)));
+  EXPECT_EQ(0, std::memcmp(one.pressures().data(), two.pressures().data(), one.size() * sizeof(float)));
+  // It moved: the column collapsed along x.
+  EXPECT_GT(*std::max_element(one.x().begin(), one.x().end()), 0.15f);
+}
+
+// The solves' contracts on a collapsing column: every solve reaches its target within the
+// iteration limit, pressures are never negative, the walls hold the fluid (no particle needs the
+// bouncing box), and the density stays within the target's order.
+TEST(Dfsph, SolvesMeetTheirTargetsAndTheWallsHold) {
+  auto scene = small_dam_break();
+  Solver solver(scene, 0);
+  double worst_compression = 0;
+  for (int frame = 0; frame < 20; ++frame) {
+    solver.advance_frame();
+    const auto& s = solver.last_frame_stats();
+    EXPECT_EQ(s.unconverged_solves, 0) << "frame " << frame;
+    EXPECT_LE(s.density_error, 1e-4) << "frame " << frame;
+    EXPECT_GE(s.density_iterations, 2 * s.substeps) << "at least two iterations per solve";
+    worst_compression = std::max(worst_compression, s.mean_compression);
+    for (const float p : solver.pressures()) ASSERT_GE(p, 0.0f);
+  }
+  EXPECT_EQ(solver.totals().positions_clamped, 0u);
+  EXPECT_LT(worst_compression, 1e-3);
+}
+
+// A layer at rest: both solvers hold it at the same height (the issue's 1 %).
+TEST(Dfsph, AgreesWithWcsphOnTheHeightOfARestingLayer) {
+  auto scene = box_scene({{0, 0, 0}, {0.2f, 0.2f, 0.06f}}, 0.01f);
+  scene.blocks.push_back({{{0, 0, 0}, {0.2f, 0.08f, 0.06f}}, {}});
+  scene.boundary.model = scene::BoundaryModel::BoundaryParticles;
+  scene.physics.viscosity = 0.05f;
+  scene.physics.kinematic_viscosity = 1e-3f;
+  const auto surface = [](const Solver& s) {
+    // The mean height of the top 5 % of the particles.
+    std::vector<float> y(s.y().begin(), s.y().end());
+    std::sort(y.begin(), y.end());
+    const std::size_t top = y.size() / 20;
+    double sum = 0;
+    for (std::size_t k = y.size() - top; k < y.size(); ++k) sum += y[k];
+    return sum / static_cast<double>(top);
+  };
+  Solver wcsph(scene, 0), dfsph_solver(dfsph(scene), 0);
+  // Compared over 0.1-0.3 s. (Later the WCSPH layer at alpha 0.05 starts to splash: its surface
+  // is 0.083 m at 0.4 s and 0.129 m at 1 s, while the DFSPH one stays at 0.0745-0.0755 m.)
+  double hw = 0, hd = 0;
+  int compared = 0;
+  for (int frame = 0; frame < 18; ++frame) {
+    wcsph.advance_frame();
+    dfsph_solver.advance_frame();
+    if (frame < 6) continue;
+    hw += surface(wcsph);
+    hd += surface(dfsph_solver);
+    ++compared;
+  }
+  hw /= compared;
+  hd /= compared;
+  std::printf("mean surface height over 0.1-0.3 s: WCSPH %.5f m, DFSPH %.5f m\n", hw, hd);
+  EXPECT_NEAR(hd / hw, 1.0, 0.01);
+}
+
+TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
+  const auto scene = scene::parse_scene(R"({
+    "domain": { "min": [0,0,0], "max": [1,1,1] },
+    "solver": "dfsph",
+    "dfsph": { "cfl_number": 0.3, "min_time_step": 1e-5, "max_time_step": 0.002, "max_density_error": 0.05,
+               "max_divergence_error": 0.5, "min_iterations": 3, "max_iterations": 50,
+               "divergence_solve": false, "warm_start": false },
+    "physics": { "kinematic_viscosity": 1e-5 } })", "keys.json");
+  EXPECT_EQ(scene.solver, scene::SolverKind::Dfsph);
+  EXPECT_FLOAT_EQ(scene.dfsph.cfl_number, 0.3f);
+  EXPECT_EQ(scene.dfsph.min_iterations, 3u);
+  EXPECT_EQ(scene.dfsph.max_iterations, 50u);
+  EXPECT_FALSE(scene.dfsph.divergence_solve);
+  EXPECT_FALSE(scene.dfsph.warm_start);
+  const auto p = FluidParameters::from_scene(scene, {}, {});
+  EXPECT_FLOAT_EQ(p.max_density_error, 0.0005f);  // percent -> fraction
+  EXPECT_FLOAT_EQ(p.max_divergence_error, 0.005f);
+  EXPECT_FLOAT_EQ(p.dfsph_max_time_step, 0.002f);
+  EXPECT_FLOAT_EQ(p.kinematic_viscosity, 1e-5f);
+  // DFSPH's mass comes from the cubic spline, so a lattice has rho0 under its kernel.
+  EXPECT_FLOAT_EQ(p.particle_mass, FluidParameters::lattice_particle_mass_cubic(1000, 0.02f, 0.04f));
+  for (const char* bad : {R"("solver": "sph")", R"("dfsph": { "cfl_number": 0 })",
+                          R"("dfsph": { "min_iterations": 5, "max_iterations": 4 })",
+                          R"("dfsph": { "warm_start": 1 })", R"("dfsph": { "max_time_step": 1e-6, "min_time_step": 1e-4 })",
+                          R"("dfsph": { "typo": 1 })"}) {
+    const std::string text = std::string(R"({ "domain": { "min": [0,0,0], "max": [1,1,1] }, )") + bad + "}";
+    EXPECT_THROW((void)scene::parse_scene(text, "bad.json"), scene::SceneError) << bad;
+  }
+}
+
+// The built-in dam break is the DFSPH scene; a scene without the key stays WCSPH.
+TEST(Dfsph, ShippedDamBreakUsesIt) {
+  EXPECT_EQ(scene::load_scene("dam_break").solver, scene::SolverKind::Dfsph);
+  EXPECT_EQ(box_scene({{0, 0, 0}, {1, 1, 1}}, 0.02f).solver, scene::SolverKind::Wcsph);
+}
+
+}  // namespace
+}  // namespace fluidcast::sph
