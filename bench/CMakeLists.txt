@@ -2,7 +2,7 @@
 # Each benchmark prints a table, and with --json machine-readable figures.
 add_executable(fluidcast-bench main.cpp)
 target_link_libraries(fluidcast-bench PRIVATE fluidcast::warnings)
-foreach(part sph stream render record experiments)
+foreach(part sph scene stream render record experiments)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()
