@@ -46,6 +46,7 @@ double seconds_since(Clock::time_point start) {
 /// 7a long, 4 particle layers deep (quasi two-dimensional, walls free-slip).
 scene::Scene dam_break(int particles_per_width) {
   scene::Scene s = scene::load_scene("dam_break");
+  s.solver = scene::SolverKind::Wcsph;  // these experiments sweep WCSPH's knobs
   const float a = kColumnWidth;
   const float dx = a / static_cast<float>(particles_per_width);
   const float depth = 4.0f * dx;

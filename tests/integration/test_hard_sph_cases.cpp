@@ -78,6 +78,7 @@ FrameExtremes run_checked(Solver& solver, const scene::Scene& s, int frames, con
 /// The built-in dam break made small: spacing 0.02 m, the given domain and one block.
 scene::Scene small_scene(const std::string& name, Box3f domain, Box3f block) {
   scene::Scene s = scene::load_scene("dam_break");
+  s.solver = scene::SolverKind::Wcsph;  // the WCSPH hard cases (docs/STABILITY.md)
   s.name = name;
   s.particle_spacing = 0.02f;
   s.domain = domain;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sph/dam_break_front.hpp"
 #include "sph/kernels.hpp"
 #include "sph/solver.hpp"
 #include "sph_test_scenes.hpp"
@@ -155,6 +156,7 @@ TEST(Accuracy, DamBreakFrontMatchesMartinMoyce) {
   const auto reference = read_reference(reference_path());
   ASSERT_GE(reference.size(), 5u);
   auto scene = scene::load_scene("dam_break");
+  scene.solver = scene::SolverKind::Wcsph;
   const float dx = 0.0125f;  // a / 16
   scene.particle_spacing = dx;
   const float depth = 3 * dx;
@@ -206,6 +208,121 @@ TEST(Accuracy, DamBreakFrontMatchesMartinMoyce) {
   ASSERT_GE(compared, 3);
   EXPECT_LE(error / compared, 0.10);
   std::printf("mean relative front error %.3f over %d points\n", error / compared, compared);
+}
+
+}  // namespace
+}  // namespace fluidcast::sph
+
+namespace fluidcast::sph {
+namespace {
+
+// The shipped dam_break exactly as it ships (DFSPH, a = 0.2 m, 10 particles per column width,
+// 0.2 m deep, wall particles) against Martin & Moyce 1952: every point with T in [0.8, 3] within
+// 5 % on average after the gate-release shift, never faster than Ritter's bound Z <= 1 + 2 T,
+// and every solve within its target (the density error is the benchmark's figure, not a gate here).
+TEST(Accuracy, DfsphDamBreakAtTheShippedSettingsMatchesMartinMoyce) {
+  const auto reference = read_front_reference(find_martin_moyce_reference(FLUIDCAST_SOURCE_DIR));
+  ASSERT_GE(reference.size(), 5u);
+  const auto scene = scene::load_scene("dam_break");
+  ASSERT_EQ(scene.solver, scene::SolverKind::Dfsph);
+  const auto width = dam_break_width(scene);
+  ASSERT_TRUE(width.has_value());
+  ASSERT_NEAR(*width / scene.particle_spacing, 10.0, 1e-3);
+  const double time_scale = std::sqrt(2 * 9.81 / *width);
+  Solver solver(scene);
+  std::vector<FrontPoint> front{{0.0, 1.0}};
+  double compression = 0;
+  int frames = 0;
+  while (solver.time() * time_scale < 3.05) {
+    solver.advance_frame();
+    const auto& s = solver.last_frame_stats();
+    ASSERT_EQ(s.unconverged_solves, 0) << "t = " << solver.time();
+    compression += s.mean_compression;
+    ++frames;
+    const float x_max = *std::max_element(solver.x().begin(), solver.x().end());
+    front.push_back({solver.time() * time_scale, (x_max + 0.5 * scene.particle_spacing) / *width});
+  }
+  int compared = 0;
+  const double error = front_error(front, reference, kGateReleaseShift, 0.8, 3.0, &compared);
+  std::printf("DFSPH dam break: mean front error %.2f %% over %d points, Ritter excess %.3f, mean density "
+              "error %.4f %%, %llu steps, %llu wall clamps\n",
+              100 * error, compared, ritter_excess(front), 100 * compression / frames,
+              static_cast<unsigned long long>(solver.totals().substeps),
+              static_cast<unsigned long long>(solver.totals().positions_clamped));
+  EXPECT_GE(compared, 4);  // every Martin & Moyce point with T in [0.8, 3]
+  EXPECT_LE(error, 0.05);
+  EXPECT_LE(ritter_excess(front), 0.0);
+}
+
+// The dam break's column held at rest by walls, at the shipped scene's own settings (DFSPH,
+// dx = 0.02): density, hydrostatic pressure slope and height after 0.75 s, with the gates.
+// DISABLED: it fails today, and that is the open defect of the solver (docs/performance/sph.md,
+// "DFSPH: a column at rest does not stay at rest"): the column churns at 0.16 m/s r.m.s. after
+// 0.75 s, stands 2.0 % too tall, mean |rho/rho0 - 1| 0.104 %, slope 0.978 rho0 g. Run it with
+// --gtest_also_run_disabled_tests.
+TEST(Accuracy, DISABLED_DfsphColumnAtRestAtTheShippedSettings) {
+  auto scene = scene::load_scene("dam_break");
+  const Box3f column = scene.blocks.at(0).box;
+  scene.domain.max.x = column.max.x;
+  scene.domain.max.z = column.max.z;
+  const double height = column.max.y - column.min.y, width = column.max.x - column.min.x;
+  Solver solver(scene);
+  const double rho0 = solver.parameters().rest_density, g = 9.81, h = solver.parameters().support_radius;
+  const Kernels kernels(solver.parameters().support_radius);
+  double slope_sum = 0;
+  int slope_frames = 0;
+  double top = 0;
+  for (int frame = 0; frame < 45; ++frame) {
+    solver.advance_frame();
+    EXPECT_EQ(solver.last_frame_stats().unconverged_solves, 0) << "frame " << frame;
+    if (frame < 30) continue;
+    top = 0;
+    for (const float y : solver.y()) top = std::max<double>(top, y);
+    // Least-squares slope of the Shepard-interpolated pressure against y away from walls and surface.
+    double syy = 0, sy = 0, sp = 0, syp = 0;
+    int count = 0;
+    for (std::size_t i = 0; i < solver.size(); ++i) {
+      const double x = solver.x()[i], y = solver.y()[i], z = solver.z()[i];
+      if (y > top - h || y < h || x < h || x > width - h || z < h || z > width - h) continue;
+      double weighted = 0, weights = 0;
+      for (std::size_t j = 0; j < solver.size(); ++j) {
+        const float dx = solver.x()[i] - solver.x()[j], dy = solver.y()[i] - solver.y()[j],
+                    dz = solver.z()[i] - solver.z()[j];
+        const double w = kernels.cubic(std::sqrt(dx * dx + dy * dy + dz * dz)) / solver.densities()[j];
+        weighted += w * solver.pressures()[j];
+        weights += w;
+      }
+      const double p = weighted / weights;
+      sy += y;
+      syy += y * y;
+      sp += p;
+      syp += y * p;
+      ++count;
+    }
+    ASSERT_GT(count, 20);
+    slope_sum += (count * syp - sy * sp) / (count * syy - sy * sy);
+    ++slope_frames;
+  }
+  const double column_height = top + 0.5 * scene.particle_spacing;
+  double density_error = 0;
+  int below = 0;
+  for (std::size_t i = 0; i < solver.size(); ++i) {
+    if (solver.y()[i] > column_height - h) continue;
+    density_error += std::abs(solver.densities()[i] / rho0 - 1.0);
+    ++below;
+  }
+  const double slope = -slope_sum / slope_frames / (rho0 * g);
+  double ke = 0;
+  for (std::size_t i = 0; i < solver.size(); ++i)
+    ke += double(solver.vx()[i]) * solver.vx()[i] + double(solver.vy()[i]) * solver.vy()[i] +
+          double(solver.vz()[i]) * solver.vz()[i];
+  std::printf("DFSPH column: height %.4f m (%.4f), mean |rho/rho0 - 1| %.4f %%, pressure slope %.4f rho0 g, "
+              "r.m.s. speed %.4f m/s\n",
+              column_height, column_height / height, 100 * density_error / below, slope,
+              std::sqrt(ke / static_cast<double>(solver.size())));
+  EXPECT_NEAR(column_height / height, 1.0, 0.01);
+  EXPECT_LE(density_error / below, 0.001);
+  EXPECT_NEAR(slope, 1.0, 0.02);
 }
 
 }  // namespace
