@@ -128,7 +128,7 @@ int run(const ServerArgs& args) {
   net::StreamServer server(io, broadcaster, server_options,
                            args.allow_control ? loop.control_handler() : net::ControlHandler{});
   server.start();
-  net::ServerStats stats(loop, server, args.stats_json);
+  net::ServerStats stats(loop, server, args.stats_json, source.get());
 
   const auto scene = broadcaster.scene_info();
   const std::string address =

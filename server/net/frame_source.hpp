@@ -3,6 +3,8 @@
 /// test source) and the streaming side. The FrameLoop drives a source on the simulation thread.
 
 #include <cstdint>
+#include <optional>
+#include <string>
 
 #include "protocol/buffer.hpp"
 #include "protocol/messages.hpp"
@@ -33,6 +35,19 @@ struct EncodedFrame {
   }
 };
 
+/// Cumulative counters of a simulating source's solver; rates are differences of two snapshots.
+struct SolverCounters {
+  /// "wcsph" or "dfsph".
+  std::string solver;
+  std::uint64_t frames = 0, substeps = 0;
+  /// DFSPH: iterations of the density and divergence solves, solves stopped at the iteration
+  /// limit above their target; bouncing-box clamps.
+  std::uint64_t density_iterations = 0, divergence_iterations = 0, unconverged_solves = 0;
+  std::uint64_t positions_clamped = 0;
+  /// Sum over frames of the frame's mean max(rho / rho0 - 1, 0).
+  double compression_sum = 0;
+};
+
 /// Produces the frames of one scene. Called from the simulation thread only.
 class FrameSource {
  public:
@@ -49,6 +64,8 @@ class FrameSource {
   virtual bool seek(double /*sim_time*/) { return false; }
   /// True when the source has nothing more to give (end of a replay).
   [[nodiscard]] virtual bool finished() const { return false; }
+  /// The solver's counters, for sources that simulate; safe to call from any thread.
+  [[nodiscard]] virtual std::optional<SolverCounters> solver_counters() const { return std::nullopt; }
 };
 
 }  // namespace fluidcast::net

@@ -8,13 +8,15 @@
 namespace fluidcast::net {
 
 ServerStats::ServerStats(const FrameLoop& loop, const StreamServer& server,
-                         const std::string& json_path)
+                         const std::string& json_path, const FrameSource* source)
     : loop_(loop),
       server_(server),
       json_path_(json_path),
       last_time_(std::chrono::steady_clock::now()),
       last_loop_(loop.counters()),
-      last_server_(server.counters()) {
+      last_server_(server.counters()),
+      source_(source) {
+  if (source_ != nullptr) last_solver_ = source_->solver_counters().value_or(SolverCounters{});
   if (!json_path.empty()) {
     json_ = std::make_unique<std::ofstream>(json_path, std::ios::app);
     if (!*json_) throw std::runtime_error("--stats-json '" + json_path + "': cannot be opened for appending");
@@ -40,6 +42,22 @@ StatsInterval ServerStats::sample() {
   s.drops = server.frames_dropped - last_server_.frames_dropped;
   s.drops_total = server.frames_dropped;
   s.paused = loop.paused;
+  if (source_ != nullptr) {
+    if (const auto c = source_->solver_counters()) {
+      s.solver = c->solver;
+      const auto frames_run = static_cast<double>(c->frames - last_solver_.frames);
+      const auto substeps = static_cast<double>(c->substeps - last_solver_.substeps);
+      s.steps_per_frame = frames_run > 0 ? substeps / frames_run : 0;
+      s.density_iterations = substeps > 0 ? static_cast<double>(c->density_iterations - last_solver_.density_iterations) / substeps : 0;
+      s.divergence_iterations =
+          substeps > 0 ? static_cast<double>(c->divergence_iterations - last_solver_.divergence_iterations) / substeps : 0;
+      s.density_error_percent = frames_run > 0 ? 100 * (c->compression_sum - last_solver_.compression_sum) / frames_run : 0;
+      s.unconverged_solves = c->unconverged_solves - last_solver_.unconverged_solves;
+      s.positions_clamped = c->positions_clamped - last_solver_.positions_clamped;
+      s.unconverged_total = c->unconverged_solves;
+      last_solver_ = *c;
+    }
+  }
   last_time_ = now;
   last_loop_ = loop;
   last_server_ = server;
@@ -47,17 +65,26 @@ StatsInterval ServerStats::sample() {
 }
 
 std::string ServerStats::format_line(const StatsInterval& s) {
+  std::string solver;
+  if (s.solver == "dfsph")
+    solver = fmt::format(", dfsph {:.1f} steps/frame, {:.2f} density + {:.2f} divergence iterations/step, "
+                         "density error {:.4f} %, unconverged solves {}, wall clamps {}",
+                         s.steps_per_frame, s.density_iterations, s.divergence_iterations, s.density_error_percent,
+                         s.unconverged_solves, s.positions_clamped);
+  else if (!s.solver.empty())
+    solver = fmt::format(", {} {:.1f} steps/frame, density error {:.4f} %", s.solver, s.steps_per_frame,
+                         s.density_error_percent);
   return fmt::format(
       "sim t={:.2f}s{}, steps/s {:.1f}, real-time x{:.2f}{}, encode {:.2f} ms/frame, frames out/s "
-      "{:.1f}, clients {}, {:.2f} MB/s, drops {} (total {})",
+      "{:.1f}, clients {}, {:.2f} MB/s, drops {} (total {}){}",
       s.sim_time, s.paused ? " (paused)" : "", s.steps_per_second, s.real_time_factor,
       !s.paused && s.real_time_factor < 0.95 ? " (cannot keep real time)" : "",
       s.encode_ms_per_frame, s.frames_out_per_second, s.clients, s.megabytes_per_second, s.drops,
-      s.drops_total);
+      s.drops_total, solver);
 }
 
 std::string ServerStats::to_json_line(const StatsInterval& s) {
-  const nlohmann::json j = {{"wall_seconds", s.wall_seconds},
+  nlohmann::json j = {{"wall_seconds", s.wall_seconds},
                             {"sim_time", s.sim_time},
                             {"steps_per_second", s.steps_per_second},
                             {"real_time_factor", s.real_time_factor},
@@ -68,12 +95,30 @@ std::string ServerStats::to_json_line(const StatsInterval& s) {
                             {"drops", s.drops},
                             {"drops_total", s.drops_total},
                             {"paused", s.paused}};
+  if (!s.solver.empty()) {
+    j["solver"] = s.solver;
+    j["steps_per_frame"] = s.steps_per_frame;
+    j["density_error_percent"] = s.density_error_percent;
+    if (s.solver == "dfsph") {
+      j["density_iterations_per_step"] = s.density_iterations;
+      j["divergence_iterations_per_step"] = s.divergence_iterations;
+      j["unconverged_solves"] = s.unconverged_solves;
+      j["unconverged_solves_total"] = s.unconverged_total;
+      j["wall_clamps"] = s.positions_clamped;
+    }
+  }
   return j.dump();
 }
 
 void ServerStats::report() {
   const StatsInterval s = sample();
   spdlog::info("{}", format_line(s));
+  if (s.unconverged_solves > 0 && !warned_unconverged_) {
+    warned_unconverged_ = true;
+    spdlog::warn("the DFSPH solver stopped {} solves at its iteration limit above their error target in the "
+                 "last interval (the density error is then larger than the scene asks for)",
+                 s.unconverged_solves);
+  }
   if (json_) {
     *json_ << to_json_line(s) << '\n';
     json_->flush();

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "net/frame_loop.hpp"
+#include "net/frame_source.hpp"
 #include "net/stream_server.hpp"
 
 namespace fluidcast::net {
@@ -26,6 +27,14 @@ struct StatsInterval {
   std::uint64_t drops = 0;
   std::uint64_t drops_total = 0;
   bool paused = false;
+  /// The solver's figures over the interval (empty solver: the source does not simulate).
+  std::string solver;
+  double steps_per_frame = 0;
+  /// Mean iterations per solve (DFSPH), the mean per-frame density error (percent), solves that
+  /// stopped at the iteration limit above target, bouncing-box clamps.
+  double density_iterations = 0, divergence_iterations = 0, density_error_percent = 0;
+  std::uint64_t unconverged_solves = 0, positions_clamped = 0;
+  std::uint64_t unconverged_total = 0;
 };
 
 /// Samples the counters and reports each interval.
@@ -33,7 +42,8 @@ class ServerStats {
  public:
   /// `json_path` empty: no JSON lines. Throws std::runtime_error naming the file when it cannot
   /// be opened for appending.
-  ServerStats(const FrameLoop& loop, const StreamServer& server, const std::string& json_path);
+  ServerStats(const FrameLoop& loop, const StreamServer& server, const std::string& json_path,
+              const FrameSource* source = nullptr);
 
   /// Rates since the previous call (or construction).
   [[nodiscard]] StatsInterval sample();
@@ -52,6 +62,9 @@ class ServerStats {
   std::chrono::steady_clock::time_point last_time_;
   FrameLoopCounters last_loop_;
   StreamServerCounters last_server_;
+  const FrameSource* source_;
+  SolverCounters last_solver_;
+  bool warned_unconverged_ = false;
 };
 
 }  // namespace fluidcast::net

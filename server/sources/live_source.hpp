@@ -3,6 +3,7 @@
 /// particle positions once per frame (twice when some client asked for per-particle speed).
 
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "net/frame_source.hpp"
@@ -29,6 +30,7 @@ class LiveSource final : public net::FrameSource {
   void reset() override { solver_.reset(); }
 
   [[nodiscard]] const sph::Solver& solver() const { return solver_; }
+  [[nodiscard]] std::optional<net::SolverCounters> solver_counters() const override;
 
  private:
   scene::Scene scene_;
@@ -36,6 +38,8 @@ class LiveSource final : public net::FrameSource {
   sph::Solver solver_;
   SceneInfoData info_;
   std::vector<float> speeds_;
+  mutable std::mutex counters_mutex_;
+  net::SolverCounters counters_;
 };
 
 }  // namespace fluidcast::sources

@@ -649,6 +649,13 @@ double DfsphStep::mean_compression() const {
   return density_.empty() ? 0.0 : sum / static_cast<double>(density_.size());
 }
 
+void DfsphStep::reset() {
+  std::fill(wall_kappa_density_.begin(), wall_kappa_density_.end(), 0.0f);
+  std::fill(wall_kappa_divergence_.begin(), wall_kappa_divergence_.end(), 0.0f);
+  std::fill(wall_k_.begin(), wall_k_.end(), 0.0f);
+  positions_clamped_ = 0;
+}
+
 double DfsphStep::wall_compression() const {
   double sum = 0.0;
   for (const std::uint32_t b : wall_active_) sum += wall_density_[b] > 1.0f ? wall_density_[b] - 1.0f : 0.0f;

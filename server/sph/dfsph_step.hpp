@@ -71,6 +71,8 @@ class DfsphStep {
   /// just taken (it scales the warm start and the solver's k).
   SolveResult solve_divergence(ParticleSet& particles, float dt);
 
+  /// Forgets the walls' pressures and the clamp count (back to the initial state).
+  void reset();
   /// Mean over fluid particles of max(rho / rho0 - 1, 0) at the last update_neighbours().
   [[nodiscard]] double mean_compression() const;
   /// Positions the bouncing box put back into the domain since the start.

@@ -74,6 +74,7 @@ void Solver::load_initial_state() {
   evaluated_ = false;
   stats_ = {};
   totals_ = {};
+  if (dfsph_) dfsph_->reset();
   with_threads(threads_, [&] { evaluate(); });
 }
 
@@ -114,6 +115,7 @@ void Solver::dfsph_substep(float dt, FrameStats& stats) {
   totals_.density_iterations += static_cast<std::uint64_t>(density.iterations);
   totals_.divergence_iterations += static_cast<std::uint64_t>(divergence.iterations);
   totals_.unconverged_solves += static_cast<std::uint64_t>(unconverged);
+  stats.positions_clamped += dfsph_->positions_clamped() - totals_.positions_clamped;
   totals_.positions_clamped = dfsph_->positions_clamped();
 }
 

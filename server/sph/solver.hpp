@@ -70,6 +70,8 @@ class Solver {
     int max_density_iterations = 0, max_divergence_iterations = 0;
     double density_error = 0, divergence_error = 0;
     int unconverged_solves = 0;
+    /// Positions the bouncing box put back into the domain during the frame (DFSPH).
+    std::uint64_t positions_clamped = 0;
   };
   [[nodiscard]] const FrameStats& last_frame_stats() const { return stats_; }
 

@@ -2,8 +2,8 @@
 # tests that run the real fluidcast-server process.
 fluidcast_test(test_net_unit
   SOURCES test_frame_mailbox.cpp test_auth_token.cpp test_broadcaster.cpp test_synthetic_source.cpp
-          test_frame_loop.cpp
-  LIBS fluidcast::server_net fluidcast::client_net fluidcast::app
+          test_frame_loop.cpp test_solver_stats.cpp
+  LIBS fluidcast::server_net fluidcast::client_net fluidcast::app fluidcast::sources nlohmann_json::nlohmann_json
   LABELS net)
 fluidcast_test(test_net_stream
   SOURCES test_streaming.cpp test_hostile_peers.cpp test_control.cpp raw_peer.cpp loopback_server.cpp

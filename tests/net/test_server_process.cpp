@@ -75,6 +75,33 @@ TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
   EXPECT_EQ(most_clients, 1u);
 }
 
+// The real server on the built-in dam break: its stats JSON says which solver runs and what it did.
+TEST(ServerProcess, StatsReportTheSolver) {
+  const std::string stats_path = std::string(FLUIDCAST_BINARY_DIR) + "/test_server_process_solver_stats.jsonl";
+  std::remove(stats_path.c_str());
+  ServerProcess server({"--scene", "dam_break", "--port", "0", "--pace", "max", "--duration", "0.5",
+                        "--stats-interval", "0.2", "--stats-json", stats_path});
+  const auto code = server.wait_exit(120s);
+  ASSERT_TRUE(code.has_value()) << server.output();
+  EXPECT_EQ(*code, 0) << server.output();
+  EXPECT_NE(server.output().find("dfsph"), std::string::npos) << server.output();
+  std::ifstream stats(stats_path);
+  std::string line;
+  int with_steps = 0;
+  while (std::getline(stats, line)) {
+    const auto j = nlohmann::json::parse(line);
+    ASSERT_EQ(j.at("solver"), "dfsph") << line;
+    EXPECT_EQ(j.at("unconverged_solves").get<int>(), 0) << line;
+    if (j.at("steps_per_frame").get<double>() > 0) {
+      ++with_steps;
+      EXPECT_GE(j.at("density_iterations_per_step").get<double>(), 2.0) << line;
+      EXPECT_GE(j.at("divergence_iterations_per_step").get<double>(), 1.0) << line;
+      EXPECT_GT(j.at("density_error_percent").get<double>(), 0.0) << line;
+    }
+  }
+  EXPECT_GE(with_steps, 1);
+}
+
 TEST(ServerProcess, NonLoopbackBindWithoutTokenIsRefused) {
   ServerProcess server({"--bind", "0.0.0.0", "--port", "0"});
   const auto code = server.wait_exit(5s);

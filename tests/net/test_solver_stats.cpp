@@ -1,0 +1,73 @@
+// The solver's figures in the server's stats: the live source counts them per frame, the stats
+// line and its JSON carry them (solver, steps per frame, iterations, density error, unconverged
+// solves, wall clamps).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "net/server_stats.hpp"
+#include "sources/live_source.hpp"
+
+namespace fluidcast {
+namespace {
+
+scene::Scene small_dfsph_column() {
+  auto s = scene::load_scene("dam_break");
+  s.particle_spacing = 0.04f;  // 250 particles
+  return s;
+}
+
+TEST(SolverStats, LiveSourceCountsEachFramesSolves) {
+  sources::LiveSource source(small_dfsph_column(), {});
+  const auto before = source.solver_counters();
+  ASSERT_TRUE(before.has_value());
+  EXPECT_EQ(before->solver, "dfsph");
+  EXPECT_EQ(before->frames, 0u);
+  for (std::uint64_t k = 1; k <= 3; ++k) (void)source.next_frame({k, false});
+  const auto after = source.solver_counters();
+  ASSERT_TRUE(after.has_value());
+  EXPECT_EQ(after->frames, 3u);
+  EXPECT_EQ(after->substeps, source.solver().totals().substeps);
+  EXPECT_GE(after->substeps, 3u);
+  // At least the scene's minimum of two density iterations and one divergence iteration per step.
+  EXPECT_GE(after->density_iterations, 2 * after->substeps);
+  EXPECT_GE(after->divergence_iterations, after->substeps);
+  EXPECT_EQ(after->unconverged_solves, 0u);
+  EXPECT_GT(after->compression_sum, 0.0);
+
+  auto wcsph_scene = small_dfsph_column();
+  wcsph_scene.solver = scene::SolverKind::Wcsph;
+  sources::LiveSource wcsph(wcsph_scene, {});
+  (void)wcsph.next_frame({1, false});
+  EXPECT_EQ(wcsph.solver_counters()->solver, "wcsph");
+  EXPECT_EQ(wcsph.solver_counters()->density_iterations, 0u);
+  EXPECT_GT(wcsph.solver_counters()->substeps, 0u);
+}
+
+TEST(SolverStats, TheStatsLineAndJsonCarryTheSolver) {
+  net::StatsInterval s;
+  s.solver = "dfsph";
+  s.steps_per_frame = 4.5;
+  s.density_iterations = 2.75;
+  s.divergence_iterations = 1.25;
+  s.density_error_percent = 0.0081;
+  s.unconverged_solves = 3;
+  s.positions_clamped = 2;
+  const std::string line = net::ServerStats::format_line(s);
+  EXPECT_NE(line.find("dfsph 4.5 steps/frame"), std::string::npos) << line;
+  EXPECT_NE(line.find("2.75 density + 1.25 divergence"), std::string::npos) << line;
+  EXPECT_NE(line.find("unconverged solves 3"), std::string::npos) << line;
+  const auto j = nlohmann::json::parse(net::ServerStats::to_json_line(s));
+  EXPECT_EQ(j.at("solver"), "dfsph");
+  EXPECT_DOUBLE_EQ(j.at("steps_per_frame").get<double>(), 4.5);
+  EXPECT_DOUBLE_EQ(j.at("density_iterations_per_step").get<double>(), 2.75);
+  EXPECT_DOUBLE_EQ(j.at("density_error_percent").get<double>(), 0.0081);
+  EXPECT_EQ(j.at("unconverged_solves").get<int>(), 3);
+  EXPECT_EQ(j.at("wall_clamps").get<int>(), 2);
+  // A source that does not simulate adds nothing.
+  const auto plain = nlohmann::json::parse(net::ServerStats::to_json_line(net::StatsInterval{}));
+  EXPECT_FALSE(plain.contains("solver"));
+}
+
+}  // namespace
+}  // namespace fluidcast
