@@ -40,6 +40,8 @@ struct Row {
   double density_error = 0, max_density_error = 0;
   std::uint64_t unconverged = 0, clamped = 0;
   double front_error = -1, ritter_excess = 0;
+  /// The speed of sound the WCSPH run used (derived when the scene gives 0).
+  double speed_of_sound_used = 0;
   int front_points = 0;
 };
 
@@ -62,6 +64,7 @@ Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
   Row row;
   row.c = c;
   row.particles = solver.size();
+  row.speed_of_sound_used = solver.parameters().speed_of_sound;
   double compression_sum = 0;
   int frames = 0;
   double wall = 0;
@@ -183,6 +186,7 @@ int main(int argc, char** argv) {
                      {"max_density_error_target_percent", c.solver == SolverKind::Dfsph ? (c.density_error > 0 ? c.density_error : scene.dfsph.max_density_error) : 0.0f},
                      {"cfl", c.solver == SolverKind::Dfsph ? (c.cfl > 0 ? c.cfl : scene.dfsph.cfl_number) : scene.time_stepping.cfl_number},
                      {"speed_of_sound", c.speed_of_sound},
+                     {"speed_of_sound_used", c.solver == SolverKind::Wcsph ? r.speed_of_sound_used : 0.0},
                      {"simulated_seconds", r.seconds}, {"wall_seconds", r.wall},
                      {"wall_per_simulated_second", per_second},
                      {"real_time_factor", r.wall > 0 ? r.seconds / r.wall : 0}, {"steps", r.steps},
