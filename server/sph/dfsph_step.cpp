@@ -1,5 +1,6 @@
 #include "sph/dfsph_step.hpp"
 
+#include "sph/bouncing_box.hpp"
 #include "sph/parallel_thresholds.hpp"
 
 #include <omp.h>
@@ -610,29 +611,7 @@ void DfsphStep::advect(ParticleSet& particles, float dt) {
     const std::size_t i = at(ii);
     float v[3] = {particles.vx[i], particles.vy[i], particles.vz[i]};
     float x[3] = {particles.x[i] + dt * v[0], particles.y[i] + dt * v[1], particles.z[i] + dt * v[2]};
-    const float lo[3] = {box.min.x, box.min.y, box.min.z};
-    const float hi[3] = {box.max.x, box.max.y, box.max.z};
-    bool hit = false;
-    int normal_axis[3] = {0, 0, 0};
-    for (int a = 0; a < 3; ++a) {
-      if (!(x[a] >= lo[a])) {  // NaN lands on the wall too
-        x[a] = lo[a];
-        if (!(v[a] >= 0.0f)) v[a] = -restitution * (std::isfinite(v[a]) ? v[a] : 0.0f);
-        hit = true;
-        normal_axis[a] = 1;
-      } else if (x[a] > hi[a]) {
-        x[a] = hi[a];
-        if (v[a] > 0.0f) v[a] = -restitution * v[a];
-        hit = true;
-        normal_axis[a] = 1;
-      }
-    }
-    if (hit) {
-      ++clamped;
-      if (keep_tangential < 1.0f)
-        for (int a = 0; a < 3; ++a)
-          if (normal_axis[a] == 0) v[a] *= keep_tangential;
-    }
+    if (bounce_into_box(x, v, box, restitution, keep_tangential)) ++clamped;
     particles.x[i] = x[0];
     particles.y[i] = x[1];
     particles.z[i] = x[2];

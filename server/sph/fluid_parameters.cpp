@@ -7,9 +7,10 @@
 
 namespace fluidcast::sph {
 
-float FluidParameters::lattice_particle_mass(float rest_density, float spacing,
-                                             float support_radius) {
-  const Kernels kernels(support_radius);
+namespace {
+/// sum over the cubic lattice of `spacing` around one point (itself included) of w(r^2).
+template <class Weight>
+double lattice_sum(float spacing, float support_radius, Weight&& w) {
   const int n = static_cast<int>(std::ceil(support_radius / spacing));
   double sum = 0.0;
   for (int k = -n; k <= n; ++k)
@@ -18,24 +19,24 @@ float FluidParameters::lattice_particle_mass(float rest_density, float spacing,
         const float dx = static_cast<float>(i) * spacing;
         const float dy = static_cast<float>(j) * spacing;
         const float dz = static_cast<float>(k) * spacing;
-        sum += kernels.poly6(dx * dx + dy * dy + dz * dz);
+        sum += w(dx * dx + dy * dy + dz * dz);
       }
+  return sum;
+}
+}  // namespace
+
+float FluidParameters::lattice_particle_mass(float rest_density, float spacing,
+                                             float support_radius) {
+  const Kernels kernels(support_radius);
+  const double sum = lattice_sum(spacing, support_radius, [&](float r2) { return kernels.poly6(r2); });
   return static_cast<float>(rest_density / sum);
 }
 
 float FluidParameters::lattice_particle_mass_cubic(float rest_density, float spacing,
                                                    float support_radius) {
   const Kernels kernels(support_radius);
-  const int n = static_cast<int>(std::ceil(support_radius / spacing));
-  double sum = 0.0;
-  for (int k = -n; k <= n; ++k)
-    for (int j = -n; j <= n; ++j)
-      for (int i = -n; i <= n; ++i) {
-        const float dx = static_cast<float>(i) * spacing;
-        const float dy = static_cast<float>(j) * spacing;
-        const float dz = static_cast<float>(k) * spacing;
-        sum += kernels.cubic(std::sqrt(dx * dx + dy * dy + dz * dz));
-      }
+  const double sum =
+      lattice_sum(spacing, support_radius, [&](float r2) { return kernels.cubic(std::sqrt(r2)); });
   return static_cast<float>(rest_density / sum);
 }
 

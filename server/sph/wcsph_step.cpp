@@ -1,5 +1,6 @@
 #include "sph/wcsph_step.hpp"
 
+#include "sph/bouncing_box.hpp"
 #include "sph/parallel_thresholds.hpp"
 
 #include <algorithm>
@@ -428,27 +429,7 @@ void WcsphStep::integrate(ParticleSet& particles, float dt) const {
     float x[3] = {particles.x[i] + dt * (v[0] + (xsph ? particles.xsph_x[i] : 0.0f)),
                   particles.y[i] + dt * (v[1] + (xsph ? particles.xsph_y[i] : 0.0f)),
                   particles.z[i] + dt * (v[2] + (xsph ? particles.xsph_z[i] : 0.0f))};
-    const float lo[3] = {box.min.x, box.min.y, box.min.z};
-    const float hi[3] = {box.max.x, box.max.y, box.max.z};
-    bool hit = false;
-    int normal_axis[3] = {0, 0, 0};
-    for (int a = 0; a < 3; ++a) {
-      if (!(x[a] >= lo[a])) {  // NaN lands on the wall too
-        x[a] = lo[a];
-        if (!(v[a] >= 0.0f)) v[a] = -restitution * (std::isfinite(v[a]) ? v[a] : 0.0f);
-        hit = true;
-        normal_axis[a] = 1;
-      } else if (x[a] > hi[a]) {
-        x[a] = hi[a];
-        if (v[a] > 0.0f) v[a] = -restitution * v[a];
-        hit = true;
-        normal_axis[a] = 1;
-      }
-    }
-    if (hit && keep_tangential < 1.0f) {
-      for (int a = 0; a < 3; ++a)
-        if (normal_axis[a] == 0) v[a] *= keep_tangential;
-    }
+    (void)bounce_into_box(x, v, box, restitution, keep_tangential);
     particles.x[i] = x[0];
     particles.y[i] = x[1];
     particles.z[i] = x[2];

@@ -121,39 +121,11 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
   EXPECT_LT(std::sqrt(2 * kinetic.back() / mass_total), 0.01 * std::sqrt(2 * g * height));
 }
 
-struct ReferencePoint {
-  double T, Z;
-};
-
-std::vector<ReferencePoint> read_reference(const std::string& path) {
-  std::ifstream file(path);
-  EXPECT_TRUE(file.good()) << "cannot open " << path;
-  std::vector<ReferencePoint> points;
-  std::string line;
-  std::getline(file, line);  // header
-  while (std::getline(file, line)) {
-    std::istringstream fields(line);
-    ReferencePoint p{};
-    char comma = 0;
-    if (fields >> p.T >> comma >> p.Z) points.push_back(p);
-  }
-  return points;
-}
-
-std::string reference_path() {
-  for (const auto* candidate : {FLUIDCAST_SOURCE_DIR "/../shared/reference/dam_break_martin_moyce_1952.csv",
-                                FLUIDCAST_SOURCE_DIR "/shared/reference/dam_break_martin_moyce_1952.csv",
-                                "/work/shared/reference/dam_break_martin_moyce_1952.csv"}) {
-    if (std::filesystem::exists(candidate)) return candidate;
-  }
-  return FLUIDCAST_SOURCE_DIR "/../shared/reference/dam_break_martin_moyce_1952.csv";
-}
-
 // The built-in dam_break scene (column a x 2a) made thin in z (4 layers, quasi-2D) to keep the
 // test short. Front Z = x_front / a against T = t sqrt(2 g / a); simulated time shifted by the
 // commonly used gate-release delay dT = 0.175 (the experiment's gate takes time to open).
 TEST(Accuracy, DamBreakFrontMatchesMartinMoyce) {
-  const auto reference = read_reference(reference_path());
+  const auto reference = read_front_reference(find_martin_moyce_reference(FLUIDCAST_SOURCE_DIR));
   ASSERT_GE(reference.size(), 5u);
   auto scene = scene::load_scene("dam_break");
   scene.solver = scene::SolverKind::Wcsph;
@@ -166,15 +138,12 @@ TEST(Accuracy, DamBreakFrontMatchesMartinMoyce) {
   ASSERT_NEAR(scene.blocks[0].box.max.y - scene.blocks[0].box.min.y, 2 * a, 1e-6);
   const double g = 9.81;
   const double time_scale = std::sqrt(2 * g / a);  // T = t * time_scale
-  const double shift = 0.175;
+  const double shift = kGateReleaseShift;
   scene.frame_rate = static_cast<float>(time_scale / 0.05);  // a sample every dT = 0.05
   if (const char* alpha = std::getenv("FLUIDCAST_DAM_ALPHA")) scene.physics.viscosity = std::stof(alpha);
   Solver solver(scene);
 
-  struct Sample {
-    double T, Z;
-  };
-  std::vector<Sample> samples{{0.0, 1.0}};
+  std::vector<FrontPoint> samples{{0.0, 1.0}};
   while (samples.back().T < 3.2) {
     solver.advance_frame();
     std::vector<float> xs(solver.x().begin(), solver.x().end());
@@ -185,29 +154,13 @@ TEST(Accuracy, DamBreakFrontMatchesMartinMoyce) {
       std::printf("T = %.3f Z = %.3f  p99.5 %.3f p99 %.3f\n", samples.back().T, samples.back().Z,
                   (xs[xs.size() * 995 / 1000] + 0.5 * dx) / a, (xs[xs.size() * 99 / 100] + 0.5 * dx) / a);
   }
-  const auto z_at = [&](double T) {
-    for (std::size_t k = 1; k < samples.size(); ++k) {
-      if (samples[k].T >= T) {
-        const double w = (T - samples[k - 1].T) / (samples[k].T - samples[k - 1].T);
-        return samples[k - 1].Z + w * (samples[k].Z - samples[k - 1].Z);
-      }
-    }
-    return samples.back().Z;
-  };
   // Ritter's shallow-water bound on the unshifted simulation.
-  for (const auto& s : samples) EXPECT_LE(s.Z, 1.0 + std::sqrt(2.0) * s.T + 1e-9) << "T = " << s.T;
-  double error = 0;
+  for (const auto& p : samples) EXPECT_LE(p.Z, 1.0 + std::sqrt(2.0) * p.T + 1e-9) << "T = " << p.T;
   int compared = 0;
-  for (const auto& r : reference) {
-    if (r.T < 0.8 || r.T > 3.0) continue;
-    const double z = z_at(r.T - shift);
-    error += std::abs(z - r.Z) / r.Z;
-    ++compared;
-    std::printf("T = %.3f  Z(M&M) = %.3f  Z(SPH, T - %.3f) = %.3f\n", r.T, r.Z, shift, z);
-  }
+  const double mean_error = front_error(samples, reference, shift, 0.8, 3.0, &compared);
   ASSERT_GE(compared, 3);
-  EXPECT_LE(error / compared, 0.10);
-  std::printf("mean relative front error %.3f over %d points\n", error / compared, compared);
+  EXPECT_LE(mean_error, 0.10);
+  std::printf("mean relative front error %.3f over %d points\n", mean_error, compared);
 }
 
 }  // namespace
