@@ -75,8 +75,14 @@ std::unique_ptr<net::FrameSource> make_source(const ServerArgs& args) {
     options.encoding = encoding;
     return std::make_unique<net::SyntheticSource>(options);
   }
-  return std::make_unique<sources::LiveSource>(scene::load_scene(args.scene),
-                                               sources::LiveSourceOptions{encoding, args.threads});
+  auto scene = scene::load_scene(args.scene);
+  if (scene.solver == scene::SolverKind::Dfsph && scene.boundary.model == scene::BoundaryModel::BouncingBox)
+    spdlog::warn("scene '{}': DFSPH with the bouncing box only: without wall particles the fluid next to "
+                 "the walls lacks density and piles up against them (measured on 'drop': 0.47 % density "
+                 "error, a million wall clamps per simulated second); use \"boundary\": {{ \"model\": "
+                 "\"boundary_particles\" }}",
+                 scene.name);
+  return std::make_unique<sources::LiveSource>(std::move(scene), sources::LiveSourceOptions{encoding, args.threads});
 }
 
 bool is_loopback(const std::string& bind) {
