@@ -144,6 +144,15 @@ void cubic_kernels(const float* r2, std::size_t count, float inv_h, float w_norm
   }
 }
 
+/// Makes room for `needed` entries in each per-pair array (doubling, so appends stay amortised).
+template <class First, class... Rest>
+void grow(std::size_t needed, First& first, Rest&... rest) {
+  if (first.size() >= needed) return;
+  const std::size_t capacity = 2 * needed + 1024;
+  first.resize(capacity);
+  (rest.resize(capacity), ...);
+}
+
 }  // namespace
 
 void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& grid) {
@@ -180,13 +189,7 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
         lists.f.resize(2 * inside);
       }
       cubic_kernels(lists.r2.data(), inside, inv_h, w_norm, g_norm, lists.w.data(), lists.f.data());
-      if (lists.neighbour.size() < length + inside) {
-        const std::size_t capacity = 2 * (length + inside) + 1024;
-        lists.neighbour.resize(capacity);
-        lists.gx.resize(capacity);
-        lists.gy.resize(capacity);
-        lists.gz.resize(capacity);
-      }
+      grow(length + inside, lists.neighbour, lists.gx, lists.gy, lists.gz);
       float w_sum = 0.0f, sx = 0.0f, sy = 0.0f, sz = 0.0f, s2 = 0.0f;
       std::uint32_t* out_j = lists.neighbour.data() + length;
       float* out_x = lists.gx.data() + length;
@@ -224,14 +227,7 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
           lists.f.resize(2 * near);
         }
         cubic_kernels(lists.r2.data(), near, inv_h, w_norm, g_norm, lists.w.data(), lists.f.data());
-        if (lists.wall.size() < wall_length + near) {
-          const std::size_t capacity = 2 * (wall_length + near) + 1024;
-          lists.wall.resize(capacity);
-          lists.wall_gx.resize(capacity);
-          lists.wall_gy.resize(capacity);
-          lists.wall_gz.resize(capacity);
-          lists.wall_w.resize(capacity);
-        }
+        grow(wall_length + near, lists.wall, lists.wall_gx, lists.wall_gy, lists.wall_gz, lists.wall_w);
         for (std::size_t c = 0; c < near; ++c) {
           const std::uint32_t b = lists.candidate[c];
           const float f = lists.f[c];
@@ -307,9 +303,12 @@ void DfsphStep::update_walls(std::size_t n) {
   for (auto* a : {&wall_fluid_gx_, &wall_fluid_gy_, &wall_fluid_gz_}) a->resize(pairs);
   std::copy(wall_pair_start_.begin(), wall_pair_start_.end() - 1, wall_cursor_.begin());
   wall_active_.clear();
+  // Densities: the constant wall part plus each fluid neighbour's W, summed in the same pass.
+  std::copy(wall_self_density_.begin(), wall_self_density_.end(), wall_density_.begin());
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) {
       const std::uint32_t b = wall_neighbour_[p];
+      wall_density_[b] += wall_w_[p];
       const std::uint32_t slot = wall_cursor_[b]++;
       wall_fluid_[slot] = static_cast<std::uint32_t>(i);
       wall_fluid_gx_[slot] = wall_grad_x_[p];
@@ -317,10 +316,6 @@ void DfsphStep::update_walls(std::size_t n) {
       wall_fluid_gz_[slot] = wall_grad_z_[p];
     }
   }
-  // Densities: the constant wall part plus each fluid neighbour's W (the same pairs).
-  for (std::size_t b = 0; b < m; ++b) wall_density_[b] = wall_self_density_[b];
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) wall_density_[wall_neighbour_[p]] += wall_w_[p];
   for (std::size_t b = 0; b < m; ++b) {
     const std::uint32_t first = wall_pair_start_[b], last = wall_pair_start_[b + 1];
     if (first == last) {
@@ -622,23 +617,11 @@ void DfsphStep::advect(ParticleSet& particles, float dt) {
   positions_clamped_ += clamped;
 }
 
-double DfsphStep::mean_compression() const {
-  double sum = 0.0;
-  for (const float rho : density_) sum += rho > 1.0f ? rho - 1.0f : 0.0f;
-  return density_.empty() ? 0.0 : sum / static_cast<double>(density_.size());
-}
-
 void DfsphStep::reset() {
   std::fill(wall_kappa_density_.begin(), wall_kappa_density_.end(), 0.0f);
   std::fill(wall_kappa_divergence_.begin(), wall_kappa_divergence_.end(), 0.0f);
   std::fill(wall_k_.begin(), wall_k_.end(), 0.0f);
   positions_clamped_ = 0;
-}
-
-double DfsphStep::wall_compression() const {
-  double sum = 0.0;
-  for (const std::uint32_t b : wall_active_) sum += wall_density_[b] > 1.0f ? wall_density_[b] - 1.0f : 0.0f;
-  return wall_active_.empty() ? 0.0 : sum / static_cast<double>(wall_active_.size());
 }
 
 std::size_t DfsphStep::bytes() const {

@@ -73,23 +73,14 @@ class DfsphStep {
 
   /// Forgets the walls' pressures and the clamp count (back to the initial state).
   void reset();
-  /// Mean over fluid particles of max(rho / rho0 - 1, 0) at the last update_neighbours().
-  [[nodiscard]] double mean_compression() const;
   /// Positions the bouncing box put back into the domain since the start.
   [[nodiscard]] std::uint64_t positions_clamped() const { return positions_clamped_; }
-  /// Stored fluid neighbour pairs of the last update, and fluid-wall pairs.
-  [[nodiscard]] std::size_t pair_count() const { return neighbour_.size(); }
-  [[nodiscard]] std::size_t wall_pair_count() const { return wall_neighbour_.size(); }
-  /// Mean over the wall particles next to the fluid of max(rho_b / rho0 - 1, 0) at the last update.
-  [[nodiscard]] double wall_compression() const;
-  [[nodiscard]] const FluidParameters& parameters() const { return parameters_; }
   /// Bytes of the per-step neighbour data.
   [[nodiscard]] std::size_t bytes() const;
 
  private:
-  /// Predicted compression (rho* - 1) or compression rate from the current velocities, into
-  /// its mean over the fluid (walls included, per fluid particle).
-  /// Also leaves in `k_` and `wall_k_` the projected pressure change max(kappa + w e alpha /
+  /// Predicted compression (rho* - 1), or the compression rate, of every fluid and active wall
+  /// particle from the current velocities; returns the mean violation per fluid particle. Also leaves in `k_` and `wall_k_` the projected pressure change max(kappa + w e alpha /
   /// dt^n, 0) - kappa of every fluid and active wall particle.
   double compute_residual(const ParticleSet& particles, const std::vector<float>& kappa,
                           const std::vector<float>& wall_kappa, float dt, bool divergence);

@@ -91,8 +91,11 @@ class Solver {
   [[nodiscard]] const FluidParameters& parameters() const { return step_.parameters(); }
   /// Number of boundary particles (0 with the bouncing box).
   [[nodiscard]] std::size_t boundary_size() const { return boundary_ ? boundary_->size() : 0; }
-  /// Bytes held by the fluid state and the grid (boundary particles excluded).
-  [[nodiscard]] std::size_t fluid_bytes() const { return particles_.bytes() + grid_.bytes(); }
+  /// Bytes held by the fluid state, the grid and DFSPH's per-step pair data (boundary particles
+  /// excluded).
+  [[nodiscard]] std::size_t fluid_bytes() const {
+    return particles_.bytes() + grid_.bytes() + (dfsph_ ? dfsph_->bytes() : 0);
+  }
   /// The stages, for the benchmark: sort, density, forces, integrate in that order.
   [[nodiscard]] WcsphStep& step() { return step_; }
   [[nodiscard]] ParticleSet& particles() { return particles_; }
