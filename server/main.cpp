@@ -49,6 +49,7 @@ struct ServerArgs {
   std::string encoding = "q16";
   std::string stats_json;
   double stats_interval = 5;
+  bool strict = false;
   float frame_rate = 60;
   int handshake_timeout_ms = 5000;
   int write_timeout_ms = 5000;
@@ -82,7 +83,7 @@ std::unique_ptr<net::FrameSource> make_source(const ServerArgs& args) {
                  "error, a million wall clamps per simulated second); use \"boundary\": {{ \"model\": "
                  "\"boundary_particles\" }}",
                  scene.name);
-  return std::make_unique<sources::LiveSource>(std::move(scene), sources::LiveSourceOptions{encoding, args.threads});
+  return std::make_unique<sources::LiveSource>(std::move(scene), sources::LiveSourceOptions{encoding, args.threads, args.strict});
 }
 
 bool is_loopback(const std::string& bind) {
@@ -172,7 +173,12 @@ int run(const ServerArgs& args) {
   signals.async_wait([&](const std::error_code& ec, int signal) {
     if (!ec) begin_shutdown(signal == SIGINT ? "server interrupted (SIGINT)" : "server terminated (SIGTERM)");
   });
-  loop.on_finished([&] { asio::post(io, [&] { begin_shutdown("the scene is over"); }); });
+  loop.on_finished([&] {
+    asio::post(io, [&] {
+      const std::string failure = loop.failure();
+      begin_shutdown(failure.empty() ? "the scene is over" : "the simulation stopped: " + failure);
+    });
+  });
 
   asio::steady_timer stats_timer(io);
   std::function<void()> schedule_stats = [&] {
@@ -196,6 +202,10 @@ int run(const ServerArgs& args) {
     spdlog::info("recorded {} frames to {} ({:.1f} MB, {} chunks); back-pressure: {} waits, {:.1f} ms in all",
                  r.frames_written, args.record, static_cast<double>(r.file_bytes) / 1e6, r.chunks,
                  r.pushes_waited, std::chrono::duration<double, std::milli>(r.total_wait).count());
+  }
+  if (const std::string failure = loop.failure(); !failure.empty()) {
+    spdlog::error("{}", failure);
+    return 1;
   }
   return 0;
 }
@@ -258,6 +268,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--start", args.start, "Replays: simulated time to start at, s")->check(CLI::NonNegativeNumber);
   app.add_flag("--paused", args.paused, "Start paused (a Control step or resume starts it)");
+  app.add_flag("--strict", args.strict,
+               "Stop with an error at the first frame where the solver had to repair something (a speed "
+               "cut to the limit, a NaN, a position put back into the domain) or a DFSPH solve stopped at its "
+               "iteration limit; without it such frames are counted, warned about and marked on the wire");
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
   try {

@@ -89,7 +89,7 @@ Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
   row.density_iterations = t.substeps ? double(t.density_iterations) / double(t.substeps) : 0;
   row.divergence_iterations = t.substeps ? double(t.divergence_iterations) / double(t.substeps) : 0;
   row.unconverged = t.unconverged_solves;
-  row.clamped = t.positions_clamped;
+  row.clamped = t.repairs.positions_clamped;
   row.density_error = frames ? compression_sum / frames : 0;
   if (width && !reference.empty()) {
     row.front_error = sph::front_error(front, reference, sph::kGateReleaseShift, 0.8, 3.0, &row.front_points);

@@ -194,6 +194,13 @@ class StreamClient::Connection {
           s.latency_max_ms = std::max(s.latency_max_ms, latency_ms);
           owner_.latency_sum_ms_ += latency_ms;
           s.latency_mean_ms = owner_.latency_sum_ms_ / static_cast<double>(s.frames_received);
+          if (const auto* r = frame->repairs(); r != nullptr && any_repairs(*r)) {
+            if (s.frames_with_repairs++ == 0)
+              spdlog::warn("{}: frame {} at t = {:.3f} s was repaired by the server's solver ({} speeds cut to the "
+                           "limit, {} NaN, {} wall clamps, {} unconverged solves); later ones are only counted",
+                           where(), received.sequence, frame->sim_time(), r->speed_limited(), r->non_finite(),
+                           r->positions_clamped(), r->unconverged_solves());
+          }
           const std::size_t cap = std::max<std::size_t>(1, owner_.options_.latency_samples);
           if (s.recent_latency_ms.size() < cap) {
             s.recent_latency_ms.push_back(latency_ms);

@@ -86,6 +86,9 @@ struct ClientStats {
   double latency_max_ms = 0;
   /// The most recent latencies, oldest first.
   std::vector<double> recent_latency_ms;
+  /// Frames the server marked with solver repairs (speed cuts, NaN, wall clamps, unconverged
+  /// solves; the first is logged as a warning).
+  std::uint64_t frames_with_repairs = 0;
 };
 
 /// One stream from one server. All methods are thread-safe.

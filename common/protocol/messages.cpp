@@ -103,6 +103,7 @@ SharedBuffer build_frame(const FrameHeader& header, std::size_t n, At at,
     b.add_particles(f32);
   }
   if (!speed_vec.IsNull()) b.add_speed(speed_vec);
+  if (any_repairs(header.repairs)) b.add_repairs(&header.repairs);
   return finish(fbb, wire::Payload::Frame, b.Finish().Union());
 }
 

@@ -81,7 +81,15 @@ struct FrameHeader {
   double sim_time = 0;
   /// Wall clock at encoding, ns since the Unix epoch; 0 means "now".
   std::int64_t send_time_ns = 0;
+  /// The frame's stability events; written to the wire only when some count is non-zero.
+  wire::FrameRepairs repairs{};
 };
+
+/// True when `r` holds any event.
+[[nodiscard]] inline bool any_repairs(const wire::FrameRepairs& r) {
+  return r.speed_limited() != 0 || r.non_finite() != 0 || r.positions_clamped() != 0 ||
+         r.unconverged_solves() != 0;
+}
 
 /// Wall clock, nanoseconds since the Unix epoch.
 [[nodiscard]] std::int64_t wall_clock_ns();

@@ -1,6 +1,7 @@
 #include "net/frame_loop.hpp"
 
 #include <algorithm>
+#include <exception>
 
 namespace fluidcast::net {
 
@@ -48,6 +49,11 @@ ControlHandler FrameLoop::control_handler() {
 void FrameLoop::on_finished(std::function<void()> callback) {
   const std::lock_guard lock(mutex_);
   on_finished_ = std::move(callback);
+}
+
+std::string FrameLoop::failure() const {
+  const std::lock_guard lock(mutex_);
+  return failure_;
 }
 
 FrameLoopCounters FrameLoop::counters() const {
@@ -149,7 +155,21 @@ void FrameLoop::run() {
       }
       source_.reset();
     }
-    produce_frame();
+    try {
+      produce_frame();
+    } catch (const std::exception& e) {
+      // The source cannot go on (--strict saw a stability event, a replay's file went bad):
+      // the frames so far are out, this one is not; the owner shuts down and reports it.
+      std::function<void()> finished;
+      {
+        const std::lock_guard lock(mutex_);
+        failure_ = e.what();
+        counters_.finished = true;
+        finished = on_finished_;
+      }
+      if (finished) finished();
+      return;
+    }
     deadline += interval;
     // Behind by more than a frame: do not burst to catch up, the real-time factor shows it.
     if (const auto now = Clock::now(); deadline + interval < now) deadline = now;

@@ -9,6 +9,7 @@
 #include <deque>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <utility>
 
@@ -66,8 +67,11 @@ class FrameLoop {
   void control(const ControlRequest& request, ControlDone done);
   /// A ControlHandler that forwards to control(), for sessions.
   [[nodiscard]] ControlHandler control_handler();
-  /// Called once (on the simulation thread) when the duration is over and `loop` is off.
+  /// Called once (on the simulation thread) when the duration is over and `loop` is off, or
+  /// when the source failed (see failure()).
   void on_finished(std::function<void()> callback);
+  /// Why the source stopped the loop (its exception's message), or "" while it has not failed.
+  [[nodiscard]] std::string failure() const;
   [[nodiscard]] FrameLoopCounters counters() const;
 
  private:
@@ -88,6 +92,7 @@ class FrameLoop {
   FrameLoopCounters counters_;
   std::uint64_t next_sequence_ = 1;
   std::function<void()> on_finished_;
+  std::string failure_;
   std::thread thread_;
 };
 

@@ -41,9 +41,10 @@ struct SolverCounters {
   std::string solver;
   std::uint64_t frames = 0, substeps = 0;
   /// DFSPH: iterations of the density and divergence solves, solves stopped at the iteration
-  /// limit above their target; bouncing-box clamps.
+  /// limit above their target.
   std::uint64_t density_iterations = 0, divergence_iterations = 0, unconverged_solves = 0;
-  std::uint64_t positions_clamped = 0;
+  /// Both solvers' repairs: speeds cut to the limit, NaN / infinite particles, bouncing-box clamps.
+  std::uint64_t speed_limited = 0, non_finite = 0, positions_clamped = 0;
   /// Sum over frames of the frame's mean max(rho / rho0 - 1, 0).
   double compression_sum = 0;
 };

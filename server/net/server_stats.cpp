@@ -53,8 +53,13 @@ StatsInterval ServerStats::sample() {
           substeps > 0 ? static_cast<double>(c->divergence_iterations - last_solver_.divergence_iterations) / substeps : 0;
       s.density_error_percent = frames_run > 0 ? 100 * (c->compression_sum - last_solver_.compression_sum) / frames_run : 0;
       s.unconverged_solves = c->unconverged_solves - last_solver_.unconverged_solves;
-      s.positions_clamped = c->positions_clamped - last_solver_.positions_clamped;
       s.unconverged_total = c->unconverged_solves;
+      s.speed_limited = c->speed_limited - last_solver_.speed_limited;
+      s.non_finite = c->non_finite - last_solver_.non_finite;
+      s.positions_clamped = c->positions_clamped - last_solver_.positions_clamped;
+      s.speed_limited_total = c->speed_limited;
+      s.non_finite_total = c->non_finite;
+      s.positions_clamped_total = c->positions_clamped;
       last_solver_ = *c;
     }
   }
@@ -68,12 +73,15 @@ std::string ServerStats::format_line(const StatsInterval& s) {
   std::string solver;
   if (s.solver == "dfsph")
     solver = fmt::format(", dfsph {:.1f} steps/frame, {:.2f} density + {:.2f} divergence iterations/step, "
-                         "density error {:.4f} %, unconverged solves {}, wall clamps {}",
+                         "density error {:.4f} %, unconverged solves {}",
                          s.steps_per_frame, s.density_iterations, s.divergence_iterations, s.density_error_percent,
-                         s.unconverged_solves, s.positions_clamped);
+                         s.unconverged_solves);
   else if (!s.solver.empty())
     solver = fmt::format(", {} {:.1f} steps/frame, density error {:.4f} %", s.solver, s.steps_per_frame,
                          s.density_error_percent);
+  if (!s.solver.empty())
+    solver += fmt::format(", repairs: speed-limited {}, NaN {}, wall clamps {}", s.speed_limited, s.non_finite,
+                          s.positions_clamped);
   return fmt::format(
       "sim t={:.2f}s{}, steps/s {:.1f}, real-time x{:.2f}{}, encode {:.2f} ms/frame, frames out/s "
       "{:.1f}, clients {}, {:.2f} MB/s, drops {} (total {}){}",
@@ -104,8 +112,13 @@ std::string ServerStats::to_json_line(const StatsInterval& s) {
       j["divergence_iterations_per_step"] = s.divergence_iterations;
       j["unconverged_solves"] = s.unconverged_solves;
       j["unconverged_solves_total"] = s.unconverged_total;
-      j["wall_clamps"] = s.positions_clamped;
     }
+    j["speed_limited"] = s.speed_limited;
+    j["speed_limited_total"] = s.speed_limited_total;
+    j["non_finite"] = s.non_finite;
+    j["non_finite_total"] = s.non_finite_total;
+    j["wall_clamps"] = s.positions_clamped;
+    j["wall_clamps_total"] = s.positions_clamped_total;
   }
   return j.dump();
 }
@@ -113,12 +126,28 @@ std::string ServerStats::to_json_line(const StatsInterval& s) {
 void ServerStats::report() {
   const StatsInterval s = sample();
   spdlog::info("{}", format_line(s));
-  if (s.unconverged_solves > 0 && !warned_unconverged_) {
-    warned_unconverged_ = true;
-    spdlog::warn("the DFSPH solver stopped {} solves at its iteration limit above their error target in the "
-                 "last interval (the density error is then larger than the scene asks for)",
-                 s.unconverged_solves);
-  }
+  // Each kind of stability event is warned about once, when it starts (the line counts the rest).
+  const auto warn_once = [](bool& warned, std::uint64_t count, const std::string& what) {
+    if (count == 0 || warned) return;
+    warned = true;
+    spdlog::warn("{} (warned once; the stats line counts them, --strict stops the run at the first)", what);
+  };
+  warn_once(warned_unconverged_, s.unconverged_solves,
+            fmt::format("the DFSPH solver stopped {} solves at its iteration limit above their error target in the "
+                        "last interval (the density error is then larger than the scene asks for)",
+                        s.unconverged_solves));
+  warn_once(warned_speed_, s.speed_limited,
+            fmt::format("the solver cut {} particle speeds to the scene's speed limit in the last interval: "
+                        "the time step or stiffness cannot hold this scene",
+                        s.speed_limited));
+  warn_once(warned_non_finite_, s.non_finite,
+            fmt::format("{} particles became NaN or infinite in the last interval and were stopped on a wall: "
+                        "the simulation blew up",
+                        s.non_finite));
+  warn_once(warned_clamps_, s.positions_clamped,
+            fmt::format("the bouncing box put {} positions back into the domain in the last interval: particles "
+                        "crossed the walls",
+                        s.positions_clamped));
   if (json_) {
     *json_ << to_json_line(s) << '\n';
     json_->flush();

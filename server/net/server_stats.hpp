@@ -31,10 +31,13 @@ struct StatsInterval {
   std::string solver;
   double steps_per_frame = 0;
   /// Mean iterations per solve (DFSPH), the mean per-frame density error (percent), solves that
-  /// stopped at the iteration limit above target, bouncing-box clamps.
+  /// stopped at the iteration limit above target.
   double density_iterations = 0, divergence_iterations = 0, density_error_percent = 0;
-  std::uint64_t unconverged_solves = 0, positions_clamped = 0;
-  std::uint64_t unconverged_total = 0;
+  std::uint64_t unconverged_solves = 0, unconverged_total = 0;
+  /// Repairs over the interval (both solvers): speeds cut to the limit, NaN / infinite particles,
+  /// bouncing-box clamps; and since the start.
+  std::uint64_t speed_limited = 0, non_finite = 0, positions_clamped = 0;
+  std::uint64_t speed_limited_total = 0, non_finite_total = 0, positions_clamped_total = 0;
 };
 
 /// Samples the counters and reports each interval.
@@ -64,7 +67,7 @@ class ServerStats {
   StreamServerCounters last_server_;
   const FrameSource* source_;
   SolverCounters last_solver_;
-  bool warned_unconverged_ = false;
+  bool warned_unconverged_ = false, warned_speed_ = false, warned_non_finite_ = false, warned_clamps_ = false;
 };
 
 }  // namespace fluidcast::net

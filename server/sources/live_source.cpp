@@ -1,9 +1,31 @@
 #include "sources/live_source.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 #include <chrono>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
 #include <utility>
 
 namespace fluidcast::sources {
+
+std::string describe_events(const sph::Solver::FrameStats& stats) {
+  std::vector<std::string> parts;
+  const auto add = [&](std::uint64_t n, const char* one, const char* many) {
+    if (n > 0) parts.push_back(fmt::format("{} {}", n, n == 1 ? one : many));
+  };
+  add(stats.repairs.speed_limited, "speed cut to the speed limit", "speeds cut to the speed limit");
+  add(stats.repairs.non_finite, "NaN or infinite particle repaired", "NaN or infinite particles repaired");
+  add(stats.repairs.positions_clamped, "position put back into the domain by the bouncing box",
+      "positions put back into the domain by the bouncing box");
+  add(static_cast<std::uint64_t>(stats.unconverged_solves), "DFSPH solve stopped at its iteration limit",
+      "DFSPH solves stopped at their iteration limit");
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
 
 LiveSource::LiveSource(scene::Scene scene, LiveSourceOptions options)
     : scene_(std::move(scene)), options_(options), solver_(scene_, options.threads) {
@@ -29,11 +51,23 @@ net::EncodedFrame LiveSource::next_frame(const net::FrameRequest& request) {
     counters_.density_iterations += static_cast<std::uint64_t>(s.density_iterations);
     counters_.divergence_iterations += static_cast<std::uint64_t>(s.divergence_iterations);
     counters_.unconverged_solves += static_cast<std::uint64_t>(s.unconverged_solves);
-    counters_.positions_clamped += s.positions_clamped;
+    counters_.speed_limited += s.repairs.speed_limited;
+    counters_.non_finite += s.repairs.non_finite;
+    counters_.positions_clamped += s.repairs.positions_clamped;
     counters_.compression_sum += s.mean_compression;
   }
+  const auto& stats = solver_.last_frame_stats();
+  if (options_.strict && stats.eventful())
+    throw std::runtime_error(fmt::format("--strict: frame {} (t = {:.4f} s) had {}; stopping instead of streaming it",
+                                         solver_.frame_index(), solver_.time(), describe_events(stats)));
   const auto started = std::chrono::steady_clock::now();
-  FrameHeader header{request.sequence, solver_.time(), 0};
+  const auto saturate = [](std::uint64_t v) {
+    return static_cast<std::uint32_t>(std::min<std::uint64_t>(v, std::numeric_limits<std::uint32_t>::max()));
+  };
+  FrameHeader header{request.sequence, solver_.time(), 0,
+                     wire::FrameRepairs(saturate(stats.repairs.speed_limited), saturate(stats.repairs.non_finite),
+                                        saturate(stats.repairs.positions_clamped),
+                                        saturate(static_cast<std::uint64_t>(stats.unconverged_solves)))};
   FrameEncoding encoding{options_.encoding, info_.domain, false};
   ParticleView view{solver_.x(), solver_.y(), solver_.z(), info_.particle_radius, {}, {}};
 

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "net/frame_source.hpp"
@@ -17,7 +18,13 @@ struct LiveSourceOptions {
   wire::Encoding encoding = wire::Encoding::F32;
   /// OpenMP threads for the solver (0 = default).
   int threads = 0;
+  /// Stop at the first frame with a stability event (a repair or an unconverged solve):
+  /// next_frame throws std::runtime_error naming the frame and the events.
+  bool strict = false;
 };
+
+/// "3 speeds cut to the limit, 1 NaN particle repaired" for a frame's events ("" when none).
+[[nodiscard]] std::string describe_events(const sph::Solver::FrameStats& stats);
 
 /// A net::FrameSource backed by an sph::Solver.
 class LiveSource final : public net::FrameSource {

@@ -26,6 +26,11 @@ constexpr float kDensityWarmStart = 1.0f;
 constexpr float kDivergenceWarmStart = 0.5f;
 /// Share of a Jacobi step taken when it lowers a pressure (see compute_residual).
 constexpr float kLowering = 0.25f;
+/// An iteration whose error grows by more than this factor is diverging (in a shaft a few particles
+/// wide the walls' coupling takes the Jacobi step past its stable range: error x2-3 per
+/// iteration, then NaN); from then on that solve takes half the step, halved again at each growth.
+/// Measured: 1.5 holds the 3-particle shaft, 3 is too late; the dam break's iterations do not change.
+constexpr double kGrowth = 1.5;
 /// Below this share of a full interior neighbourhood a particle is taken to be at the free
 /// surface, where the divergence solve leaves it alone (20 of ~33 at h = 2 dx, as SPlisHSPlasH).
 constexpr double kSurfaceNeighbourShare = 0.6;
@@ -349,6 +354,12 @@ double DfsphStep::time_step(const ParticleSet& particles, double remaining) cons
   const double v = std::sqrt(static_cast<double>(max_v2));
   double dt = parameters_.dfsph_max_time_step;
   if (v > 0 && std::isfinite(v)) dt = std::min(dt, parameters_.dfsph_cfl * parameters_.particle_spacing / v);
+  // The explicit viscosity's own limit, dt <= 0.125 h^2 / nu (Morris et al. 1997, h the
+  // smoothing length): beyond it a viscous fluid gains energy from its viscosity and blows up.
+  if (parameters_.kinematic_viscosity > 0.0f) {
+    const double h = parameters_.smoothing_length;
+    dt = std::min(dt, 0.125 * h * h / parameters_.kinematic_viscosity);
+  }
   dt = std::max(dt, static_cast<double>(parameters_.dfsph_min_time_step));
   if (dt >= remaining) return remaining;
   if (2.0 * dt > remaining) return 0.5 * remaining;
@@ -443,8 +454,9 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
   // pressure takes the full Jacobi step, lowering it a quarter: the iteration matrix has
   // eigenvalues up to ~3 (measured: plain Jacobi at 0.7 diverges, at 0.6 converges), and the
   // quarter step keeps the pair of steps contracting for eigenvalues up to 5.
-  const auto project = [](float total, float step, bool active) {
-    const float next = total + (step > 0.0f ? step : kLowering * step);
+  const float omega = relaxation_;
+  const auto project = [omega](float total, float step, bool active) {
+    const float next = total + omega * (step > 0.0f ? step : kLowering * step);
     return active ? std::max(next, 0.0f) - total : -total;
   };
 #pragma omp parallel for schedule(static) if (static_cast<Index>(n) > kParallelNeighbourLoop)
@@ -545,9 +557,9 @@ namespace {
 /// most `target` after at least `min_iterations`, or `max_iterations` are spent. The pressures
 /// hold what was applied over the step (the next step's warm start); `residual` leaves the change
 /// of each particle's pressure that the next correction applies.
-template <class Scale, class Residual, class Apply>
+template <class Scale, class Residual, class Apply, class Damp>
 SolveResult iterate(float warm_start, double target, int min_iterations, int max_iterations,
-                    Scale&& scale, Residual&& residual, Apply&& apply) {
+                    Scale&& scale, Residual&& residual, Apply&& apply, Damp&& damp) {
   if (warm_start > 0.0f) {
     scale(warm_start);
     apply(false);
@@ -559,8 +571,10 @@ SolveResult iterate(float warm_start, double target, int min_iterations, int max
   while ((result.error > target || result.iterations < min_iterations) &&
          result.iterations < max_iterations) {
     apply(true);
+    const double previous = result.error;
     result.error = residual();
     ++result.iterations;
+    if (result.error > kGrowth * previous) damp();
   }
   result.converged = result.error <= target;
   return result;
@@ -569,6 +583,7 @@ SolveResult iterate(float warm_start, double target, int min_iterations, int max
 
 SolveResult DfsphStep::solve(ParticleSet& particles, std::vector<float>& kappa, std::vector<float>& wall_kappa,
                               float warm_start, double target, int min_iterations, float dt, bool divergence) {
+  relaxation_ = 1.0f;
   return iterate(
       parameters_.warm_start ? warm_start : 0.0f, target, min_iterations, parameters_.max_iterations,
       [&](float share) {
@@ -581,6 +596,11 @@ SolveResult DfsphStep::solve(ParticleSet& particles, std::vector<float>& kappa, 
           apply_pressure(particles, k_, wall_k_, &kappa, &wall_kappa, dt);
         else
           apply_pressure(particles, kappa, wall_kappa, nullptr, nullptr, dt);
+      },
+      [&] {
+        relaxation_ *= 0.5f;
+        for (float& k : k_) k *= 0.5f;
+        for (const std::uint32_t b : wall_active_) wall_k_[b] *= 0.5f;
       });
 }
 
@@ -595,16 +615,21 @@ SolveResult DfsphStep::solve_divergence(ParticleSet& particles, float dt) {
                parameters_.max_divergence_error, 1, dt, true);
 }
 
-void DfsphStep::advect(ParticleSet& particles, float dt) {
+Repairs DfsphStep::advect(ParticleSet& particles, float dt) {
   const Box3f box = parameters_.domain;
   const float restitution = parameters_.restitution;
   const float keep_tangential = 1.0f - parameters_.friction;
   const Index n = static_cast<Index>(particles.size());
-  std::uint64_t clamped = 0;
-#pragma omp parallel for schedule(static) reduction(+ : clamped) if (n > kParallelStreamingLoop)
+  std::uint64_t clamped = 0, non_finite = 0;
+#pragma omp parallel for schedule(static) reduction(+ : clamped, non_finite) if (n > kParallelStreamingLoop)
   for (Index ii = 0; ii < n; ++ii) {
     const std::size_t i = at(ii);
     float v[3] = {particles.vx[i], particles.vy[i], particles.vz[i]};
+    if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]))) {
+      // A lost velocity stops the particle rather than spreading through the solves.
+      v[0] = v[1] = v[2] = 0.0f;
+      ++non_finite;
+    }
     float x[3] = {particles.x[i] + dt * v[0], particles.y[i] + dt * v[1], particles.z[i] + dt * v[2]};
     if (bounce_into_box(x, v, box, restitution, keep_tangential)) ++clamped;
     particles.x[i] = x[0];
@@ -614,14 +639,13 @@ void DfsphStep::advect(ParticleSet& particles, float dt) {
     particles.vy[i] = v[1];
     particles.vz[i] = v[2];
   }
-  positions_clamped_ += clamped;
+  return {0, non_finite, clamped};
 }
 
 void DfsphStep::reset() {
   std::fill(wall_kappa_density_.begin(), wall_kappa_density_.end(), 0.0f);
   std::fill(wall_kappa_divergence_.begin(), wall_kappa_divergence_.end(), 0.0f);
   std::fill(wall_k_.begin(), wall_k_.end(), 0.0f);
-  positions_clamped_ = 0;
 }
 
 std::size_t DfsphStep::bytes() const {

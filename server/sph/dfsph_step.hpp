@@ -38,6 +38,7 @@
 #include "sph/kernels.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particle_set.hpp"
+#include "sph/repairs.hpp"
 
 namespace fluidcast::sph {
 
@@ -65,16 +66,14 @@ class DfsphStep {
   void apply_non_pressure_forces(ParticleSet& particles, float dt);
   /// Corrects the velocities so that the positions after dt have density rho0.
   SolveResult solve_density(ParticleSet& particles, float dt);
-  /// x += dt v, the bouncing box as last guard (its hits are counted).
-  void advect(ParticleSet& particles, float dt);
+  /// x += dt v, the bouncing box as last guard; returns its hits and the NaN velocities it stopped.
+  [[nodiscard]] Repairs advect(ParticleSet& particles, float dt);
   /// Corrects the velocities at the new positions to a divergence-free field; `dt` is the step
   /// just taken (it scales the warm start and the solver's k).
   SolveResult solve_divergence(ParticleSet& particles, float dt);
 
-  /// Forgets the walls' pressures and the clamp count (back to the initial state).
+  /// Forgets the walls' pressures (back to the initial state).
   void reset();
-  /// Positions the bouncing box put back into the domain since the start.
-  [[nodiscard]] std::uint64_t positions_clamped() const { return positions_clamped_; }
   /// Bytes of the per-step neighbour data.
   [[nodiscard]] std::size_t bytes() const;
 
@@ -135,7 +134,8 @@ class DfsphStep {
     std::vector<std::uint32_t> candidate;
   };
   std::vector<ThreadLists> thread_lists_;
-  std::uint64_t positions_clamped_ = 0;
+  /// The share of the Jacobi step the current solve takes (halved whenever its error grows).
+  float relaxation_ = 1.0f;
 };
 
 }  // namespace fluidcast::sph

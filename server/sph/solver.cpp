@@ -99,7 +99,10 @@ double Solver::choose_dt(double remaining) const {
 void Solver::dfsph_substep(float dt, FrameStats& stats) {
   dfsph_->apply_non_pressure_forces(particles_, dt);
   const SolveResult density = dfsph_->solve_density(particles_, dt);
-  dfsph_->advect(particles_, dt);
+  Repairs repairs = dfsph_->advect(particles_, dt);
+  if (!boundary_) repairs.positions_clamped = 0;
+  stats.repairs += repairs;
+  totals_.repairs += repairs;
   step_.sort_by_cell(particles_, grid_);
   dfsph_->update_neighbours(particles_, grid_);
   const SolveResult divergence = dfsph_->solve_divergence(particles_, dt);
@@ -115,15 +118,17 @@ void Solver::dfsph_substep(float dt, FrameStats& stats) {
   totals_.density_iterations += static_cast<std::uint64_t>(density.iterations);
   totals_.divergence_iterations += static_cast<std::uint64_t>(divergence.iterations);
   totals_.unconverged_solves += static_cast<std::uint64_t>(unconverged);
-  stats.positions_clamped += dfsph_->positions_clamped() - totals_.positions_clamped;
-  totals_.positions_clamped = dfsph_->positions_clamped();
 }
 
 void Solver::substep(double dt, FrameStats& stats) {
   if (dfsph_) {
     dfsph_substep(static_cast<float>(dt), stats);
   } else {
-    step_.integrate(particles_, static_cast<float>(dt));
+    Repairs repairs = step_.integrate(particles_, static_cast<float>(dt));
+    // With the bouncing box as the walls, its hits are the wall model at work, not a repair.
+    if (!boundary_) repairs.positions_clamped = 0;
+    stats.repairs += repairs;
+    totals_.repairs += repairs;
     evaluate();
   }
   ++totals_.substeps;

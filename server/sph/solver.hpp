@@ -14,6 +14,7 @@
 #include "scene/scene.hpp"
 #include "sph/boundary_particles.hpp"
 #include "sph/dfsph_step.hpp"
+#include "sph/repairs.hpp"
 #include "sph/fluid_parameters.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particle_set.hpp"
@@ -35,6 +36,8 @@ class Solver {
   void advance_substep(double max_dt);
   /// Simulated seconds since the start.
   [[nodiscard]] double time() const { return time_; }
+  /// Frames advanced since the start (or the last reset()).
+  [[nodiscard]] std::uint64_t frame_index() const { return frame_index_; }
   /// Number of fluid particles (boundary particles excluded).
   [[nodiscard]] std::size_t size() const { return particles_.size(); }
   /// Fluid particle positions (m, domain coordinates), in cell order.
@@ -70,8 +73,13 @@ class Solver {
     int max_density_iterations = 0, max_divergence_iterations = 0;
     double density_error = 0, divergence_error = 0;
     int unconverged_solves = 0;
-    /// Positions the bouncing box put back into the domain during the frame (DFSPH).
-    std::uint64_t positions_clamped = 0;
+    /// What the guards repaired during the frame (speed limit, NaN, bouncing box), both solvers.
+    Repairs repairs;
+    /// Any stability event: a repair or an unconverged solve.
+    [[nodiscard]] bool eventful() const {
+      return unconverged_solves > 0 || repairs.speed_limited > 0 || repairs.non_finite > 0 ||
+             repairs.positions_clamped > 0;
+    }
   };
   [[nodiscard]] const FrameStats& last_frame_stats() const { return stats_; }
 
@@ -80,8 +88,7 @@ class Solver {
     std::uint64_t substeps = 0;
     std::uint64_t density_iterations = 0, divergence_iterations = 0;
     std::uint64_t unconverged_solves = 0;
-    /// Positions the bouncing box put back into the domain (DFSPH).
-    std::uint64_t positions_clamped = 0;
+    Repairs repairs;
   };
   [[nodiscard]] const Totals& totals() const { return totals_; }
   /// Which solver steps this scene.

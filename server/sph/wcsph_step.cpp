@@ -407,7 +407,7 @@ double WcsphStep::time_step(const MotionExtremes& e, double remaining) const {
   return dt;
 }
 
-void WcsphStep::integrate(ParticleSet& particles, float dt) const {
+Repairs WcsphStep::integrate(ParticleSet& particles, float dt) const {
   const bool xsph = parameters_.xsph_epsilon > 0.0f;
   const float limit = parameters_.speed_limit;
   const float limit2 = limit * limit;
@@ -415,21 +415,27 @@ void WcsphStep::integrate(ParticleSet& particles, float dt) const {
   const float keep_tangential = 1.0f - parameters_.friction;
   const Box3f box = parameters_.domain;
   const Index n = static_cast<Index>(particles.size());
-#pragma omp parallel for schedule(static) if(n > kParallelStreamingLoop)
+  std::uint64_t limited = 0, non_finite = 0, clamped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : limited, non_finite, clamped) if(n > kParallelStreamingLoop)
   for (Index ii = 0; ii < n; ++ii) {
     const std::size_t i = at(ii);
     float v[3] = {particles.vx[i] + dt * particles.ax[i], particles.vy[i] + dt * particles.ay[i],
                   particles.vz[i] + dt * particles.az[i]};
     const float v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    bool lost = false;
     if (!(v2 <= limit2)) {
       // Also catches NaN: a particle that lost its velocity is stopped rather than spread.
-      const float scale = v2 > 0.0f && std::isfinite(v2) ? limit / std::sqrt(v2) : 0.0f;
+      lost = !std::isfinite(v2);
+      const float scale = v2 > 0.0f && !lost ? limit / std::sqrt(v2) : 0.0f;
       for (float& c : v) c *= scale;
+      if (!lost) ++limited;
     }
     float x[3] = {particles.x[i] + dt * (v[0] + (xsph ? particles.xsph_x[i] : 0.0f)),
                   particles.y[i] + dt * (v[1] + (xsph ? particles.xsph_y[i] : 0.0f)),
                   particles.z[i] + dt * (v[2] + (xsph ? particles.xsph_z[i] : 0.0f))};
-    (void)bounce_into_box(x, v, box, restitution, keep_tangential);
+    lost = lost || !(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]));
+    if (lost) ++non_finite;
+    if (bounce_into_box(x, v, box, restitution, keep_tangential)) ++clamped;
     particles.x[i] = x[0];
     particles.y[i] = x[1];
     particles.z[i] = x[2];
@@ -437,6 +443,7 @@ void WcsphStep::integrate(ParticleSet& particles, float dt) const {
     particles.vy[i] = v[1];
     particles.vz[i] = v[2];
   }
+  return {limited, non_finite, clamped};
 }
 
 }  // namespace fluidcast::sph

@@ -14,6 +14,7 @@
 #include "sph/kernels.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particle_set.hpp"
+#include "sph/repairs.hpp"
 
 namespace fluidcast::sph {
 
@@ -41,8 +42,8 @@ class WcsphStep {
   /// The stable substep: min(CFL, force criterion, max_time_step), never below the CFL step at
   /// the speed limit (the clamp keeps such steps stable), and at most `remaining`.
   [[nodiscard]] double time_step(const MotionExtremes& extremes, double remaining) const;
-  /// Symplectic Euler, the speed limit, then the walls.
-  void integrate(ParticleSet& particles, float dt) const;
+  /// Symplectic Euler, the speed limit, then the walls; returns what the last two had to repair.
+  [[nodiscard]] Repairs integrate(ParticleSet& particles, float dt) const;
 
   [[nodiscard]] const FluidParameters& parameters() const { return parameters_; }
   [[nodiscard]] const Kernels& kernels() const { return kernels_; }

@@ -1,12 +1,17 @@
-// Hard cases for the solver that no issue named: over-packed fluid, a domain a few particles
+// Hard cases for both solvers that no issue named: over-packed fluid, a domain a few particles
 // wide, a very viscous fluid, a block dropped from high above. Every frame of every case must
-// stay finite, inside the domain, with bounded speed and density.
+// stay finite, inside the domain, with bounded speed and density, and the guards' repairs (speed
+// limit, NaN, bouncing box behind wall particles) are asserted from the solver's own counters:
+// zero where the case must be stable, counted and reported where it is violent. Each
+// must-be-stable case is also run with its pressure switched off, and the same checks must then
+// fail: they see the physics, not what a guard put back.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "scene/scene.hpp"
 #include "sph/solver.hpp"
@@ -55,43 +60,106 @@ struct Bounds {
   double max_speed = 0;
   double max_density_ratio = 0;
   int settle_frames = 0;
+  /// A case that must be stable: no guard may act on any frame.
+  bool no_repairs = true;
 };
 
-/// Runs `frames` frames, checking the bounds on each; returns the last frame's extremes.
-FrameExtremes run_checked(Solver& solver, const scene::Scene& s, int frames, const Bounds& bounds) {
+/// What one run did: its last frame and the repairs summed over its frames' stats.
+struct RunResult {
   FrameExtremes last;
-  for (int f = 0; f < frames; ++f) {
+  Repairs repairs;
+  std::uint64_t unconverged = 0;
+  /// Frames whose stats carried an event (what the wire marks).
+  int eventful_frames = 0;
+  /// The first bound a frame broke ("" when none did).
+  std::string violation;
+};
+
+/// Runs `frames` frames and checks the bounds on each; stops at the first violation.
+RunResult run_checked(Solver& solver, const scene::Scene& s, int frames, const Bounds& bounds) {
+  RunResult run;
+  for (int f = 0; f < frames && run.violation.empty(); ++f) {
     solver.advance_frame();
-    last = extremes_of(solver, s.domain);
+    run.last = extremes_of(solver, s.domain);
+    const auto& stats = solver.last_frame_stats();
+    run.repairs += stats.repairs;
+    run.unconverged += static_cast<std::uint64_t>(stats.unconverged_solves);
+    run.eventful_frames += stats.eventful() ? 1 : 0;
     const std::string where = s.name + " frame " + std::to_string(f + 1) + " t=" + std::to_string(solver.time());
-    EXPECT_TRUE(last.finite) << where;
-    EXPECT_TRUE(last.inside) << where;
-    EXPECT_LE(last.max_speed, bounds.max_speed) << where;
-    if (f >= bounds.settle_frames) {
-      EXPECT_LE(last.max_density_ratio, bounds.max_density_ratio) << where;
-    }
-    if (!last.finite || ::testing::Test::HasFailure()) break;
+    if (!run.last.finite)
+      run.violation = where + ": NaN or Inf in the state";
+    else if (!run.last.inside)
+      run.violation = where + ": a particle outside the domain";
+    else if (run.last.max_speed > bounds.max_speed)
+      run.violation = where + ": speed " + std::to_string(run.last.max_speed) + " above " +
+                      std::to_string(bounds.max_speed);
+    else if (f >= bounds.settle_frames && run.last.max_density_ratio > bounds.max_density_ratio)
+      run.violation = where + ": rho / rho0 " + std::to_string(run.last.max_density_ratio) + " above " +
+                      std::to_string(bounds.max_density_ratio);
+    else if (bounds.no_repairs && (stats.eventful()))
+      run.violation = where + ": the guards acted (" + std::to_string(stats.repairs.speed_limited) + " speed cuts, " +
+                      std::to_string(stats.repairs.non_finite) + " NaN, " +
+                      std::to_string(stats.repairs.positions_clamped) + " wall clamps, " +
+                      std::to_string(stats.unconverged_solves) + " unconverged solves)";
   }
-  return last;
+  // The frames' counts are the solver's totals: nothing is counted twice or lost.
+  EXPECT_EQ(run.repairs.speed_limited, solver.totals().repairs.speed_limited);
+  EXPECT_EQ(run.repairs.non_finite, solver.totals().repairs.non_finite);
+  EXPECT_EQ(run.repairs.positions_clamped, solver.totals().repairs.positions_clamped);
+  EXPECT_EQ(run.unconverged, solver.totals().unconverged_solves);
+  return run;
 }
 
-/// The built-in dam break made small: spacing 0.02 m, the given domain and one block.
-scene::Scene small_scene(const std::string& name, Box3f domain, Box3f block) {
+std::string solver_name(scene::SolverKind kind) { return kind == scene::SolverKind::Dfsph ? "dfsph" : "wcsph"; }
+
+/// The built-in dam break made small: spacing 0.02 m, the given domain and one block, wall
+/// particles, with `solver`. WCSPH runs with Monaghan alpha 0.5, the value the hydrostatic
+/// accuracy test validates with wall particles (at the dam break's old 0.05 a resting column
+/// leaks through them, docs/STABILITY.md); DFSPH without viscosity, as the shipped dam break.
+scene::Scene small_scene(const std::string& name, Box3f domain, Box3f block, scene::SolverKind solver) {
   scene::Scene s = scene::load_scene("dam_break");
-  s.solver = scene::SolverKind::Wcsph;  // the WCSPH hard cases (docs/STABILITY.md)
-  s.name = name;
+  s.solver = solver;
+  s.name = name + "/" + solver_name(solver);
   s.particle_spacing = 0.02f;
   s.domain = domain;
   s.blocks = {scene::FluidBlock{block, {}}};
   s.frame_rate = 30.0f;
+  s.physics.viscosity = 0.5f;
+  return s;
+}
+
+/// The same scene with no pressure at all: the breakage each must-be-stable case has to catch.
+scene::Scene without_pressure(scene::Scene s) {
+  s.name += "/no-pressure";
+  s.physics.speed_of_sound = 1e-3f;     // WCSPH: stiffness c^2, 1e-6 of the derived one...
+  s.time_stepping.speed_limit = 1e3f;   // ...with a limit that does not hide the result
+  s.time_stepping.max_time_step = 1e-3f;
+  s.dfsph.min_iterations = 0;           // DFSPH: no solve at all
+  s.dfsph.max_iterations = 0;
+  s.dfsph.warm_start = false;
+  s.dfsph.divergence_solve = false;
   return s;
 }
 
 double free_fall_speed(double height) { return std::sqrt(2.0 * kGravity * height); }
 
-TEST(HardSphCase, FluidPackedTwiceAsDenseAsRestSpreadsWithoutBlowingUp) {
-  // A cube of 6^3 particles at spacing dx / 2^(1/3): twice the rest density inside.
-  scene::Scene s = small_scene("packed_twice", {{0, 0, 0}, {0.3f, 0.3f, 0.3f}}, {{0, 0, 0}, {0, 0, 0}});
+void print(const RunResult& run, const std::string& name) {
+  if (!run.violation.empty()) std::printf("%s: %s\n", name.c_str(), run.violation.c_str());
+  std::printf("%s: mean speed %.3f m/s, max %.3f m/s, max rho/rho0 %.3f; %llu speed cuts, %llu NaN, %llu wall "
+              "clamps, %llu unconverged solves over %d eventful frames\n",
+              name.c_str(), run.last.mean_speed, run.last.max_speed, run.last.max_density_ratio,
+              static_cast<unsigned long long>(run.repairs.speed_limited),
+              static_cast<unsigned long long>(run.repairs.non_finite),
+              static_cast<unsigned long long>(run.repairs.positions_clamped),
+              static_cast<unsigned long long>(run.unconverged), run.eventful_frames);
+}
+
+class HardSphCase : public ::testing::TestWithParam<scene::SolverKind> {};
+
+TEST_P(HardSphCase, FluidPackedTwiceAsDenseAsRestSpreadsWithoutBlowingUp) {
+  // Violent by construction: a cube of 6^3 particles at spacing dx / 2^(1/3), twice the rest
+  // density inside, released at once.
+  scene::Scene s = small_scene("packed_twice", {{0, 0, 0}, {0.3f, 0.3f, 0.3f}}, {{0, 0, 0}, {0, 0, 0}}, GetParam());
   s.blocks.clear();
   const float packed = s.particle_spacing / std::cbrt(2.0f);
   for (int k = 0; k < 6; ++k)
@@ -102,67 +170,133 @@ TEST(HardSphCase, FluidPackedTwiceAsDenseAsRestSpreadsWithoutBlowingUp) {
                                {}});
   Solver solver(s, 1);
   // The set-up really is over-packed: the interior starts near 2 rho0.
-  const FrameExtremes start = extremes_of(solver, s.domain);
-  EXPECT_GT(start.max_density_ratio, 1.7);
-  const double c = solver.parameters().speed_of_sound;
-  const FrameExtremes end = run_checked(solver, s, 15, {c, 1.25, 5});
+  EXPECT_GT(extremes_of(solver, s.domain).max_density_ratio, 1.7);
+  const double c = GetParam() == scene::SolverKind::Wcsph ? solver.parameters().speed_of_sound : 10.0;
+  Bounds bounds{c, 1.25, 5};
+  bounds.no_repairs = false;
+  const RunResult run = run_checked(solver, s, 15, bounds);
+  print(run, s.name);
+  EXPECT_EQ(run.violation, "");
+  // What the solver did about it is counted, never hidden: no particle was lost, and WCSPH's
+  // release at twice rho0 (a pressure of 2^7 - 1 Tait units) is cut to the speed of sound in the
+  // first frame, where the stats say so; DFSPH's first solve may stop at its iteration limit.
+  EXPECT_EQ(run.repairs.non_finite, 0u);
+  EXPECT_EQ(run.eventful_frames > 0, run.repairs.speed_limited + run.repairs.positions_clamped + run.unconverged > 0);
+  if (GetParam() == scene::SolverKind::Wcsph) {
+    EXPECT_GT(run.repairs.speed_limited, 0u);
+    EXPECT_GT(run.eventful_frames, 0);
+  } else {
+    EXPECT_EQ(run.repairs.speed_limited, 0u) << "DFSPH has no speed limit";
+  }
   // It expanded: after 0.5 s nothing is packed any more.
-  EXPECT_LT(end.max_density_ratio, 1.25);
+  EXPECT_LT(run.last.max_density_ratio, 1.25);
 }
 
-class HardSphNarrowShaft : public ::testing::TestWithParam<scene::BoundaryModel> {};
+class HardSphNarrowShaft
+    : public ::testing::TestWithParam<std::tuple<scene::SolverKind, scene::BoundaryModel>> {};
 
 TEST_P(HardSphNarrowShaft, DomainThreeParticlesWideKeepsAColumnBounded) {
-  // A column 3 x 10 x 3 particles in a shaft exactly 3 particles wide.
-  scene::Scene s = small_scene("narrow_shaft", {{0, 0, 0}, {0.06f, 0.3f, 0.06f}}, {{0, 0, 0}, {0.06f, 0.2f, 0.06f}});
-  s.boundary.model = GetParam();
-  Solver solver(s, 1);
-  ASSERT_EQ(solver.size(), 90u);
-  const double c = solver.parameters().speed_of_sound;
-  const FrameExtremes end = run_checked(solver, s, 15, {0.5 * c, 1.3, 0});
-  std::printf("narrow shaft %s: mean speed %.3f m/s, max %.3f m/s, max rho/rho0 %.3f\n",
-              GetParam() == scene::BoundaryModel::BouncingBox ? "bouncing box" : "boundary particles", end.mean_speed,
-              end.max_speed, end.max_density_ratio);
+  // A column 3 x 10 x 3 particles in a shaft exactly 3 particles wide: must be stable. (DFSPH's
+  // Jacobi solve diverged here, to NaN in the first frame, until it learnt to halve its step.)
+  const auto [solver_kind, wall] = GetParam();
+  scene::Scene s =
+      small_scene("narrow_shaft", {{0, 0, 0}, {0.06f, 0.3f, 0.06f}}, {{0, 0, 0}, {0.06f, 0.2f, 0.06f}}, solver_kind);
+  s.boundary.model = wall;
+  const double limit = 0.5 * std::sqrt(2 * kGravity * 0.2) * 10;  // half the derived speed of sound
+  for (const bool broken : {false, true}) {
+    const scene::Scene run_scene = broken ? without_pressure(s) : s;
+    Solver solver(run_scene, 1);
+    ASSERT_EQ(solver.size(), 90u);
+    const RunResult run = run_checked(solver, run_scene, 15, {limit, 1.3, 0});
+    print(run, run_scene.name);
+    if (broken) {
+      EXPECT_NE(run.violation, "") << "without pressure the column must break a bound";
+    } else {
+      EXPECT_EQ(run.violation, "");
+    }
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(BothWalls, HardSphNarrowShaft,
-                         ::testing::Values(scene::BoundaryModel::BouncingBox, scene::BoundaryModel::BoundaryParticles),
-                         [](const ::testing::TestParamInfo<scene::BoundaryModel>& p) {
-                           return p.param == scene::BoundaryModel::BouncingBox ? std::string("bouncing_box")
-                                                                                : std::string("boundary_particles");
+INSTANTIATE_TEST_SUITE_P(BothSolversBothWalls, HardSphNarrowShaft,
+                         ::testing::Combine(::testing::Values(scene::SolverKind::Wcsph, scene::SolverKind::Dfsph),
+                                            ::testing::Values(scene::BoundaryModel::BouncingBox,
+                                                              scene::BoundaryModel::BoundaryParticles)),
+                         [](const auto& p) {
+                           return solver_name(std::get<0>(p.param)) +
+                                  (std::get<1>(p.param) == scene::BoundaryModel::BouncingBox ? "_bouncing_box"
+                                                                                            : "_boundary_particles");
                          });
 
-TEST(HardSphCase, VeryViscousFluidStaysBoundedAndFlowsSlowerThanWater) {
+TEST_P(HardSphCase, VeryViscousFluidStaysBoundedAndFlowsSlowerThanWater) {
+  // Must be stable, both fluids: the dam break next to a very viscous one (WCSPH: Monaghan
+  // alpha 5, 10 x; DFSPH: nu = 0.05 m^2/s, about 50 000 x water's).
   const Box3f domain{{0, 0, 0}, {0.6f, 0.3f, 0.08f}};
   const Box3f column{{0, 0, 0}, {0.1f, 0.2f, 0.08f}};
-  scene::Scene water = small_scene("dam_water", domain, column);
+  scene::Scene water = small_scene("dam_water", domain, column, GetParam());
   scene::Scene honey = water;
-  honey.name = "dam_viscous";
-  honey.physics.viscosity = 5.0f;  // Monaghan alpha, 250 x the default
-  Solver water_solver(water, 1), honey_solver(honey, 1);
+  honey.name = "dam_viscous/" + solver_name(GetParam());
+  honey.physics.viscosity = 5.0f;
+  honey.physics.kinematic_viscosity = 0.05f;
   const double v_fall = free_fall_speed(0.2);
-  const FrameExtremes w = run_checked(water_solver, water, 8, {2.0 * v_fall, 1.2, 0});
-  const FrameExtremes h = run_checked(honey_solver, honey, 8, {2.0 * v_fall, 1.2, 0});
-  // After 0.27 s the viscous front is behind the water front, and it moves slower.
-  EXPECT_LT(h.max_x, w.max_x);
-  EXPECT_LT(h.mean_speed, w.mean_speed);
+  for (const bool broken : {false, true}) {
+    const scene::Scene w_scene = broken ? without_pressure(water) : water;
+    const scene::Scene h_scene = broken ? without_pressure(honey) : honey;
+    Solver water_solver(w_scene, 1), honey_solver(h_scene, 1);
+    const RunResult w = run_checked(water_solver, w_scene, 8, {2.0 * v_fall, 1.2, 0});
+    const RunResult h = run_checked(honey_solver, h_scene, 8, {2.0 * v_fall, 1.2, 0});
+    print(w, w_scene.name);
+    print(h, h_scene.name);
+    if (broken) {
+      EXPECT_NE(w.violation, "") << "without pressure the water must break a bound";
+      continue;
+    }
+    EXPECT_EQ(w.violation, "");
+    EXPECT_EQ(h.violation, "");
+    // After 0.27 s the viscous front is behind the water front, and it moves slower.
+    EXPECT_LT(h.last.max_x, w.last.max_x);
+    EXPECT_LT(h.last.mean_speed, w.last.mean_speed);
+  }
 }
 
-TEST(HardSphCase, BlockDroppedFromHighAboveSurvivesTheImpact) {
-  // A 0.1 m cube released 1 m above the floor: impact at about 4.4 m/s.
+TEST_P(HardSphCase, BlockDroppedFromHighAboveSurvivesTheImpact) {
+  // A 0.1 m cube released 1 m above the floor: impact at about 4.6 m/s, then a layer thinner
+  // than one particle spreads over the floor.
   const scene::Scene s = small_scene("high_drop", {{0, 0, 0}, {0.4f, 1.2f, 0.4f}},
-                                     {{0.15f, 1.0f, 0.15f}, {0.25f, 1.1f, 0.25f}});
-  Solver solver(s, 1);
+                                     {{0.15f, 1.0f, 0.15f}, {0.25f, 1.1f, 0.25f}}, GetParam());
   const double v_impact = free_fall_speed(1.1);
-  const double c = solver.parameters().speed_of_sound;
-  // 0.8 s: the fall takes 0.45 s, then the impact and the splash. Splash jets may outrun the
-  // impact, but stay far from the speed-of-sound clamp.
-  const FrameExtremes end = run_checked(solver, s, 24, {0.5 * c, 1.3, 0});
-  std::printf("high drop: mean speed %.3f m/s, max %.3f m/s (impact %.3f), max rho/rho0 %.3f\n", end.mean_speed,
-              end.max_speed, v_impact, end.max_density_ratio);
-  // The splash spends its energy: on average the fluid is slower than at impact.
-  EXPECT_LT(end.mean_speed, 0.5 * v_impact);
+  const bool wcsph = GetParam() == scene::SolverKind::Wcsph;
+  for (const bool broken : {false, true}) {
+    const scene::Scene run_scene = broken ? without_pressure(s) : s;
+    Solver solver(run_scene, 1);
+    const double c = 10 * free_fall_speed(1.1);  // the speed of sound WCSPH derives
+    // 0.8 s: the fall takes 0.45 s, then the impact and the splash. Splash jets may outrun the
+    // impact, but stay far from the speed of sound.
+    Bounds bounds{0.5 * c, 1.3, 0};
+    // WCSPH's wall particles push with the fluid's pressure, which is zero in a layer below rest
+    // density: after the impact the bouncing box holds that layer on the floor (~1,560 clamps per
+    // frame, measured), a defect of the WCSPH wall model that is counted here, not hidden.
+    bounds.no_repairs = !wcsph;
+    const RunResult run = run_checked(solver, run_scene, 24, bounds);
+    print(run, run_scene.name);
+    if (broken) {
+      EXPECT_NE(run.violation, "") << "without pressure the impact must break a bound";
+      continue;
+    }
+    EXPECT_EQ(run.violation, "");
+    EXPECT_EQ(run.repairs.non_finite, 0u);
+    EXPECT_EQ(run.repairs.speed_limited, 0u);
+    if (wcsph) {
+      EXPECT_GT(run.repairs.positions_clamped, 0u) << "the WCSPH wall defect is gone: make this case strict";
+      EXPECT_GT(run.eventful_frames, 0);
+    }
+    // The splash spends its energy: on average the fluid is slower than at impact.
+    EXPECT_LT(run.last.mean_speed, 0.5 * v_impact);
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(BothSolvers, HardSphCase,
+                         ::testing::Values(scene::SolverKind::Wcsph, scene::SolverKind::Dfsph),
+                         [](const auto& p) { return solver_name(p.param); });
 
 }  // namespace
 }  // namespace fluidcast::sph

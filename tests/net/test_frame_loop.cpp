@@ -4,6 +4,7 @@
 #include <atomic>
 #include <future>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "net/frame_loop.hpp"
@@ -46,6 +47,40 @@ TEST(FrameLoop, MaxPaceDurationEndsWithIncreasingSequences) {
   for (std::size_t i = 0; i < sink->sequences.size(); ++i) EXPECT_EQ(sink->sequences[i], i + 1);
   EXPECT_TRUE(loop.counters().finished);
   EXPECT_NEAR(loop.counters().sim_advanced, 0.5, 1e-9);
+}
+
+/// A source that fails on its fourth frame, as a --strict live source or a damaged replay does.
+class FailingSource final : public FrameSource {
+ public:
+  FailingSource() : inner_({16, 100.0f, 0.02f, wire::Encoding::F32}) {}
+  [[nodiscard]] SceneInfoData scene_info() const override { return inner_.scene_info(); }
+  [[nodiscard]] EncodedFrame next_frame(const FrameRequest& request) override {
+    if (request.sequence == 4) throw std::runtime_error("frame 4 went wrong");
+    return inner_.next_frame(request);
+  }
+  [[nodiscard]] double sim_time() const override { return inner_.sim_time(); }
+  void reset() override { inner_.reset(); }
+
+ private:
+  SyntheticSource inner_;
+};
+
+TEST(FrameLoop, AFailingSourceEndsTheLoopWithItsMessageAndNoHalfFrame) {
+  FailingSource source;
+  Broadcaster broadcaster(source.scene_info());
+  auto sink = std::make_shared<CountingSink>();
+  broadcaster.add_lossless(sink);
+  FrameLoop loop(source, broadcaster, {Pacing::max, 0, false, false});
+  EXPECT_EQ(loop.failure(), "");
+  std::promise<void> finished;
+  loop.on_finished([&] { finished.set_value(); });
+  loop.start();
+  ASSERT_EQ(finished.get_future().wait_for(std::chrono::seconds(10)), std::future_status::ready);
+  loop.stop();
+  EXPECT_EQ(loop.failure(), "frame 4 went wrong");
+  EXPECT_TRUE(loop.counters().finished);
+  // The frames before the failure went out, the failing one did not.
+  EXPECT_EQ(sink->sequences, (std::vector<std::uint64_t>{1, 2, 3}));
 }
 
 TEST(FrameLoop, PauseStepResumeReset) {

@@ -102,6 +102,69 @@ TEST(ServerProcess, StatsReportTheSolver) {
   EXPECT_GE(with_steps, 1);
 }
 
+// A scene file whose falling column passes its 5 cm/s speed limit in the first frame.
+std::string write_speed_limited_scene() {
+  const std::string path = std::string(FLUIDCAST_BINARY_DIR) + "/test_server_process_speed_limited.json";
+  std::ofstream out(path);
+  out << R"({ "name": "speed_limited", "domain": { "min": [0, 0, 0], "max": [0.4, 0.4, 0.1] },
+    "particle_spacing": 0.02, "fluid": { "blocks": [ { "min": [0, 0, 0], "max": [0.1, 0.2, 0.1] } ] },
+    "solver": "wcsph", "time_stepping": { "speed_limit": 0.05 } })";
+  return path;
+}
+
+TEST(ServerProcess, RepairsAreCountedAndWarnedOnce) {
+  const std::string stats_path = std::string(FLUIDCAST_BINARY_DIR) + "/test_server_process_repairs.jsonl";
+  std::remove(stats_path.c_str());
+  ServerProcess server({"--scene", write_speed_limited_scene(), "--port", "0", "--pace", "max", "--duration", "0.3",
+                        "--stats-interval", "0.1", "--stats-json", stats_path});
+  const auto code = server.wait_exit(120s);
+  ASSERT_TRUE(code.has_value()) << server.output();
+  EXPECT_EQ(*code, 0) << server.output();
+  const std::string out = server.output();
+  // The warning comes once, however many intervals have repairs.
+  const std::string warning = "particle speeds to the scene's speed limit";
+  int warnings = 0;
+  for (auto at = out.find(warning); at != std::string::npos; at = out.find(warning, at + 1)) ++warnings;
+  EXPECT_EQ(warnings, 1) << out;
+  EXPECT_NE(out.find("repairs: speed-limited "), std::string::npos) << out;
+  std::ifstream stats(stats_path);
+  std::string line;
+  std::uint64_t last_total = 0;
+  while (std::getline(stats, line)) last_total = nlohmann::json::parse(line).at("speed_limited_total").get<std::uint64_t>();
+  EXPECT_GT(last_total, 0u);
+}
+
+TEST(ServerProcess, AClientCountsTheFramesTheServerMarkedAsRepaired) {
+  ServerProcess server({"--scene", write_speed_limited_scene(), "--port", "0"});
+  const auto port = server.wait_for_output("listening on 127.0.0.1:", 10s);
+  ASSERT_TRUE(port.has_value()) << server.output();
+  client::ClientOptions o;
+  o.port = static_cast<std::uint16_t>(std::stoi(*port));
+  o.reconnect.enabled = false;
+  client::StreamClient client(o);
+  client.start();
+  ASSERT_TRUE(client.wait_for_state(ClientState::streaming, 5s)) << client.last_disconnect_reason();
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (client.stats().frames_received < 5 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
+  const auto stats = client.stats();
+  ASSERT_GE(stats.frames_received, 5u);
+  // The column falls faster than its 5 cm/s limit from the first frame on: every frame is marked.
+  EXPECT_EQ(stats.frames_with_repairs, stats.frames_received);
+  server.signal(SIGTERM);
+  EXPECT_TRUE(server.wait_exit(5s).has_value());
+}
+
+TEST(ServerProcess, StrictStopsAtTheFirstRepairWithAnErrorNamingTheFrame) {
+  ServerProcess server({"--scene", write_speed_limited_scene(), "--port", "0", "--pace", "max", "--strict"});
+  const auto code = server.wait_exit(60s);
+  ASSERT_TRUE(code.has_value()) << server.output();
+  EXPECT_EQ(*code, 1) << server.output();
+  (void)server.wait_for_output("frame 1", 1s);
+  EXPECT_NE(server.output().find("--strict: frame 1 "), std::string::npos) << server.output();
+  EXPECT_NE(server.output().find("speeds cut to the speed limit"), std::string::npos) << server.output();
+}
+
 TEST(ServerProcess, NonLoopbackBindWithoutTokenIsRefused) {
   ServerProcess server({"--bind", "0.0.0.0", "--port", "0"});
   const auto code = server.wait_exit(5s);

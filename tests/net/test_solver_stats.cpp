@@ -1,6 +1,6 @@
 // The solver's figures in the server's stats: the live source counts them per frame, the stats
 // line and its JSON carry them (solver, steps per frame, iterations, density error, unconverged
-// solves, wall clamps).
+// solves, the guards' repairs), the frame carries its repairs on the wire, and --strict stops.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -44,6 +44,51 @@ TEST(SolverStats, LiveSourceCountsEachFramesSolves) {
   EXPECT_GT(wcsph.solver_counters()->substeps, 0u);
 }
 
+// A WCSPH dam break whose speed limit (5 cm/s) the falling column passes in its first frame.
+scene::Scene speed_limited_column() {
+  auto s = small_dfsph_column();
+  s.solver = scene::SolverKind::Wcsph;
+  s.time_stepping.speed_limit = 0.05f;
+  return s;
+}
+
+TEST(SolverStats, RepairsAreCountedAndMarkedOnTheFrame) {
+  sources::LiveSource source(speed_limited_column(), {});
+  const auto frame = source.next_frame({1, false});
+  const auto& stats = source.solver().last_frame_stats();
+  ASSERT_GT(stats.repairs.speed_limited, 0u) << "the set-up must trip the speed limit";
+  EXPECT_EQ(source.solver_counters()->speed_limited, stats.repairs.speed_limited);
+  EXPECT_EQ(source.solver_counters()->non_finite, 0u);
+  // The frame says so on the wire, with the frame's own counts.
+  const auto* message = message_root(frame.plain->bytes());
+  const auto* repairs = message->payload_as_Frame()->repairs();
+  ASSERT_NE(repairs, nullptr);
+  EXPECT_EQ(repairs->speed_limited(), stats.repairs.speed_limited);
+  EXPECT_EQ(repairs->non_finite(), 0u);
+  // A frame without events carries no repairs field.
+  sources::LiveSource calm(small_dfsph_column(), {});
+  const auto calm_frame = calm.next_frame({1, false});
+  ASSERT_FALSE(calm.solver().last_frame_stats().eventful());
+  EXPECT_EQ(message_root(calm_frame.plain->bytes())->payload_as_Frame()->repairs(), nullptr);
+}
+
+TEST(SolverStats, StrictStopsAtTheFirstEventAndNamesIt) {
+  sources::LiveSourceOptions options;
+  options.strict = true;
+  sources::LiveSource source(speed_limited_column(), options);
+  try {
+    (void)source.next_frame({1, false});
+    FAIL() << "--strict streamed a frame with repairs";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("frame 1 "), std::string::npos) << what;
+    EXPECT_NE(what.find("speeds cut to the speed limit"), std::string::npos) << what;
+  }
+  // Without events strict mode streams as usual.
+  sources::LiveSource calm(small_dfsph_column(), options);
+  EXPECT_NO_THROW((void)calm.next_frame({1, false}));
+}
+
 TEST(SolverStats, TheStatsLineAndJsonCarryTheSolver) {
   net::StatsInterval s;
   s.solver = "dfsph";
@@ -53,7 +98,11 @@ TEST(SolverStats, TheStatsLineAndJsonCarryTheSolver) {
   s.density_error_percent = 0.0081;
   s.unconverged_solves = 3;
   s.positions_clamped = 2;
+  s.speed_limited = 7;
+  s.non_finite = 5;
+  s.positions_clamped_total = 12;
   const std::string line = net::ServerStats::format_line(s);
+  EXPECT_NE(line.find("repairs: speed-limited 7, NaN 5, wall clamps 2"), std::string::npos) << line;
   EXPECT_NE(line.find("dfsph 4.5 steps/frame"), std::string::npos) << line;
   EXPECT_NE(line.find("2.75 density + 1.25 divergence"), std::string::npos) << line;
   EXPECT_NE(line.find("unconverged solves 3"), std::string::npos) << line;
@@ -64,6 +113,9 @@ TEST(SolverStats, TheStatsLineAndJsonCarryTheSolver) {
   EXPECT_DOUBLE_EQ(j.at("density_error_percent").get<double>(), 0.0081);
   EXPECT_EQ(j.at("unconverged_solves").get<int>(), 3);
   EXPECT_EQ(j.at("wall_clamps").get<int>(), 2);
+  EXPECT_EQ(j.at("wall_clamps_total").get<int>(), 12);
+  EXPECT_EQ(j.at("speed_limited").get<int>(), 7);
+  EXPECT_EQ(j.at("non_finite").get<int>(), 5);
   // A source that does not simulate adds nothing.
   const auto plain = nlohmann::json::parse(net::ServerStats::to_json_line(net::StatsInterval{}));
   EXPECT_FALSE(plain.contains("solver"));

@@ -41,4 +41,15 @@ inline void expect_sane(const Solver& solver, const Box3f& domain, double max_sp
   }
 }
 
+/// Asserts that no guard acted in the last frame: no speed cut to the limit, no NaN repaired, no
+/// position put back by the bouncing box behind wall particles, no unconverged DFSPH solve.
+/// With these at zero, expect_sane's bounds hold because of the physics, not a clamp.
+inline void expect_no_repairs(const Solver& solver, const std::string& what) {
+  const auto& s = solver.last_frame_stats();
+  EXPECT_EQ(s.repairs.speed_limited, 0u) << what << ": speeds cut to the limit";
+  EXPECT_EQ(s.repairs.non_finite, 0u) << what << ": NaN or infinite particles";
+  EXPECT_EQ(s.repairs.positions_clamped, 0u) << what << ": positions put back into the domain";
+  EXPECT_EQ(s.unconverged_solves, 0) << what << ": unconverged solves";
+}
+
 }  // namespace fluidcast::sph::testing

@@ -19,15 +19,25 @@
 namespace fluidcast::sph {
 namespace {
 
-// Hydrostatic column: 0.1 x 0.2 x 0.1 m at dx = 0.0125, boundary particles, settled for 0.75 s.
+/// The last Martin & Moyce time whose front is still short of the tank's far wall (Z < L / a):
+/// a dam-break run is compared at every reference point from T = 0.8 up to this one.
+double last_free_front_time(const std::vector<FrontPoint>& reference, const scene::Scene& scene, double width) {
+  const double wall_z = (scene.domain.max.x - scene.domain.min.x) / width;
+  double t_last = 0;
+  for (const auto& r : reference)
+    if (r.Z < wall_z) t_last = std::max(t_last, r.T);
+  return t_last;
+}
+
+// The shipped hydrostatic scene as it ships (a 0.2 x 0.4 x 0.2 m column at dx = 0.01, WCSPH,
+// boundary particles, alpha 0.5), settled for 0.75 s, with no repair by any guard.
 TEST(Accuracy, HydrostaticColumnAtRest) {
-  const float dx = 0.0125f, width = 0.1f, height = 0.2f;
-  auto scene = testing::box_scene({{0, 0, 0}, {width, 0.3f, width}}, dx);
-  scene.blocks.push_back({{{0, 0, 0}, {width, height, width}}, {}});
-  scene.boundary.model = scene::BoundaryModel::BoundaryParticles;
-  // Strong artificial viscosity damps the acoustic oscillation of the column, which starts
-  // without its hydrostatic compression, within the 0.75 s simulated here.
-  scene.physics.viscosity = 0.5f;
+  const auto scene = scene::load_scene("hydrostatic");
+  ASSERT_EQ(scene.solver, scene::SolverKind::Wcsph);
+  ASSERT_EQ(scene.blocks.size(), 1u);
+  const float dx = scene.particle_spacing;
+  const double width = scene.blocks[0].box.max.x - scene.blocks[0].box.min.x;
+  const double height = scene.blocks[0].box.max.y - scene.blocks[0].box.min.y;
   Solver solver(scene);
   const double rho0 = solver.parameters().rest_density;
   const double g = 9.81;
@@ -70,6 +80,10 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
   int slope_frames = 0;
   for (int frame = 0; frame < 45; ++frame) {
     solver.advance_frame();
+    const auto& repairs = solver.last_frame_stats().repairs;
+    ASSERT_EQ(repairs.speed_limited + repairs.non_finite + repairs.positions_clamped, 0u)
+        << "frame " << frame << ": " << repairs.speed_limited << " speed cuts, " << repairs.non_finite << " NaN, "
+        << repairs.positions_clamped << " wall clamps";
     double ke = 0;
     for (std::size_t i = 0; i < solver.size(); ++i)
       ke += 0.5 * solver.parameters().particle_mass *
@@ -121,10 +135,11 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
   EXPECT_LT(std::sqrt(2 * kinetic.back() / mass_total), 0.01 * std::sqrt(2 * g * height));
 }
 
-// The built-in dam_break scene (column a x 2a) made thin in z (4 layers, quasi-2D) to keep the
-// test short. Front Z = x_front / a against T = t sqrt(2 g / a); simulated time shifted by the
+// WCSPH, which the shipped dam_break no longer uses, validated on the same tank at a finer
+// resolution (a / 16, 4 layers deep: quasi-2D, to keep the test short) with the scene's own
+// viscosity. Front Z = x_front / a against T = t sqrt(2 g / a); simulated time shifted by the
 // commonly used gate-release delay dT = 0.175 (the experiment's gate takes time to open).
-TEST(Accuracy, DamBreakFrontMatchesMartinMoyce) {
+TEST(Accuracy, WcsphDamBreakAtSixteenParticlesPerWidthMatchesMartinMoyce) {
   const auto reference = read_front_reference(find_martin_moyce_reference(FLUIDCAST_SOURCE_DIR));
   ASSERT_GE(reference.size(), 5u);
   auto scene = scene::load_scene("dam_break");
@@ -140,27 +155,25 @@ TEST(Accuracy, DamBreakFrontMatchesMartinMoyce) {
   const double time_scale = std::sqrt(2 * g / a);  // T = t * time_scale
   const double shift = kGateReleaseShift;
   scene.frame_rate = static_cast<float>(time_scale / 0.05);  // a sample every dT = 0.05
-  if (const char* alpha = std::getenv("FLUIDCAST_DAM_ALPHA")) scene.physics.viscosity = std::stof(alpha);
+  const double t_last = last_free_front_time(reference, scene, a);
   Solver solver(scene);
 
   std::vector<FrontPoint> samples{{0.0, 1.0}};
-  while (samples.back().T < 3.2) {
+  while (samples.back().T < t_last - shift + 0.05) {
     solver.advance_frame();
-    std::vector<float> xs(solver.x().begin(), solver.x().end());
-    std::sort(xs.begin(), xs.end());
-    const float front = xs.back();
+    const float front = *std::max_element(solver.x().begin(), solver.x().end());
     samples.push_back({solver.time() * time_scale, (front + 0.5 * dx) / a});
-    if (std::getenv("FLUIDCAST_DAM_DEBUG") != nullptr)
-      std::printf("T = %.3f Z = %.3f  p99.5 %.3f p99 %.3f\n", samples.back().T, samples.back().Z,
-                  (xs[xs.size() * 995 / 1000] + 0.5 * dx) / a, (xs[xs.size() * 99 / 100] + 0.5 * dx) / a);
   }
-  // Ritter's shallow-water bound on the unshifted simulation.
-  for (const auto& p : samples) EXPECT_LE(p.Z, 1.0 + std::sqrt(2.0) * p.T + 1e-9) << "T = " << p.T;
+  // Ritter's shallow-water bound Z <= 1 + 2 T on the unshifted simulation.
+  EXPECT_LE(ritter_excess(samples), 0.0);
   int compared = 0;
-  const double mean_error = front_error(samples, reference, shift, 0.8, 3.0, &compared);
-  ASSERT_GE(compared, 3);
+  const double mean_error = front_error(samples, reference, shift, 0.8, t_last, &compared);
+  EXPECT_GE(compared, 6);
   EXPECT_LE(mean_error, 0.10);
-  std::printf("mean relative front error %.3f over %d points\n", mean_error, compared);
+  std::printf("WCSPH dam break at a/16: mean relative front error %.3f over %d points, %llu speed cuts, %llu "
+              "wall clamps\n",
+              mean_error, compared, static_cast<unsigned long long>(solver.totals().repairs.speed_limited),
+              static_cast<unsigned long long>(solver.totals().repairs.positions_clamped));
 }
 
 }  // namespace
@@ -170,8 +183,9 @@ namespace fluidcast::sph {
 namespace {
 
 // The shipped dam_break exactly as it ships (DFSPH, a = 0.2 m, 10 particles per column width,
-// 0.2 m deep, wall particles) against Martin & Moyce 1952: every point with T in [0.8, 3] within
-// 5 % on average after the gate-release shift, never faster than Ritter's bound Z <= 1 + 2 T,
+// 0.2 m deep, wall particles) against Martin & Moyce 1952: every point from T = 0.8 within
+// 5 % on average after the gate-release shift until the front could reach the far wall, never
+// faster than Ritter's bound Z <= 1 + 2 T,
 // and every solve within its target (the density error is the benchmark's figure, not a gate here).
 TEST(Accuracy, DfsphDamBreakAtTheShippedSettingsMatchesMartinMoyce) {
   const auto reference = read_front_reference(find_martin_moyce_reference(FLUIDCAST_SOURCE_DIR));
@@ -182,11 +196,13 @@ TEST(Accuracy, DfsphDamBreakAtTheShippedSettingsMatchesMartinMoyce) {
   ASSERT_TRUE(width.has_value());
   ASSERT_NEAR(*width / scene.particle_spacing, 10.0, 1e-3);
   const double time_scale = std::sqrt(2 * 9.81 / *width);
+  // The run ends when the front could reach the far wall (before T = 0.8 the gate is opening).
+  const double t_last = last_free_front_time(reference, scene, *width);
   Solver solver(scene);
   std::vector<FrontPoint> front{{0.0, 1.0}};
   double compression = 0;
   int frames = 0;
-  while (solver.time() * time_scale < 3.05) {
+  while (solver.time() * time_scale < t_last - kGateReleaseShift + 0.05) {
     solver.advance_frame();
     const auto& s = solver.last_frame_stats();
     ASSERT_EQ(s.unconverged_solves, 0) << "t = " << solver.time();
@@ -196,13 +212,16 @@ TEST(Accuracy, DfsphDamBreakAtTheShippedSettingsMatchesMartinMoyce) {
     front.push_back({solver.time() * time_scale, (x_max + 0.5 * scene.particle_spacing) / *width});
   }
   int compared = 0;
-  const double error = front_error(front, reference, kGateReleaseShift, 0.8, 3.0, &compared);
+  const double error = front_error(front, reference, kGateReleaseShift, 0.8, t_last, &compared);
   std::printf("DFSPH dam break: mean front error %.2f %% over %d points, Ritter excess %.3f, mean density "
               "error %.4f %%, %llu steps, %llu wall clamps\n",
               100 * error, compared, ritter_excess(front), 100 * compression / frames,
               static_cast<unsigned long long>(solver.totals().substeps),
-              static_cast<unsigned long long>(solver.totals().positions_clamped));
-  EXPECT_GE(compared, 4);  // every Martin & Moyce point with T in [0.8, 3]
+              static_cast<unsigned long long>(solver.totals().repairs.positions_clamped));
+  int expected = 0;
+  for (const auto& r : reference) expected += r.T >= 0.8 && r.T <= t_last ? 1 : 0;
+  EXPECT_EQ(compared, expected);
+  EXPECT_GE(compared, 6);  // T = 0.83 ... 4.03 for the shipped 1 m tank (L / a = 5)
   EXPECT_LE(error, 0.05);
   EXPECT_LE(ritter_excess(front), 0.0);
 }

@@ -68,7 +68,7 @@ TEST(Dfsph, MomentumConservedWithoutGravityAndWalls) {
                                  (p1[2] - p0[2]) * (p1[2] - p0[2]));
   EXPECT_LE(drift / norm, 1e-6) << "p0 (" << p0[0] << ", " << p0[1] << ", " << p0[2] << ") p1 (" << p1[0]
                                 << ", " << p1[1] << ", " << p1[2] << ")";
-  EXPECT_EQ(solver.totals().positions_clamped, 0u) << "no wall was reached";
+  EXPECT_EQ(solver.totals().repairs.positions_clamped, 0u) << "no wall was reached";
   EXPECT_GT(max_pressure, 100.0) << "the solves pushed";
   EXPECT_GE(solver.totals().divergence_iterations, 1000u);
 }
@@ -117,8 +117,28 @@ TEST(Dfsph, SolvesMeetTheirTargetsAndTheWallsHold) {
     worst_compression = std::max(worst_compression, s.mean_compression);
     for (const float p : solver.pressures()) ASSERT_GE(p, 0.0f);
   }
-  EXPECT_EQ(solver.totals().positions_clamped, 0u);
+  EXPECT_EQ(solver.totals().repairs.positions_clamped, 0u);
   EXPECT_LT(worst_compression, 1e-3);
+}
+
+// The explicit viscosity has its own stability limit, dt <= 0.125 h^2 / nu: a very viscous
+// fluid takes smaller steps than the CFL step, and with them stays bounded.
+TEST(Dfsph, ViscousFluidStepsWithinTheViscousLimit) {
+  auto scene = small_dam_break();
+  scene.physics.kinematic_viscosity = 0.05f;
+  Solver solver(scene, 0);
+  const double h = solver.parameters().smoothing_length;
+  const double limit = 0.125 * h * h / 0.05;
+  ASSERT_LT(limit, scene.dfsph.max_time_step) << "the case must be limited by viscosity";
+  for (int frame = 0; frame < 4; ++frame) {
+    solver.advance_frame();
+    const auto& s = solver.last_frame_stats();
+    EXPECT_LE(s.max_dt, limit * (1 + 1e-6)) << "frame " << frame;
+    EXPECT_FALSE(s.eventful()) << "frame " << frame;
+    // Bounded by the dam break's own scale, Ritter's front speed 2 sqrt(g H) (without the limit it
+    // steps 0.005 s, 20 x the limit, and reaches 8 m/s in the first frame).
+    EXPECT_LT(s.max_speed, 2 * std::sqrt(9.81 * 0.2)) << "frame " << frame;
+  }
 }
 
 // A layer at rest: both solvers hold it at the same height (the 1 %).
