@@ -57,6 +57,7 @@ struct ServerArgs {
   // lz4 keeps up with 100k-particle frames at 60 frames/s; zstd did not (docs/performance/record.md).
   std::string record_compression = "lz4";
   std::uint64_t record_chunk_bytes = 4u << 20;
+  double record_chunk_seconds = 1.0;
   std::string replay;
   double speed = 1.0;
   double start = 0;
@@ -111,6 +112,7 @@ int run(const ServerArgs& args) {
                           : args.record_compression == "lz4" ? mcap::Compression::lz4
                                                              : mcap::Compression::zstd;
     options.chunk_target_bytes = args.record_chunk_bytes;
+    options.chunk_seconds = args.record_chunk_seconds;
     recorder = std::make_shared<sources::RecorderSink>(args.record, broadcaster.scene_info(), options);
     broadcaster.add_lossless(recorder);
     spdlog::info("recording every frame to {} ({})", args.record, args.record_compression);
@@ -259,6 +261,11 @@ int main(int argc, char** argv) {
   app.add_option("--record-chunk-bytes", args.record_chunk_bytes,
                  "Recording chunk size target: a crash loses at most one chunk")
       ->check(CLI::Range(std::uint64_t{1024}, std::uint64_t{1} << 30))
+      ->capture_default_str();
+  app.add_option("--record-chunk-seconds", args.record_chunk_seconds,
+                 "Also finish a recording chunk once it holds this many simulated seconds, so that a crash "
+                 "loses at most that much (0 = by size only)")
+      ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   auto* replay = app.add_option("--replay", args.replay, "Stream a recording instead of simulating")
                      ->check(CLI::ExistingFile);

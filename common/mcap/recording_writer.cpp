@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "mcap/mcap_error.hpp"
 #include "mcap/recording_layout.hpp"
 
@@ -55,7 +57,10 @@ std::span<const std::uint8_t> strip_size_prefix(std::span<const std::uint8_t> by
 }  // namespace
 
 RecordingWriter::RecordingWriter(const std::filesystem::path& path, const SceneInfoData& scene, RecordingOptions options)
-    : writer_(path, writer_options(options)), scene_message_(encode_scene_info(scene)) {
+    : writer_(path, writer_options(options)),
+      scene_message_(encode_scene_info(scene)),
+      chunk_seconds_(options.chunk_seconds) {
+  if (!(chunk_seconds_ >= 0)) throw McapError(fmt::format("{}: chunk seconds must be >= 0", path.string()));
   const std::uint16_t schema = writer_.add_schema(
       std::string(kMessageSchemaName), std::string(kFlatbufferEncoding),
       std::span<const std::uint8_t>(embedded::fluidcast_bfbs, embedded::fluidcast_bfbs_size));
@@ -69,15 +74,31 @@ void RecordingWriter::write_scene(std::uint64_t log_time, std::int64_t wall_ns) 
   const auto data = strip_size_prefix(scene_message_->bytes(), "scene info");
   writer_.write_message(MessageHeader{scene_channel_, 0, log_time, static_cast<std::uint64_t>(std::max<std::int64_t>(wall_ns, 0))}, data);
   scene_written_ = true;
+  // Its own chunk, on disk now: a file cut anywhere after this point still names its scene.
+  writer_.flush();
+  chunk_open_ = false;
 }
 
 void RecordingWriter::write_frame(std::span<const std::uint8_t> size_prefixed_frame, double sim_time, std::int64_t wall_ns) {
   const auto data = strip_size_prefix(size_prefixed_frame, fmt::format("frame {}", frames_));
   const std::uint64_t log_time = sim_time_to_ns(sim_time);
   if (!scene_written_) write_scene(log_time, wall_ns);
+  // A chunk holds less than chunk_seconds of simulated time (a replay that seeks back starts a
+  // new one as well): a crash loses at most that much.
+  if (chunk_open_ && chunk_seconds_ > 0 && (sim_time - chunk_start_ >= chunk_seconds_ || sim_time < chunk_start_)) {
+    writer_.flush();
+    chunk_open_ = false;
+  }
+  if (!chunk_open_) {
+    chunk_open_ = true;
+    chunk_start_ = sim_time;
+  }
+  const std::uint64_t chunks_before = writer_.stats().chunks;
   writer_.write_message(MessageHeader{frames_channel_, static_cast<std::uint32_t>(frames_), log_time,
                                       static_cast<std::uint64_t>(std::max<std::int64_t>(wall_ns, 0))},
                         data);
+  // The writer finished the chunk by size with this frame in it: the next frame opens a new one.
+  if (writer_.stats().chunks != chunks_before) chunk_open_ = false;
   ++frames_;
 }
 

@@ -17,12 +17,17 @@ struct RecordingOptions {
   Compression compression = Compression::lz4;
   std::uint64_t chunk_target_bytes = 4u << 20;
   int compression_level = 1;
+  /// A chunk is also finished (and handed to the OS) once it holds this much simulated time, so
+  /// that a crash loses at most this much of the run; 0: by size only.
+  double chunk_seconds = 1.0;
 };
 
 /// One recording file being written.
 class RecordingWriter {
  public:
-  /// Creates `path` and writes header, schema, channels and the scene metadata.
+  /// Creates `path` and writes header, schema, channels and the scene metadata. The /scene
+  /// message goes out in a chunk of its own, on disk before the first frame's chunk, so that any
+  /// recovered file has it.
   RecordingWriter(const std::filesystem::path& path, const SceneInfoData& scene, RecordingOptions options = {});
 
   /// Records one size-prefixed Message{Frame} (as sent on the wire) at simulated time
@@ -45,6 +50,10 @@ class RecordingWriter {
   std::uint16_t scene_channel_ = 0;
   bool scene_written_ = false;
   std::uint64_t frames_ = 0;
+  double chunk_seconds_ = 1.0;
+  /// Simulated time of the open chunk's first frame, while a chunk is open.
+  bool chunk_open_ = false;
+  double chunk_start_ = 0;
 };
 
 }  // namespace fluidcast::mcap

@@ -13,6 +13,7 @@ mcap::RecordingOptions recording_options(const RecorderOptions& o) {
   r.compression = o.compression;
   r.chunk_target_bytes = o.chunk_target_bytes;
   r.compression_level = o.compression_level;
+  r.chunk_seconds = o.chunk_seconds;
   return r;
 }
 

@@ -25,6 +25,9 @@ struct RecorderOptions {
   mcap::Compression compression = mcap::Compression::lz4;
   std::uint64_t chunk_target_bytes = 4u << 20;
   int compression_level = 1;
+  /// Simulated seconds after which a chunk is finished whatever its size (a crash loses at most
+  /// this much); 0: by size only.
+  double chunk_seconds = 1.0;
   /// Frames that may wait for the writer thread before push() blocks.
   std::size_t queue_frames = 16;
 };

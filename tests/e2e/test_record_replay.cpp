@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <thread>
 
 #include "e2e_support.hpp"
@@ -172,6 +173,54 @@ TEST(RecordReplay, ServerKilledWhileRecordingLeavesARecoverableFile) {
     const auto b = message_root(fixed.read_frame(i).message->bytes())->payload_as_Frame()->sequence();
     EXPECT_EQ(b, a + 1);
   }
+}
+
+// A crash loses at most a second: the real server recording with its defaults (lz4, 4 MiB chunks,
+// 1 s chunks), SIGKILLed 4 s into a real-time run, leaves a file from which `recover` brings back
+// at least 2.5 s of frames, each byte-identical to what a client received. (With size-only chunks
+// the 100-particle scene's first 4 MiB chunk is minutes away, and nothing came back.)
+TEST(RecordReplay, ServerKilledFourSecondsIntoADefaultRecordingLosesAtMostASecond) {
+  const std::string dir = scratch_dir();
+  const std::string path = dir + "/default.mcap";
+  std::uint16_t port = 0;
+  auto server = start_server({"--scene", "seed_box", "--record", path}, port);
+  ASSERT_NE(port, 0) << server->output();
+  auto client = make_client(port, "crash-witness");
+  client.start();
+  ASSERT_TRUE(client.wait_for_state(client::ClientState::streaming, 10s));
+  std::map<std::uint64_t, SharedBuffer> received;
+  const auto kill_at = std::chrono::steady_clock::now() + 4s;
+  while (std::chrono::steady_clock::now() < kill_at) {
+    if (auto frame = client.latest_frame())
+      received[frame->sequence] = frame->buffer;
+    else
+      std::this_thread::sleep_for(1ms);
+  }
+  server->signal(SIGKILL);
+  ASSERT_EQ(server->wait_exit(5s), -SIGKILL);
+  client.stop();
+
+  const std::string recovered = dir + "/default-recovered.mcap";
+  const auto recover = run_program(FLUIDCAST_REC_EXE, {"recover", path, recovered}, 60s);
+  ASSERT_EQ(recover.exit_code, 0) << recover.output;
+  mcap::RecordingReader reader(recovered);
+  ASSERT_GT(reader.frame_count(), 0u);
+  EXPECT_EQ(reader.scene_info().scene_name, "seed_box") << "the scene description comes back too";
+  const double first = reader.frame_time(0), last = reader.frame_time(reader.frame_count() - 1);
+  EXPECT_GE(last - first + 1.0 / 60, 2.5) << reader.frame_count() << " frames recovered";
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < reader.frame_count(); ++i) {
+    const auto frame = reader.read_frame(i);
+    const auto bytes = frame.message->bytes();
+    const auto sequence = message_root(bytes)->payload_as_Frame()->sequence();
+    const auto it = received.find(sequence);
+    if (it == received.end()) continue;  // sent before the client was in, or skipped by its mailbox
+    ++compared;
+    const auto got = it->second->bytes();
+    ASSERT_EQ(got.size(), bytes.size()) << "frame " << sequence;
+    EXPECT_EQ(std::memcmp(got.data(), bytes.data(), bytes.size()), 0) << "frame " << sequence << " differs";
+  }
+  EXPECT_GE(compared, reader.frame_count() * 9 / 10) << "the client saw most recovered frames";
 }
 
 TEST(RecordReplay, HeadlessRendersARecordingWithoutAServer) {

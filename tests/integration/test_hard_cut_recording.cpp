@@ -78,15 +78,17 @@ TEST_P(HardCutRecording, ReplayOfARecordingCutMidChunkReturnsEveryCompleteChunk)
     write_prefix(cut, bytes, cut_at);
     SCOPED_TRACE("cut at byte " + std::to_string(cut_at) + " inside chunk " + std::to_string(cut_chunk));
 
-    // Frames in the complete chunks before the cut: their log times end before the victim's.
+    // Frames in the complete chunks before the cut: their log times come before the victim's
+    // first (chunk 0 holds the /scene message alone, so a cut in chunk 1 leaves no frame).
     std::size_t complete = 0;
     for (std::size_t f = 0; f < frames.size(); ++f)
-      if (mcap::sim_time_to_ns(static_cast<double>(f + 1) / s.frame_rate) <= chunks[cut_chunk - 1].message_end_time) ++complete;
-    ASSERT_GT(complete, 0u);
+      if (mcap::sim_time_to_ns(static_cast<double>(f + 1) / s.frame_rate) < victim.message_start_time) ++complete;
+    ASSERT_EQ(complete > 0, cut_chunk > 1);
 
     mcap::RecordingReader reader(cut);
     EXPECT_FALSE(reader.mcap().has_summary());
     EXPECT_FALSE(reader.mcap().warnings().empty()) << "the reader must say where the file stops";
+    EXPECT_EQ(reader.scene_info().scene_name, s.name) << "the scene survives any cut after its chunk";
     ASSERT_EQ(reader.frame_count(), complete);
     mcap::ReplayCursor cursor(reader);
     std::size_t replayed = 0;

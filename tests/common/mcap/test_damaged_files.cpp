@@ -48,8 +48,9 @@ class DamagedChunk : public ::testing::TestWithParam<Compression> {};
 TEST_P(DamagedChunk, FlippedByteIsReportedAtTheChunkOffsetAndInfoStillWorks) {
   const auto good = good_recording(GetParam());
   McapReader index(good);
-  ASSERT_GE(index.chunk_indexes().size(), 3u);
-  const ChunkIndex victim = index.chunk_indexes()[1];
+  // Chunk 0 holds the /scene message alone; damage a chunk of frames in the middle.
+  ASSERT_GE(index.chunk_indexes().size(), 4u);
+  const ChunkIndex victim = index.chunk_indexes()[2];
   auto bytes = read_bytes(good);
   // A byte near the end of the chunk payload (inside the compressed records).
   bytes[victim.chunk_start_offset + victim.chunk_length - 20] ^= 0x5A;
