@@ -4,7 +4,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <thread>
 #include <filesystem>
@@ -41,6 +43,20 @@ bool write_ply(const std::string& path, const std::vector<MetaballRenderer::Capt
   }
   for (std::size_t i = 0; i + 2 < vertices.size(); i += 3) out << "3 " << i << ' ' << i + 1 << ' ' << i + 2 << '\n';
   return static_cast<bool>(out);
+}
+
+// True when `program` is an executable file in one of $PATH's directories.
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  std::string dirs = path;
+  for (std::size_t start = 0; start <= dirs.size();) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::string dir = end > start ? dirs.substr(start, end - start) : ".";
+    if (::access((std::filesystem::path(dir) / program).c_str(), X_OK) == 0) return true;
+    start = end + 1;
+  }
+  return false;
 }
 
 // Encodes png_dir/frame_*.png into an H.264 MP4 with ffmpeg (run without a shell).
@@ -99,6 +115,13 @@ int main(int argc, char** argv) {
   fluidcast::app::apply_log_level(log_level);
   if (!video.empty() && png_dir.empty()) {
     spdlog::error("--video {} needs --png-dir (the frames it is made of)", video);
+    return 2;
+  }
+  // Before any rendering: a run of minutes must not end in "ffmpeg could not be started".
+  if (!video.empty() && !on_path("ffmpeg")) {
+    spdlog::error("--video {} needs ffmpeg, which is not on PATH (install it, e.g. apt-get install ffmpeg, or drop "
+                  "--video: the PNGs in --png-dir are written either way)",
+                  video);
     return 2;
   }
 

@@ -72,4 +72,21 @@ TEST(HeadlessProgram, FailsClearlyWithoutAFrameSourceOrWithBadFlags) {
   EXPECT_NE(run("--synthetic 10 --png-dir /proc/forbidden/dir"), 0);
 }
 
+TEST(HeadlessProgram, VideoWithoutFfmpegFailsBeforeRendering) {
+  const auto dir = std::filesystem::path(FLUIDCAST_BINARY_DIR) / "test-output" / "headless-no-ffmpeg";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "empty-path");
+  // A PATH with no ffmpeg on it: the program stops with exit 2 before it renders a frame.
+  const std::string command = "PATH=" + (dir / "empty-path").string() + " " + FLUIDCAST_HEADLESS +
+                              " --synthetic 30 --frames 3 --width 160 --height 120 --grid 32 --png-dir " +
+                              (dir / "png").string() + " --video " + (dir / "run.mp4").string() + " > " +
+                              (dir / "log.txt").string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "png" / "frame_000000.png")) << "it rendered first";
+  EXPECT_NE(file_bytes(dir / "log.txt").find("needs ffmpeg, which is not on PATH"), std::string::npos)
+      << file_bytes(dir / "log.txt");
+}
+
 }  // namespace
