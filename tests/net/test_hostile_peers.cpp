@@ -39,6 +39,25 @@ class HostilePeers : public ::testing::Test {
     EXPECT_EQ(good_->stats().connections, 1u);
   }
   RawPeer peer() { return RawPeer(server_->port()); }
+  // After each case (its hostile peers are gone by now): the server holds exactly one session and
+  // the broadcaster one subscriber, the good client's. A hostile peer must not leak either.
+  void TearDown() override {
+    if (!server_ || !good_) return;
+    const auto deadline = std::chrono::steady_clock::now() + 3s;
+    while ((server_->server().sessions().size() != 1 || server_->broadcaster().subscriber_count() != 1) &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(10ms);
+    EXPECT_EQ(server_->server().sessions().size(), 1u) << "sessions left behind";
+    EXPECT_EQ(server_->broadcaster().subscriber_count(), 1u) << "broadcaster subscribers left behind";
+    // And once the good client is gone too, nothing is left at all.
+    good_.reset();
+    const auto empty_by = std::chrono::steady_clock::now() + 3s;
+    while ((!server_->server().sessions().empty() || server_->broadcaster().subscriber_count() != 0) &&
+           std::chrono::steady_clock::now() < empty_by)
+      std::this_thread::sleep_for(10ms);
+    EXPECT_TRUE(server_->server().sessions().empty());
+    EXPECT_EQ(server_->broadcaster().subscriber_count(), 0u);
+  }
 
   std::string good_token_;
   std::unique_ptr<LoopbackServer> server_;
