@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "protocol/message_parser.hpp"
+#include "stream_frame_source.hpp"
 
 namespace fluidcast::client {
 
@@ -31,9 +32,19 @@ std::string ReplayFrameSource::status() const {
 
 RecordingTap::RecordingTap(std::unique_ptr<render::FrameSource> inner, std::filesystem::path path,
                            mcap::RecordingOptions options)
-    : inner_(std::move(inner)), path_(std::move(path)), options_(options) {}
+    : inner_(std::move(inner)), path_(std::move(path)), options_(options) {
+  stream_ = dynamic_cast<StreamFrameSource*>(inner_.get());
+  if (stream_ != nullptr)
+    stream_->client().set_frame_tap([this](const ReceivedFrame& frame, const SceneInfoData& scene) {
+      const auto* f = frame.frame();
+      if (f != nullptr) record(frame.buffer->bytes(), f->sim_time(), scene);
+    });
+}
 
 RecordingTap::~RecordingTap() {
+  // No tap call may run while the file closes.
+  if (stream_ != nullptr) stream_->client().set_frame_tap({});
+  const std::lock_guard lock(mutex_);
   if (!writer_) return;
   try {
     writer_->close();
@@ -42,11 +53,29 @@ RecordingTap::~RecordingTap() {
   }
 }
 
+void RecordingTap::record(std::span<const std::uint8_t> bytes, double sim_time, const SceneInfoData& scene) {
+  const std::lock_guard lock(mutex_);
+  if (failed_) return;
+  try {
+    if (!writer_) writer_.emplace(path_, scene, options_);
+    writer_->write_frame(bytes, sim_time, wall_clock_ns());
+  } catch (const std::exception& e) {
+    // Said once, loudly; the frames so far stay readable (fluidcast-rec recover).
+    failed_ = true;
+    spdlog::error("{}: recording stopped after {} frames: {}", path_.string(), writer_ ? writer_->frames() : 0,
+                  e.what());
+  }
+}
+
+std::uint64_t RecordingTap::frames_recorded() const {
+  const std::lock_guard lock(mutex_);
+  return writer_ ? writer_->frames() : 0;
+}
+
 std::optional<render::FrameInput> RecordingTap::poll() {
   auto input = inner_->poll();
-  if (!input || input->frame == nullptr) return input;
-  if (!writer_) writer_.emplace(path_, input->scene, options_);
-  writer_->write_frame(input->bytes->bytes(), input->frame->sim_time(), wall_clock_ns());
+  if (!input || input->frame == nullptr || stream_ != nullptr) return input;
+  record(input->bytes->bytes(), input->frame->sim_time(), input->scene);
   return input;
 }
 

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <memory>
+#include <mutex>
+#include <span>
 #include <optional>
 #include <string>
 
@@ -12,6 +14,8 @@
 #include "render/frame_source.hpp"
 
 namespace fluidcast::client {
+
+class StreamFrameSource;
 
 /// Every frame of a recording, in order, as fast as the render loop asks (no pacing: an
 /// off-screen render of a recording should take as long as rendering takes).
@@ -32,7 +36,9 @@ class ReplayFrameSource final : public render::FrameSource {
 };
 
 /// Passes frames through from another source and writes each one to a recording — the
-/// headless client's `--record`, a tap on a remote stream. The file is opened with the first
+/// headless client's `--record`, a tap on a remote stream. From a server it records every frame
+/// the client receives (on the client's I/O thread, before the render loop's latest-frame
+/// mailbox skips any); from other sources every frame polled. The file is opened with the first
 /// frame's scene and closed (summary and footer) when the tap is destroyed.
 class RecordingTap final : public render::FrameSource {
  public:
@@ -43,13 +49,19 @@ class RecordingTap final : public render::FrameSource {
   [[nodiscard]] std::optional<render::FrameInput> poll() override;
   [[nodiscard]] bool alive() const override { return inner_->alive(); }
   [[nodiscard]] std::string status() const override { return inner_->status(); }
-  [[nodiscard]] std::uint64_t frames_recorded() const { return writer_ ? writer_->frames() : 0; }
+  [[nodiscard]] std::uint64_t frames_recorded() const;
 
  private:
+  void record(std::span<const std::uint8_t> bytes, double sim_time, const SceneInfoData& scene);
+
   std::unique_ptr<render::FrameSource> inner_;
   std::filesystem::path path_;
   mcap::RecordingOptions options_;
+  /// The stream whose client feeds the tap directly (null for other sources).
+  StreamFrameSource* stream_ = nullptr;
+  mutable std::mutex mutex_;
   std::optional<mcap::RecordingWriter> writer_;
+  bool failed_ = false;
 };
 
 }  // namespace fluidcast::client

@@ -210,6 +210,17 @@ class StreamClient::Connection {
           }
         }
         last_sequence_ = std::max(last_sequence_, received.sequence);
+        {
+          const std::lock_guard tap_lock(owner_.tap_mutex_);
+          if (owner_.tap_) {
+            std::optional<SceneInfoData> scene;
+            {
+              const std::lock_guard lock(owner_.mutex_);
+              scene = owner_.scene_;
+            }
+            if (scene) owner_.tap_(received, *scene);
+          }
+        }
         owner_.mailbox_.publish(std::move(received));
         return true;
       }
@@ -350,6 +361,11 @@ std::optional<SceneInfoData> StreamClient::scene_info() const {
 }
 
 std::optional<ReceivedFrame> StreamClient::latest_frame() { return mailbox_.take(); }
+
+void StreamClient::set_frame_tap(FrameTap tap) {
+  const std::lock_guard lock(tap_mutex_);
+  tap_ = std::move(tap);
+}
 
 ClientStats StreamClient::stats() const {
   const std::lock_guard lock(mutex_);

@@ -111,6 +111,11 @@ class StreamClient {
   [[nodiscard]] std::optional<SceneInfoData> scene_info() const;
   /// The newest frame not returned before, or nothing. Never blocks.
   [[nodiscard]] std::optional<ReceivedFrame> latest_frame();
+  /// Called on the I/O thread with every frame received (verified, before the mailbox that
+  /// keeps only the newest) and the connection's scene; for a recording tap that must see them
+  /// all. An empty function removes it; the call returns once no tap call is running.
+  using FrameTap = std::function<void(const ReceivedFrame&, const SceneInfoData&)>;
+  void set_frame_tap(FrameTap tap);
   [[nodiscard]] ClientStats stats() const;
   /// Sends a Control message (when streaming); returns its request id.
   std::uint32_t send_control(wire::ControlAction action, double seek_time = 0);
@@ -130,6 +135,8 @@ class StreamClient {
 
   ClientOptions options_;
   FrameMailbox mailbox_;
+  std::mutex tap_mutex_;
+  FrameTap tap_;
   std::unique_ptr<Connection> connection_;
 
   mutable std::mutex mutex_;

@@ -223,6 +223,38 @@ TEST(RecordReplay, ServerKilledFourSecondsIntoADefaultRecordingLosesAtMostASecon
   EXPECT_GE(compared, reader.frame_count() * 9 / 10) << "the client saw most recovered frames";
 }
 
+// The headless client's --record taps the stream itself: with the server sending 16x faster than
+// real time (960 frames/s), far more than the render loop picks up, the recording still holds
+// every frame the client received, in sequence, not just the 20 it rendered.
+TEST(RecordReplay, HeadlessRecordKeepsEveryReceivedFrameNotOnlyTheRenderedOnes) {
+  const std::string dir = scratch_dir();
+  std::uint16_t port = 0;
+  auto server = start_server({"--scene", "seed_box", "--speed", "16"}, port);
+  ASSERT_NE(port, 0) << server->output();
+  const std::string path = dir + "/tap.mcap";
+  const auto result = run_program(FLUIDCAST_HEADLESS_EXE,
+                                  {"--connect", "127.0.0.1:" + std::to_string(port), "--frames", "20", "--record",
+                                   path, "--width", "320", "--height", "240", "--grid", "64"},
+                                  120s, headless_env());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  server->signal(SIGTERM);
+  (void)server->wait_exit(5s);
+  mcap::RecordingReader reader(path);
+  ASSERT_GT(reader.frame_count(), 40u) << "only the rendered frames were recorded";
+  std::size_t consecutive = 0;
+  std::uint64_t previous = 0;
+  for (std::size_t i = 0; i < reader.frame_count(); ++i) {
+    const auto sequence = message_root(reader.read_frame(i).message->bytes())->payload_as_Frame()->sequence();
+    if (i > 0) {
+      EXPECT_GT(sequence, previous);
+      consecutive += sequence == previous + 1 ? 1 : 0;
+    }
+    previous = sequence;
+  }
+  // Gaps can only be frames the server dropped for a slow client; the tap itself skips none.
+  EXPECT_GE(consecutive, (reader.frame_count() - 1) * 9 / 10);
+}
+
 TEST(RecordReplay, HeadlessRendersARecordingWithoutAServer) {
   const std::string dir = scratch_dir();
   const std::string path = record_run(dir, "0.5");
