@@ -10,6 +10,10 @@ function(fluidcast_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock fluidcast::warnings)
   target_compile_definitions(${name} PRIVATE
     FLUIDCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLUIDCAST_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # The shipped instruction set: tests may then assert that its SIMD paths are the ones that ran.
+  if(CMAKE_CXX_FLAGS MATCHES "-march=(x86-64-v[234]|native)")
+    target_compile_definitions(${name} PRIVATE FLUIDCAST_EXPECT_SIMD=1)
+  endif()
   set(_labels unit)
   if(T_LABELS)
     set(_labels ${T_LABELS})

@@ -52,6 +52,16 @@ class OcclusionCuller {
   };
   /// The tests of cells (i[c], j, k), c < n, into out[c].
   void cell_tests(const std::uint32_t* i, std::size_t n, std::uint32_t j, std::uint32_t k, CellTest* out) const;
+  /// Cells cell_tests() projects at once in this build: 4 where it was compiled with SSE4.1 (the
+  /// release and CI presets' -march=x86-64-v2), 1 with the scalar code only. A run of n < 4
+  /// cells always takes the scalar code, so n = 1 is the scalar reference of a row.
+  static constexpr int row_lanes() {
+#if defined(__SSE4_1__)
+    return 4;
+#else
+    return 1;
+#endif
+  }
   /// hides_cell() for a test cell_tests() made, against the depths kept by now.
   [[nodiscard]] bool hides(const CellTest& test) const;
 

@@ -292,6 +292,18 @@ TEST(OcclusionCulling, DropsWhatIsBehindAndWhatCoversNoPixelCentre) {
 // A row's cell tests made four at a time (SSE4.1) are those each cell's own call makes (the
 // scalar code), bit for bit: the pixel rectangle, the depth, and "no claim" for cells that cross
 // the near plane (the eye inside the lattice) or lie behind the eye.
+// Where the build targets the shipped instruction set (FLUIDCAST_EXPECT_SIMD, set by
+// tests/CMakeLists.txt when CMAKE_CXX_FLAGS has -march=x86-64-v2 or newer, as the release and
+// ASan presets do), the row below really is the SSE4.1 path, so the comparison is SIMD against
+// the scalar single-cell code and not scalar against scalar.
+TEST(OcclusionCulling, TheShippedBuildProjectsRowsWithSse41) {
+#if defined(FLUIDCAST_EXPECT_SIMD)
+  EXPECT_EQ(OcclusionCuller::row_lanes(), 4);
+#else
+  GTEST_SKIP() << "built without -march=x86-64-v2: the SSE4.1 row path is not compiled";
+#endif
+}
+
 TEST(OcclusionCulling, ARowsCellTestsAreEachCellsOwn) {
   const LatticeGeometry cells{{-1, -1, -1}, 2.0f / 64, {65, 65, 65}};
   std::vector<std::uint32_t> row(64);
