@@ -6,6 +6,8 @@
 //   pacing:  a replay loop sending each frame at its recorded time: median and p99 of
 //            (actual - intended) send time
 // Prints a table; --json prints the figures as JSON. Medians over --repeat runs.
+// With --scene: the real solver on that scene, unpaced, without recording and recording every
+// frame (none, lz4, zstd): frames/s and the slowdown recording causes (what a user sees).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,9 +22,16 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include "mcap/recording_reader.hpp"
 #include "mcap/recording_writer.hpp"
+#include "net/broadcaster.hpp"
+#include "net/frame_loop.hpp"
 #include "recording/frame_recorder.hpp"
+#include "scene/scene.hpp"
+#include "sources/live_source.hpp"
+#include "sources/recorder_sink.hpp"
 
 namespace {
 
@@ -77,6 +86,38 @@ struct Figures {
   double pacing_median_us = 0, pacing_p99_us = 0;
 };
 
+/// The solver on `scene` unpaced, recording every frame to `path` with `compression` when
+/// `record`: frames per second over frames warmup+1 .. warmup+measured, the same simulated work
+/// in every run (a CFL step makes the cost of a frame depend on where the flow is).
+double solver_frames_per_second(const std::string& scene_name, int threads, bool record, Compression compression,
+                                const std::filesystem::path& path, std::uint64_t warmup, std::uint64_t measured,
+                                std::uint64_t chunk_bytes) {
+  const auto scene = fluidcast::scene::load_scene(scene_name);
+  fluidcast::sources::LiveSource source(scene, {fluidcast::wire::Encoding::Q16, threads});
+  fluidcast::net::Broadcaster broadcaster(source.scene_info());
+  std::shared_ptr<fluidcast::sources::RecorderSink> sink;
+  if (record) {
+    fluidcast::RecorderOptions options;
+    options.compression = compression;
+    options.chunk_target_bytes = chunk_bytes;
+    sink = std::make_shared<fluidcast::sources::RecorderSink>(path, broadcaster.scene_info(), options);
+    broadcaster.add_lossless(sink);
+  }
+  const double duration = static_cast<double>(warmup + measured) / scene.frame_rate;
+  fluidcast::net::FrameLoop loop(source, broadcaster, {fluidcast::net::Pacing::max, duration, false, false});
+  loop.start();
+  while (loop.counters().frames < warmup) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  const auto start = Clock::now();
+  const auto first = loop.counters().frames;
+  while (!loop.counters().finished) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  const double wall = seconds_since(start);
+  const auto done = loop.counters().frames;
+  loop.stop();
+  if (sink) sink->close();  // after the clock: closing writes the queue's rest and the summary
+  std::filesystem::remove(path);
+  return static_cast<double>(done - first) / wall;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,7 +133,64 @@ int main(int argc, char** argv) {
   app.add_option("--chunk-bytes", chunk_bytes, "Chunk target size")->capture_default_str();
   app.add_option("--dir", dir, "Where the scratch recording goes")->capture_default_str();
   app.add_flag("--json", json, "Machine-readable output");
+  std::string scene_name;
+  int threads = 0;
+  std::uint64_t warmup_frames = 30, measured_frames = 120;
+  app.add_option("--scene", scene_name,
+                 "Measure the real solver on this scene unpaced, without and with recording (none, lz4, zstd), "
+                 "instead of the synthetic frames");
+  app.add_option("--threads", threads, "Solver threads with --scene (0 = all cores)")->capture_default_str();
+  app.add_option("--warmup-frames", warmup_frames, "Frames run before the clock starts (--scene)")->capture_default_str();
+  app.add_option("--measured-frames", measured_frames, "Frames timed per --scene run")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+
+  if (!scene_name.empty()) {
+    const std::string& scene = scene_name;
+    const auto path = std::filesystem::path(dir) / fmt::format("fluidcast-bench-record-{}.mcap", ::getpid());
+    struct Row {
+      std::string recording;
+      std::vector<double> fps;
+    };
+    std::vector<Row> rows{{"off", {}}, {"none", {}}, {"lz4", {}}, {"zstd", {}}};
+    try {
+      // Alternating rounds, so that the machine's drift falls on every row alike.
+      for (int r = 0; r < repeat; ++r)
+        for (auto& row : rows) {
+          const Compression c = row.recording == "zstd" ? Compression::zstd
+                                : row.recording == "lz4" ? Compression::lz4
+                                                         : Compression::none;
+          row.fps.push_back(solver_frames_per_second(scene, threads, row.recording != "off", c, path, warmup_frames,
+                                                     measured_frames, chunk_bytes));
+        }
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "--scene {}: {}\n", scene, e.what());
+      return 2;
+    }
+    const double base = median(rows.front().fps);
+    if (json) {
+      nlohmann::json j;
+      j["scene"] = scene;
+      j["threads"] = threads;
+      j["repeat"] = repeat;
+      for (const auto& row : rows)
+        j["runs"].push_back({{"recording", row.recording}, {"frames_per_second_median", median(row.fps)},
+                             {"frames_per_second", row.fps},
+                             {"slowdown", base > 0 ? 1.0 - median(row.fps) / base : 0.0}});
+      fmt::print("{}\n", j.dump(2));
+      return 0;
+    }
+    fmt::print("the solver on scene {} unpaced, {} solver threads, frames {}..{} timed, median of {} alternating "
+               "rounds\n",
+               scene, threads, warmup_frames + 1, warmup_frames + measured_frames, repeat);
+    fmt::print("{:<10} {:>12} {:>10}   {}\n", "recording", "frames/s", "slowdown", "runs");
+    for (const auto& row : rows) {
+      std::string runs;
+      for (const double v : row.fps) runs += fmt::format("{:.2f} ", v);
+      fmt::print("{:<10} {:>12.2f} {:>9.1f}%   {}\n", row.recording, median(row.fps),
+                 base > 0 ? 100 * (1.0 - median(row.fps) / base) : 0.0, runs);
+    }
+    return 0;
+  }
 
   const auto data = make_frames(particles, frames);
   double frame_bytes = 0;

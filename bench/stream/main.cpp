@@ -1,6 +1,8 @@
 // fluidcast-bench-stream: what streaming costs. Encoding time and bytes per frame (f32, q16)
 // with the q16 position error; then an in-process server with N loopback clients: frames/s
 // delivered, MB/s, latency median and p99, drops, and the simulation rate against no clients.
+// With --scene the source is the real SPH solver on that scene, unpaced, and every client
+// decodes every frame it receives (without rendering): the slowdown a user of the server sees.
 #include <algorithm>
 #include <asio/executor_work_guard.hpp>
 #include <asio/io_context.hpp>
@@ -22,6 +24,8 @@
 #include "net/stream_server.hpp"
 #include "net/synthetic_source.hpp"
 #include "protocol/message_parser.hpp"
+#include "scene/scene.hpp"
+#include "sources/live_source.hpp"
 
 namespace {
 
@@ -81,11 +85,29 @@ struct StreamResult {
   std::uint64_t drops = 0;
 };
 
+/// The solver's frames timed with --scene: the same simulated work in every row (a CFL step
+/// makes a frame's cost depend on where the flow is), after a warm-up.
+struct SolverFrames {
+  std::uint64_t warmup = 30, measured = 120;
+};
+
+/// `scene` empty: the synthetic source for `seconds`; else the live solver on that scene with
+/// `threads`, timed over `frames`.
 StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encoding encoding,
-                            net::Pacing pacing, std::size_t clients, double seconds) {
-  net::SyntheticSource source({particles, frame_rate, 0.01f, encoding});
+                            net::Pacing pacing, std::size_t clients, double seconds,
+                            const std::string& scene = "", int threads = 0, SolverFrames frames = {}) {
+  std::unique_ptr<net::FrameSource> owned;
+  double duration = 0;
+  if (scene.empty()) {
+    owned = std::make_unique<net::SyntheticSource>(net::SyntheticOptions{particles, frame_rate, 0.01f, encoding});
+  } else {
+    const auto s = scene::load_scene(scene);
+    duration = static_cast<double>(frames.warmup + frames.measured) / s.frame_rate;
+    owned = std::make_unique<sources::LiveSource>(s, sources::LiveSourceOptions{encoding, threads});
+  }
+  net::FrameSource& source = *owned;
   net::Broadcaster broadcaster(source.scene_info());
-  net::FrameLoop loop(source, broadcaster, {pacing, 0, false, false});
+  net::FrameLoop loop(source, broadcaster, {pacing, duration, false, false});
   asio::io_context io(1);
   net::StreamServerOptions options;
   options.port = 0;
@@ -103,17 +125,33 @@ StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encod
     o.client_name = fmt::format("bench-{}", i);
     o.latency_samples = 100000;
     streams.push_back(std::make_unique<client::StreamClient>(o));
+    if (!scene.empty()) {
+      // Each client decodes every frame on its I/O thread, as a viewer's upload would.
+      streams.back()->set_frame_tap([decoded = std::vector<wire::Particle>()](const client::ReceivedFrame& f,
+                                                                               const SceneInfoData&) mutable {
+        if (const auto* frame = f.frame()) decode_particles(*frame, decoded);
+      });
+    }
     streams.back()->start();
   }
   for (auto& s : streams) s->wait_for_state(client::ClientState::streaming, 10s);
   loop.start();
-  std::this_thread::sleep_for(300ms);  // warm-up: late-joiner frame, socket buffers
+  if (scene.empty()) {
+    std::this_thread::sleep_for(300ms);  // warm-up: late-joiner frame, socket buffers
+  } else {
+    while (loop.counters().frames < frames.warmup) std::this_thread::sleep_for(200us);
+  }
   const auto loop0 = loop.counters();
   const auto server0 = server.counters();
   std::vector<client::ClientStats> before;
   for (auto& s : streams) before.push_back(s->stats());
   const auto t0 = std::chrono::steady_clock::now();
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  if (scene.empty()) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  } else {
+    while (!loop.counters().finished) std::this_thread::sleep_for(200us);
+    std::this_thread::sleep_for(50ms);  // the last frames reach the clients
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto loop1 = loop.counters();
   const auto server1 = server.counters();
@@ -168,12 +206,30 @@ int main(int argc, char** argv) {
   std::string client_list = "1,4,8,16";
   bool json = false;
   bool skip_max = false;
+  std::string scene;
+  int threads = 0;
+  std::string encoding_name = "q16";
+  SolverFrames solver_frames;
+  int repeat = 1;
   app.add_option("--particles", particles, "Particles per frame")->capture_default_str();
   app.add_option("--seconds", seconds, "Measured seconds per scenario")->capture_default_str();
   app.add_option("--frame-rate", frame_rate, "Frames per second (real-time pacing)")->capture_default_str();
   app.add_option("--clients", client_list, "Comma-separated client counts")->capture_default_str();
   app.add_flag("--json", json, "Print the figures as JSON");
   app.add_flag("--no-max-pace", skip_max, "Skip the as-fast-as-possible slowdown runs");
+  app.add_option("--scene", scene,
+                 "Measure the real solver on this scene (built-in name or file) unpaced, with 0 and each "
+                 "--clients count of clients decoding every frame, instead of the synthetic source");
+  app.add_option("--threads", threads, "Solver threads with --scene (0 = all cores)")->capture_default_str();
+  app.add_option("--warmup-frames", solver_frames.warmup, "Frames run before the clock starts (--scene)")
+      ->capture_default_str();
+  app.add_option("--measured-frames", solver_frames.measured, "Frames timed per row (--scene)")->capture_default_str();
+  app.add_option("--repeat", repeat, "Alternating rounds per row with --scene (median reported)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--encoding", encoding_name, "Wire encoding with --scene: f32 or q16")
+      ->check(CLI::IsMember({"f32", "q16"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);
   std::vector<std::size_t> counts;
@@ -182,6 +238,53 @@ int main(int argc, char** argv) {
   } catch (const std::exception&) {
     fmt::print(stderr, "--clients '{}': expected numbers separated by commas\n", client_list);
     return 2;
+  }
+
+  if (!scene.empty()) {
+    const auto encoding = encoding_name == "f32" ? wire::Encoding::F32 : wire::Encoding::Q16;
+    std::vector<std::size_t> all{0};
+    all.insert(all.end(), counts.begin(), counts.end());
+    std::vector<std::vector<StreamResult>> runs(all.size());
+    try {
+      // Alternating rounds: the machine's drift falls on every row alike; the median run is kept.
+      for (int r = 0; r < repeat; ++r)
+        for (std::size_t k = 0; k < all.size(); ++k)
+          runs[k].push_back(measure_stream(0, 0, encoding, net::Pacing::max, all[k], seconds, scene, threads,
+                                           solver_frames));
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "--scene {}: {}\n", scene, e.what());
+      return 2;
+    }
+    std::vector<StreamResult> rows;
+    for (auto& v : runs) {
+      std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.steps_per_second < b.steps_per_second; });
+      rows.push_back(v[v.size() / 2]);
+    }
+    const double base = rows.front().steps_per_second;
+    const auto slowdown = [&](const StreamResult& s) { return base > 0 ? 1.0 - s.steps_per_second / base : 0.0; };
+    if (json) {
+      nlohmann::json j;
+      j["scene"] = scene;
+      j["threads"] = threads;
+      j["encoding"] = encoding_name;
+      for (const auto& s : rows)
+        j["streams"].push_back({{"clients", s.clients}, {"seconds", s.seconds}, {"steps_per_second", s.steps_per_second},
+                                {"slowdown", slowdown(s)}, {"delivered_fraction", s.delivered_fraction},
+                                {"megabytes_per_second", s.megabytes_per_second},
+                                {"latency_median_ms", s.latency_median_ms}, {"drops", s.drops}});
+      fmt::print("{}\n", j.dump(2));
+      return 0;
+    }
+    fmt::print("the solver on scene {} unpaced, {} encoding, {} solver threads, frames {}..{} timed, median of {} "
+               "alternating rounds; every client decodes every frame it receives\n",
+               scene, encoding_name, threads, solver_frames.warmup + 1, solver_frames.warmup + solver_frames.measured,
+               repeat);
+    fmt::print("{:>7} {:>9} {:>9} {:>9} {:>9} {:>10} {:>7}\n", "clients", "frames/s", "slowdown", "deliv %", "MB/s",
+               "lat med ms", "drops");
+    for (const auto& s : rows)
+      fmt::print("{:>7} {:>9.2f} {:>8.1f}% {:>9.1f} {:>9.1f} {:>10.2f} {:>7}\n", s.clients, s.steps_per_second,
+                 100 * slowdown(s), 100 * s.delivered_fraction, s.megabytes_per_second, s.latency_median_ms, s.drops);
+    return 0;
   }
 
   std::vector<EncodeResult> encodes{measure_encoding(particles, wire::Encoding::F32, 40),
