@@ -1,7 +1,9 @@
 #include "surface/triangle_soup.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
+#include <utility>
 #include <cmath>
 
 #include <omp.h>
@@ -286,13 +288,225 @@ void TriangleSoupBuilder::complete_vertices() {
   }
 }
 
+namespace {
+
 // True when triangle (a, b, c) is counter-clockwise seen from `eye`: (b - a) x (c - a) points
 // to the eye's side of its plane.
-static bool faces(const SoupVertex& a, const SoupVertex& b, const SoupVertex& c, const float* eye) {
+bool faces(const SoupVertex& a, const SoupVertex& b, const SoupVertex& c, const float* eye) {
   const float u[3] = {b.position[0] - a.position[0], b.position[1] - a.position[1], b.position[2] - a.position[2]};
   const float w[3] = {c.position[0] - a.position[0], c.position[1] - a.position[1], c.position[2] - a.position[2]};
   const float e[3] = {eye[0] - a.position[0], eye[1] - a.position[1], eye[2] - a.position[2]};
   return (u[1] * w[2] - u[2] * w[1]) * e[0] + (u[2] * w[0] - u[0] * w[2]) * e[1] + (u[0] * w[1] - u[1] * w[0]) * e[2] > 0;
+}
+
+// Per cube edge: its owner's entry in the plane tables from the cell's own (3 per point, then
+// the axis), which of the two planes holds it, its lower corner and its axis.
+struct EdgeLookup {
+  std::size_t entry;
+  unsigned plane;
+  unsigned corner;
+  int axis;
+#if defined(__SSE2__)
+  __m128 upper_lanes;  // for EdgeMath::position on a CellBox4
+  __m128 axis_lane;
+#endif
+};
+
+// The 12 edges' lookups for a lattice whose rows have `p0` points.
+std::array<EdgeLookup, 12> edge_lookups(std::size_t p0) {
+  std::array<EdgeLookup, 12> lookup{};
+  for (std::size_t edge = 0; edge < 12; ++edge) {
+    const auto corner = static_cast<unsigned>(kEdgeCorners[edge][0]);
+    const auto axis = static_cast<std::size_t>(edge >> 2);  // edges 0..3 along x, 4..7 y, 8..11 z
+    EdgeLookup& look = lookup[edge];
+    look.entry = 3 * ((corner & 1u) + p0 * ((corner >> 1) & 1u)) + axis;
+    look.plane = (corner >> 2) & 1u;
+    look.corner = corner;
+    look.axis = static_cast<int>(axis);
+#if defined(__SSE2__)
+    look.upper_lanes = EdgeMath::lanes((corner & 1u) != 0, (corner & 2u) != 0, (corner & 4u) != 0);
+    look.axis_lane = EdgeMath::lanes(axis == 0, axis == 1, axis == 2);
+#endif
+  }
+  return lookup;
+}
+
+// The order write() visits the cells in, near first as seen from the eye.
+struct WriteOrder {
+  bool down = false;          // planes (and chunks) from high z to low
+  bool back_rows = false;     // rows from high y
+  bool back_columns = false;  // the cells of a row from high x
+  std::size_t slab_axis = 2;  // the cells go in slabs across this axis (2: plane by plane in z)
+  std::size_t slabs = 1;
+  bool slabs_down = false;    // the eye on the slab axis's high side: high slabs first
+};
+
+WriteOrder write_order(const FieldLattice& lattice, const float* eye, bool culling, std::size_t slab_count) {
+  WriteOrder order;
+  // With an eye, near cells first (front to back along z, then y), so that llvmpipe's early
+  // depth test rejects the fragments of what lies behind before they are shaded.
+  const auto p = lattice.points();
+  const auto o = lattice.origin();
+  const float centre_y = o[1] + 0.5f * static_cast<float>(p[1] - 1) * lattice.spacing();
+  const float centre_z = o[2] + 0.5f * static_cast<float>(p[2] - 1) * lattice.spacing();
+  const float centre_x = o[0] + 0.5f * static_cast<float>(p[0] - 1) * lattice.spacing();
+  order.down = eye != nullptr && eye[2] > centre_z;
+  order.back_rows = eye != nullptr && eye[1] > centre_y;
+  // Along each row: without culling the plane's whole list is reversed with its rows (the order
+  // the culled-for-an-eye test pins down); with culling each axis follows the eye.
+  order.back_columns = culling ? eye[0] > centre_x : order.back_rows;
+  // Culling keeps less when what lies in front comes first. Planes in z are near-first only when
+  // the camera looks mostly along z; looking mostly along x or y, the cells are written in slabs
+  // across that axis instead, nearest slab first, each slab plane by plane.
+  float toward[3] = {0, 0, 0};
+  if (culling) {
+    toward[0] = eye[0] - centre_x;
+    toward[1] = eye[1] - centre_y;
+    toward[2] = eye[2] - centre_z;
+    if (std::abs(toward[0]) > std::abs(toward[order.slab_axis])) order.slab_axis = 0;
+    if (std::abs(toward[1]) > std::abs(toward[order.slab_axis])) order.slab_axis = 1;
+  }
+  order.slabs = order.slab_axis == 2 ? 1 : slab_count;
+  order.slabs_down = toward[order.slab_axis] > 0;
+  return order;
+}
+
+// Writes the triangles of active cells, each kept one at the next place of its chunk.
+struct CellWriter {
+  const FieldLattice& lattice;
+  float iso_level;
+  const EdgeMath& edges;
+  const std::array<EdgeLookup, 12>& lookup;
+  const SoupVertex* unique;        // per unique vertex, when the tables hold their numbers
+  const std::uint32_t* corner_points;
+  const float* eye;                // null: every triangle is kept
+  OcclusionCuller* occlusion;      // null: no occlusion test
+  bool by_t;                       // the tables hold each crossed edge's t (not its unique vertex)
+  std::size_t p0, plane_points;
+  std::uint32_t cx, cy;            // cells per row, rows per plane
+
+  // The triangles of active cell a (case `cell_case`, corner 0 at (i, j, k), `point` in its
+  // plane), its edges' entries in `tables` (planes k and k + 1); returns where the next goes.
+  SoupVertex* write_cell(std::size_t a, std::uint8_t cell_case, std::uint32_t i, std::uint32_t j, std::size_t k,
+                         std::size_t point, unsigned last_plane, const std::uint32_t* const tables[2],
+                         SoupVertex* packed) const {
+    const unsigned far = (i + 1 == cx ? 1u : 0u) | (j + 1 == cy ? 2u : 0u);  // bit 0: last in x, 1: y
+    const auto& row = kMarchingCubesTable.triangle_edges[cell_case];
+#if defined(__SSE2__)
+    const EdgeMath::CellBox4 box = by_t ? edges.box4(i, j, static_cast<std::uint32_t>(k)) : EdgeMath::CellBox4{};
+#else
+    const EdgeMath::CellBox box = by_t ? edges.box(i, j, static_cast<std::uint32_t>(k)) : EdgeMath::CellBox{};
+#endif
+    SoupVertex triangle[3];
+    std::uint32_t source[3];  // per corner: its table entry
+    bool whole[3];            // per corner: computed whole here (on the lattice's far faces)
+    unsigned corner_of[3];    // per corner: its edge
+    std::size_t at = 0;       // the corner of the triangle being made
+    const std::size_t cell_entry = 3 * point;
+    for (std::size_t e = 0; row[e] >= 0; ++e) {
+      const auto edge = static_cast<unsigned>(row[e]);
+      const EdgeLookup& look = lookup[edge];
+      corner_of[at] = edge;
+      // The edge's owner (the cell at its lower end) is active, as its own edge is crossed,
+      // and exists unless the edge lies on the lattice's far faces, which a closed lattice
+      // never crosses: there the vertex is computed here.
+      if (((look.corner & 3u & far) | (look.plane & last_plane)) == 0) {
+        source[at] = tables[look.plane][cell_entry + look.entry];
+        whole[at] = false;
+        if (by_t) {
+#if defined(__SSE2__)
+          triangle[at].position = EdgeMath::position(box, look.upper_lanes, look.axis_lane, std::bit_cast<float>(source[at]));
+#else
+          triangle[at].position = EdgeMath::position(box, look.corner, look.axis, std::bit_cast<float>(source[at]));
+#endif
+        } else {
+          triangle[at] = unique[source[at]];
+        }
+      } else {
+        whole[at] = true;
+        triangle[at] = edge_vertex(lattice, iso_level, static_cast<int>(i + (look.corner & 1u)),
+                                  static_cast<int>(j + ((look.corner >> 1) & 1u)), static_cast<int>(k + look.plane),
+                                  look.axis);
+      }
+      if (++at != 3) continue;
+      at = 0;
+      if (eye != nullptr && (!faces(triangle[0], triangle[1], triangle[2], eye) ||
+                             (occlusion != nullptr && !occlusion->keep(triangle[0], triangle[1], triangle[2])))) {
+        continue;
+      }
+      if (by_t) complete_normals(triangle, source, whole, corner_of, a, i, j, k);
+      packed[0] = triangle[0];
+      packed[1] = triangle[1];
+      packed[2] = triangle[2];
+      packed += 3;
+    }
+    return packed;
+  }
+
+  // The normals of a culled list's kept triangle at its written corners (the others came whole).
+  void complete_normals(SoupVertex (&triangle)[3], const std::uint32_t (&source)[3], const bool (&whole)[3],
+                        const unsigned (&corner_of)[3], std::size_t a, std::uint32_t i, std::uint32_t j,
+                        std::size_t k) const {
+    for (std::size_t d = 0; d < 3; ++d) {
+      if (whole[d]) continue;
+      const EdgeLookup& of = lookup[corner_of[d]];
+      const unsigned di = of.corner & 1u, dj = (of.corner >> 1) & 1u, dz = of.plane;
+      triangle[d].normal = edges.normal(i + di, j + dj, static_cast<std::uint32_t>(k) + dz,
+                                        corner_points[a] + di + p0 * dj + plane_points * dz, of.axis,
+                                        std::bit_cast<float>(source[d]));
+    }
+  }
+};
+
+// Records, in `table`, the crossed edges that active cells [first, last) of one plane own (on the
+// plane's points, the first at `base_point`): their t's bits when `by_t`, else their unique vertex
+// (numbered from first_unique[a] on).
+void fill_plane_edges(std::vector<std::uint32_t>& table, std::size_t first, std::size_t last, std::size_t base_point,
+                      std::span<const std::uint32_t> corner_points, std::span<const std::uint8_t> cases,
+                      const std::uint32_t* first_unique, bool by_t, const EdgeMath& edges) {
+  for (std::size_t a = first; a < last; ++a) {
+    const std::size_t point = corner_points[a] - base_point;
+    const unsigned owned = owned_edges(cases[a]);
+    if (by_t) {
+      for (unsigned axis = 0; axis < 3; ++axis) {
+        if (((owned >> axis) & 1u) != 0) {
+          table[3 * point + axis] = std::bit_cast<std::uint32_t>(edges.t(corner_points[a], static_cast<int>(axis)));
+        }
+      }
+      continue;
+    }
+    std::uint32_t u = first_unique[a];
+    for (unsigned axis = 0; axis < 3; ++axis) {
+      if (((owned >> axis) & 1u) != 0) table[3 * point + axis] = u++;
+    }
+  }
+}
+
+}  // namespace
+
+std::pair<std::size_t, std::size_t> TriangleSoupBuilder::row_cells(std::uint32_t j, std::size_t k, std::size_t slab_axis,
+                                                                   std::uint32_t slab_lo, std::uint32_t slab_hi) const {
+  const auto p0 = static_cast<std::size_t>(lattice_->points()[0]);
+  std::size_t a_begin = row_begin_[j + plane_rows_ * k], a_end = row_begin_[j + 1 + plane_rows_ * k];
+  if (slab_axis == 0 && a_begin != a_end) {  // the row's cells with i in the slab (corner points ascend with i)
+    const std::size_t row_point = (static_cast<std::size_t>(j) + plane_rows_ * k) * p0;
+    const std::uint32_t* const points = corner_points_.data();
+    a_begin = static_cast<std::size_t>(std::lower_bound(points + a_begin, points + a_end, row_point + slab_lo) - points);
+    a_end = static_cast<std::size_t>(std::lower_bound(points + a_begin, points + a_end, row_point + slab_hi) - points);
+  }
+  return {a_begin, a_end};
+}
+
+void TriangleSoupBuilder::order_ranges(bool down, std::size_t slabs) {
+  // Drawing order: slabs near first, and in each the chunks near first.
+  if (down) {
+    const std::size_t chunks = ranges_.size() / slabs;
+    for (std::size_t slab = 0; slab < slabs; ++slab) {
+      std::reverse(ranges_.begin() + static_cast<std::ptrdiff_t>(slab * chunks),
+                   ranges_.begin() + static_cast<std::ptrdiff_t>((slab + 1) * chunks));
+    }
+  }
+  std::erase_if(ranges_, [](const Range& r) { return r.count == 0; });
 }
 
 const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVertex* out, const float* eye,
@@ -311,54 +525,9 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   const bool by_t = occlusion != nullptr;
   if (!by_t) complete_vertices();
   const EdgeMath edges = edge_math(lattice, iso_level_);
-  // Records, in `table`, the crossed edges the cells of plane k own (on the points z = k): their
-  // t's bits, or their unique vertex.
-  const auto fill = [&](std::vector<std::uint32_t>& table, std::size_t k) {
-    for (std::size_t a = plane_begin(k); a < plane_begin(k + 1); ++a) {
-      const std::size_t point = corner_points_[a] - k * plane_points;
-      const unsigned owned = owned_edges(cases_[a]);
-      if (by_t) {
-        for (unsigned axis = 0; axis < 3; ++axis) {
-          if (((owned >> axis) & 1u) != 0) {
-            table[3 * point + axis] = std::bit_cast<std::uint32_t>(edges.t(corner_points_[a], static_cast<int>(axis)));
-          }
-        }
-        continue;
-      }
-      std::uint32_t u = first_unique_[a];
-      for (unsigned axis = 0; axis < 3; ++axis) {
-        if (((owned >> axis) & 1u) != 0) table[3 * point + axis] = u++;
-      }
-    }
-  };
-  // With an eye, near cells first (front to back along z, then y), so that llvmpipe's early
-  // depth test rejects the fragments of what lies behind before they are shaded.
-  const auto o = lattice.origin();
-  const float centre_y = o[1] + 0.5f * static_cast<float>(p[1] - 1) * lattice.spacing();
-  const float centre_z = o[2] + 0.5f * static_cast<float>(p[2] - 1) * lattice.spacing();
-  const float centre_x = o[0] + 0.5f * static_cast<float>(p[0] - 1) * lattice.spacing();
-  const bool down = eye != nullptr && eye[2] > centre_z;
-  const bool back_rows = eye != nullptr && eye[1] > centre_y;
-  // Along each row: without culling the plane's whole list is reversed with its rows (the order
-  // the culled-for-an-eye test pins down); with culling each axis follows the eye.
-  const bool back_columns = occlusion != nullptr ? eye[0] > centre_x : back_rows;
-  // Culling keeps less when what lies in front comes first. Planes in z are near-first only when
-  // the camera looks mostly along z; looking mostly along x or y, the cells are written in slabs
-  // across that axis instead, nearest slab first, each slab plane by plane.
-  std::size_t slab_axis = 2;  // the axis the camera looks most along, from the lattice's middle
-  float toward[3] = {0, 0, 0};
-  if (occlusion != nullptr) {
-    toward[0] = eye[0] - centre_x;
-    toward[1] = eye[1] - centre_y;
-    toward[2] = eye[2] - centre_z;
-    if (std::abs(toward[0]) > std::abs(toward[slab_axis])) slab_axis = 0;
-    if (std::abs(toward[1]) > std::abs(toward[slab_axis])) slab_axis = 1;
-  }
-  const std::size_t slabs = slab_axis == 2 ? 1 : kSlabs;
-  const bool slabs_down = toward[slab_axis] > 0;  // the eye on the axis's high side: high slabs first
-  const auto slab_cells = static_cast<std::uint32_t>(p[slab_axis] - 1);
-  const auto cy32 = static_cast<std::uint32_t>(p[1] - 1);
-  const auto p0 = static_cast<std::size_t>(p[0]), p1 = static_cast<std::size_t>(p[1]);
+  const WriteOrder order = write_order(lattice, eye, occlusion != nullptr, kSlabs);
+  const auto slab_cells = static_cast<std::uint32_t>(p[order.slab_axis] - 1);
+  const auto p0 = static_cast<std::size_t>(p[0]);
   // Chunks of consecutive planes, balanced by active cells, taken by the threads as they come
   // free: culling leaves the near chunks most of the writing, so a fixed share per thread would
   // leave one thread idle. Small ones (two planes or so): a chunk's cells are culled against what
@@ -367,36 +536,14 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
   // 10k balls/128^3 on two threads: 69.3k triangles kept with 16 chunks, 64.6k with 64, 64.4k on
   // one thread).
   const auto plane_of = [&](std::size_t a) { return a >= n ? cz : corner_points_[a] / plane_points; };
-  const SoupVertex* const unique = unique_.data();
-  // Per cube edge: its owner's entry in the plane tables from the cell's own (3 per point, then
-  // the axis), which of the two planes holds it, its lower corner and its axis.
-  struct EdgeLookup {
-    std::size_t entry;
-    unsigned plane;
-    unsigned corner;
-    int axis;
-#if defined(__SSE2__)
-    __m128 upper_lanes;  // for EdgeMath::position on a CellBox4
-    __m128 axis_lane;
-#endif
+  const auto lookup = edge_lookups(p0);
+  const auto fill = [&](std::vector<std::uint32_t>& table, std::size_t k) {
+    fill_plane_edges(table, plane_begin(k), plane_begin(k + 1), k * plane_points, corner_points_, cases_,
+                     first_unique_.data(), by_t, edges);
   };
-  std::array<EdgeLookup, 12> lookup{};
-  for (std::size_t edge = 0; edge < 12; ++edge) {
-    const auto corner = static_cast<unsigned>(kEdgeCorners[edge][0]);
-    const auto axis = static_cast<std::size_t>(edge >> 2);  // edges 0..3 along x, 4..7 y, 8..11 z
-    EdgeLookup& look = lookup[edge];
-    look.entry = 3 * ((corner & 1u) + p0 * ((corner >> 1) & 1u)) + axis;
-    look.plane = (corner >> 2) & 1u;
-    look.corner = corner;
-    look.axis = static_cast<int>(axis);
-#if defined(__SSE2__)
-    look.upper_lanes = EdgeMath::lanes((corner & 1u) != 0, (corner & 2u) != 0, (corner & 4u) != 0);
-    look.axis_lane = EdgeMath::lanes(axis == 0, axis == 1, axis == 2);
-#endif
-  }
-  const std::uint8_t* const cases = cases_.data();
-  const auto cx32 = static_cast<std::uint32_t>(p[0] - 1);
-  const std::uint32_t* const corner_points = corner_points_.data();
+  const CellWriter writer{lattice, iso_level_, edges, lookup, unique_.data(), corner_points_.data(), eye, occlusion,
+                          by_t, p0, plane_points, static_cast<std::uint32_t>(p[0] - 1),
+                          static_cast<std::uint32_t>(p[1] - 1)};
 #pragma omp parallel
   {
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
@@ -404,7 +551,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
 #pragma omp single
     {
       plane_edges_.resize(2 * threads);
-      ranges_.assign(slabs * chunks, Range{0, 0});
+      ranges_.assign(order.slabs * chunks, Range{0, 0});
       chunk_end_.assign(chunks, 0);
     }
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
@@ -413,28 +560,28 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
     here->resize(3 * plane_points);
     above->resize(3 * plane_points);
     // The occlusion tests of a row's cells, made for the whole row before its first cell's turn.
-    std::vector<std::uint32_t> row_cells;
+    std::vector<std::uint32_t> row_points;
     std::vector<OcclusionCuller::CellTest> row_tests;
-    for (std::size_t slab = 0; slab < slabs; ++slab) {
+    for (std::size_t slab = 0; slab < order.slabs; ++slab) {
       // The cells of this slab: coordinate along slab_axis in [slab_lo, slab_hi) (all of them in z).
-      const std::size_t s = slabs_down ? slabs - 1 - slab : slab;
-      const auto slab_lo = static_cast<std::uint32_t>(s * slab_cells / slabs);
-      const auto slab_hi = static_cast<std::uint32_t>((s + 1) * slab_cells / slabs);
+      const std::size_t s = order.slabs_down ? order.slabs - 1 - slab : slab;
+      const auto slab_lo = static_cast<std::uint32_t>(s * slab_cells / order.slabs);
+      const auto slab_hi = static_cast<std::uint32_t>((s + 1) * slab_cells / order.slabs);
 #pragma omp for schedule(dynamic, 1)
       for (std::size_t taken = 0; taken < chunks; ++taken) {
-        const std::size_t q = down ? chunks - 1 - taken : taken;  // near chunks first
+        const std::size_t q = order.down ? chunks - 1 - taken : taken;  // near chunks first
         const std::size_t k_begin = q == 0 ? 0 : plane_of(q * n / chunks);
         const std::size_t k_end = q + 1 == chunks ? cz : plane_of((q + 1) * n / chunks);
         if (k_begin >= k_end) continue;
-        if (!down) fill(*above, k_begin);
-        if (down && k_end < cz) fill(*here, k_end);
+        if (!order.down) fill(*above, k_begin);
+        if (order.down && k_end < cz) fill(*here, k_end);
         // A chunk's slabs follow one another in the room the whole list gives its planes.
         const std::size_t start = slab == 0 ? plane_vertex_[k_begin] : chunk_end_[q];
         SoupVertex* packed = out + start;  // where this chunk's next kept triangle goes
         for (std::size_t step = 0; step < k_end - k_begin; ++step) {
-          const std::size_t k = down ? k_end - 1 - step : k_begin + step;
+          const std::size_t k = order.down ? k_end - 1 - step : k_begin + step;
           std::swap(here, above);
-          if (down) {
+          if (order.down) {
             fill(*here, k);
           } else if (k + 1 < cz) {
             fill(*above, k + 1);
@@ -442,89 +589,26 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
           const std::uint32_t* tables[2] = {here->data(), above->data()};
           const unsigned last_plane = k + 1 == cz ? 1u : 0u;  // its cells' upper edges lie on the far face
           // Row by row (near rows first), each row's cells in [a_begin, a_end), near columns first.
-          for (std::uint32_t row_step = 0; row_step < cy32; ++row_step) {
-            const std::uint32_t j = back_rows ? cy32 - 1 - row_step : row_step;
-            if (slab_axis == 1 && (j < slab_lo || j >= slab_hi)) continue;
-            std::size_t a_begin = row_begin_[j + p1 * k], a_end = row_begin_[j + 1 + p1 * k];
+          for (std::uint32_t row_step = 0; row_step < writer.cy; ++row_step) {
+            const std::uint32_t j = order.back_rows ? writer.cy - 1 - row_step : row_step;
+            if (order.slab_axis == 1 && (j < slab_lo || j >= slab_hi)) continue;
+            const auto [a_begin, a_end] = row_cells(j, k, order.slab_axis, slab_lo, slab_hi);
             if (a_begin == a_end) continue;
-            const std::size_t row_point = (static_cast<std::size_t>(j) + p1 * k) * p0;
-            if (slab_axis == 0) {  // the row's cells with i in the slab (corner points ascend with i)
-              a_begin = static_cast<std::size_t>(std::lower_bound(corner_points + a_begin, corner_points + a_end,
-                                                                  row_point + slab_lo) - corner_points);
-              a_end = static_cast<std::size_t>(std::lower_bound(corner_points + a_begin, corner_points + a_end,
-                                                                row_point + slab_hi) - corner_points);
-            }
+            const std::size_t row_point = (static_cast<std::size_t>(j) + plane_rows_ * k) * p0;
             if (occlusion != nullptr) {
-              row_cells.resize(a_end - a_begin);
+              row_points.resize(a_end - a_begin);
               row_tests.resize(a_end - a_begin);
               for (std::size_t c = a_begin; c < a_end; ++c) {
-                row_cells[c - a_begin] = static_cast<std::uint32_t>(corner_points[c] - row_point);
+                row_points[c - a_begin] = static_cast<std::uint32_t>(corner_points_[c] - row_point);
               }
-              occlusion->cell_tests(row_cells.data(), row_cells.size(), j, static_cast<std::uint32_t>(k), row_tests.data());
+              occlusion->cell_tests(row_points.data(), row_points.size(), j, static_cast<std::uint32_t>(k),
+                                    row_tests.data());
             }
             for (std::size_t c = a_begin; c < a_end; ++c) {
-              const std::size_t a = back_columns ? a_end - 1 - (c - a_begin) : c;
-              const std::size_t point = corner_points[a] - k * plane_points;  // in its plane
-              const auto i = static_cast<std::uint32_t>(corner_points[a] - row_point);
+              const std::size_t a = order.back_columns ? a_end - 1 - (c - a_begin) : c;
               if (occlusion != nullptr && occlusion->hides(row_tests[a - a_begin])) continue;
-              const unsigned far = (i + 1 == cx32 ? 1u : 0u) | (j + 1 == cy32 ? 2u : 0u);  // bit 0: last in x, 1: y
-              const auto& row = kMarchingCubesTable.triangle_edges[cases[a]];
-#if defined(__SSE2__)
-              const EdgeMath::CellBox4 box = by_t ? edges.box4(i, j, static_cast<std::uint32_t>(k)) : EdgeMath::CellBox4{};
-#else
-              const EdgeMath::CellBox box = by_t ? edges.box(i, j, static_cast<std::uint32_t>(k)) : EdgeMath::CellBox{};
-#endif
-              SoupVertex triangle[3];
-              std::uint32_t source[3];  // per corner: its table entry
-              bool whole[3];          // per corner: computed whole here (on the lattice's far faces)
-              unsigned corner_of[3];  // per corner: its edge
-              std::size_t at = 0;     // the corner of the triangle being made
-              const std::size_t cell_entry = 3 * point;
-              for (std::size_t e = 0; row[e] >= 0; ++e) {
-                const auto edge = static_cast<unsigned>(row[e]);
-                const EdgeLookup& look = lookup[edge];
-                corner_of[at] = edge;
-                // The edge's owner (the cell at its lower end) is active, as its own edge is crossed,
-                // and exists unless the edge lies on the lattice's far faces, which a closed lattice
-                // never crosses: there the vertex is computed here.
-                if (((look.corner & 3u & far) | (look.plane & last_plane)) == 0) {
-                  source[at] = tables[look.plane][cell_entry + look.entry];
-                  whole[at] = false;
-                  if (by_t) {
-#if defined(__SSE2__)
-                    triangle[at].position = EdgeMath::position(box, look.upper_lanes, look.axis_lane, std::bit_cast<float>(source[at]));
-#else
-                    triangle[at].position = EdgeMath::position(box, look.corner, look.axis, std::bit_cast<float>(source[at]));
-#endif
-                  } else {
-                    triangle[at] = unique[source[at]];
-                  }
-                } else {
-                  whole[at] = true;
-                  triangle[at] = edge_vertex(lattice, iso_level_, static_cast<int>(i + (look.corner & 1u)),
-                                            static_cast<int>(j + ((look.corner >> 1) & 1u)),
-                                            static_cast<int>(k + look.plane), look.axis);
-                }
-                if (++at != 3) continue;
-                at = 0;
-                if (eye != nullptr && (!faces(triangle[0], triangle[1], triangle[2], eye) ||
-                                       (occlusion != nullptr && !occlusion->keep(triangle[0], triangle[1], triangle[2])))) {
-                  continue;
-                }
-                // The normals of a culled list's written corners (the others came whole).
-                for (std::size_t d = 0; by_t && d < 3; ++d) {
-                  if (whole[d]) continue;
-                  const EdgeLookup& of = lookup[corner_of[d]];
-                  const unsigned di = of.corner & 1u, dj = (of.corner >> 1) & 1u, dz = of.plane;
-                  triangle[d].normal = edges.normal(i + di, j + dj, static_cast<std::uint32_t>(k) + dz,
-                                                    corner_points[a] + di + p0 * dj + plane_points * dz, of.axis,
-                                                    std::bit_cast<float>(source[d]));
-                }
-                packed[0] = triangle[0];
-                packed[1] = triangle[1];
-                packed[2] = triangle[2];
-                packed += 3;
-              }
+              packed = writer.write_cell(a, cases_[a], static_cast<std::uint32_t>(corner_points_[a] - row_point), j, k,
+                                         corner_points_[a] - k * plane_points, last_plane, tables, packed);
             }
           }
         }
@@ -534,15 +618,7 @@ const std::vector<TriangleSoupBuilder::Range>& TriangleSoupBuilder::write(SoupVe
     }
   }
   if (eye == nullptr) ranges_.assign(1, Range{0, vertices_});  // the chunks abut
-  // Drawing order: slabs near first, and in each the chunks near first.
-  if (down) {
-    const std::size_t chunks = ranges_.size() / slabs;
-    for (std::size_t slab = 0; slab < slabs; ++slab) {
-      std::reverse(ranges_.begin() + static_cast<std::ptrdiff_t>(slab * chunks),
-                   ranges_.begin() + static_cast<std::ptrdiff_t>((slab + 1) * chunks));
-    }
-  }
-  std::erase_if(ranges_, [](const Range& r) { return r.count == 0; });
+  order_ranges(order.down, order.slabs);
   return ranges_;
 }
 

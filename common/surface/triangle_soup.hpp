@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "surface/active_cells.hpp"
@@ -102,6 +103,12 @@ class TriangleSoupBuilder {
   bool vertices_complete_ = false;  // since the last prepare()
   void complete_vertices();
   std::vector<Range> ranges_;
+  // write()'s stages (with the file's CellWriter and fill_plane_edges): the active cells of row j
+  // of plane k, only those within [slab_lo, slab_hi) along x when slab_axis is 0; the ranges put
+  // in drawing order (near slabs and chunks first) without the empty ones.
+  [[nodiscard]] std::pair<std::size_t, std::size_t> row_cells(std::uint32_t j, std::size_t k, std::size_t slab_axis,
+                                                              std::uint32_t slab_lo, std::uint32_t slab_hi) const;
+  void order_ranges(bool down, std::size_t slabs);
   std::size_t plane_rows_ = 0;           // p[1]: rows of points per plane
   // Plane k's first active cell (k <= cz: the cells of planes k and after start there).
   [[nodiscard]] std::size_t plane_begin(std::size_t k) const { return row_begin_[k * plane_rows_]; }
