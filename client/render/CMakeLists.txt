@@ -1,3 +1,10 @@
+# fluidcast::mesher — the client's CPU marching cubes (TriangleSoupBuilder) and its occlusion
+# culler, on the shared lattice and tables; no GL, so its tests run with leak detection on.
+add_library(fluidcast_mesher STATIC triangle_soup.cpp occlusion.cpp)
+add_library(fluidcast::mesher ALIAS fluidcast_mesher)
+target_include_directories(fluidcast_mesher PUBLIC "${PROJECT_SOURCE_DIR}/client")
+target_link_libraries(fluidcast_mesher PUBLIC fluidcast::surface PRIVATE fluidcast::warnings OpenMP::OpenMP_CXX)
+
 # fluidcast::render — metaball texture, field lattice (CPU or compute shaders), active cells, marching-cubes geometry
 # shader, Phong shading, camera, box outline; offscreen target and PNG output. No GLFW/EGL here.
 add_library(fluidcast_render STATIC
@@ -6,7 +13,7 @@ add_library(fluidcast_render STATIC
 add_library(fluidcast::render ALIAS fluidcast_render)
 target_include_directories(fluidcast_render PUBLIC "${PROJECT_SOURCE_DIR}/client")
 target_link_libraries(fluidcast_render
-  PUBLIC fluidcast::gl fluidcast::protocol fluidcast::surface glm::glm
+  PUBLIC fluidcast::gl fluidcast::protocol fluidcast::surface fluidcast::mesher glm::glm
   PRIVATE fluidcast::warnings PNG::PNG spdlog::spdlog OpenMP::OpenMP_CXX)
 foreach(shader field_functions marching_cubes marching_cubes_emit marching_cubes.comp
                surface_accelerated.vert surface_accelerated.geom surface_compute.vert

@@ -28,7 +28,7 @@
 #include "render/metaball_texture.hpp"
 #include "surface/active_cells.hpp"
 #include "surface/field_lattice.hpp"
-#include "surface/triangle_soup.hpp"
+#include "render/triangle_soup.hpp"
 
 namespace fluidcast::render {
 

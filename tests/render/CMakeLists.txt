@@ -1,3 +1,9 @@
+# The client's CPU mesher and occlusion culler: no GL, leak detection on.
+fluidcast_test(test_mesher
+  SOURCES test_triangle_soup.cpp test_occlusion.cpp
+  LIBS fluidcast::mesher
+  LABELS unit)
+
 # GL tests: a real EGL context on whatever the machine has (Mesa llvmpipe in CI).
 fluidcast_test(test_render_gl
   SOURCES test_renderer_gl.cpp test_headless_program.cpp
@@ -9,7 +15,8 @@ target_compile_definitions(test_render_gl PRIVATE FLUIDCAST_HEADLESS="$<TARGET_F
 # libraries. Two 56-byte blocks allocated during Mesa's start-up still reach LSan with a stack cut
 # at libasan's calloc (the callers have no frame pointers; the slow unwinder takes minutes on
 # llvmpipe), which no library suppression can match, so the GL tests run with leak detection off
-# (ASan's other checks stay on). test_surface covers the CPU code with leak detection on.
+# (ASan's other checks stay on). test_surface and test_mesher cover the CPU code with leak
+# detection on.
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_BINARY_DIR}/render_env.cmake")
 file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/render_env.cmake"
   "foreach(_t IN LISTS test_render_gl_TESTS)\n"

@@ -16,7 +16,7 @@
 #include "protocol/message_parser.hpp"
 #include "render/synthetic_frame_source.hpp"
 #include "surface/marching_cubes.hpp"
-#include "surface/occlusion.hpp"
+#include "render/occlusion.hpp"
 
 namespace fluidcast::render {
 namespace {

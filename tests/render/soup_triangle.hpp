@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "surface/triangle_soup.hpp"
+#include "render/triangle_soup.hpp"
 
 namespace fluidcast::surface {
 

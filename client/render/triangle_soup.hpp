@@ -25,7 +25,7 @@
 #include "surface/active_cells.hpp"
 #include "surface/field_lattice.hpp"
 #include "surface/marching_cubes.hpp"
-#include "surface/occlusion.hpp"
+#include "render/occlusion.hpp"
 
 namespace fluidcast::surface {
 

@@ -11,7 +11,7 @@
 #include "surface/active_cells.hpp"
 #include "surface/marching_cubes.hpp"
 #include "surface/marching_cubes_table.hpp"
-#include "surface/triangle_soup.hpp"
+#include "render/triangle_soup.hpp"
 #include "soup_triangle.hpp"
 
 namespace fluidcast::surface {

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "surface/marching_cubes.hpp"
-#include "surface/occlusion.hpp"
-#include "surface/triangle_soup.hpp"
+#include "render/occlusion.hpp"
+#include "render/triangle_soup.hpp"
 #include "soup_triangle.hpp"
 
 namespace fluidcast::surface {

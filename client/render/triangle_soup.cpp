@@ -1,4 +1,4 @@
-#include "surface/triangle_soup.hpp"
+#include "render/triangle_soup.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "surface/occlusion.hpp"
+#include "render/occlusion.hpp"
 
 #include <algorithm>
 #include <bit>
