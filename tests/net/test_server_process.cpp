@@ -28,6 +28,14 @@ class ServerProcess : public ChildProcess {
       : ChildProcess(FLUIDCAST_SERVER_EXE, std::move(args)) {}
 };
 
+// A client of the server listening on `port` (as printed) that does not reconnect.
+client::ClientOptions one_shot_client(const std::string& port) {
+  client::ClientOptions o;
+  o.port = static_cast<std::uint16_t>(std::stoi(port));
+  o.reconnect.enabled = false;
+  return o;
+}
+
 TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
   const std::string stats_path = std::string(FLUIDCAST_BINARY_DIR) + "/test_server_process_stats.jsonl";
   std::remove(stats_path.c_str());
@@ -38,10 +46,7 @@ TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
   EXPECT_NE(server.output().find("500 particles"), std::string::npos) << server.output();
   EXPECT_NE(server.output().find("fluidcast-viewer --connect 127.0.0.1:" + *port), std::string::npos);
 
-  client::ClientOptions o;
-  o.port = static_cast<std::uint16_t>(std::stoi(*port));
-  o.reconnect.enabled = false;
-  client::StreamClient client(o);
+  client::StreamClient client(one_shot_client(*port));
   client.start();
   ASSERT_TRUE(client.wait_for_state(ClientState::streaming, 5s)) << client.last_disconnect_reason();
   EXPECT_EQ(client.scene_info()->scene_name, "synthetic:500");
@@ -138,10 +143,7 @@ TEST(ServerProcess, AClientCountsTheFramesTheServerMarkedAsRepaired) {
   ServerProcess server({"--scene", write_speed_limited_scene(), "--port", "0"});
   const auto port = server.wait_for_output("listening on 127.0.0.1:", 10s);
   ASSERT_TRUE(port.has_value()) << server.output();
-  client::ClientOptions o;
-  o.port = static_cast<std::uint16_t>(std::stoi(*port));
-  o.reconnect.enabled = false;
-  client::StreamClient client(o);
+  client::StreamClient client(one_shot_client(*port));
   client.start();
   ASSERT_TRUE(client.wait_for_state(ClientState::streaming, 5s)) << client.last_disconnect_reason();
   const auto deadline = std::chrono::steady_clock::now() + 10s;
