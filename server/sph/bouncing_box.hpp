@@ -4,8 +4,11 @@
 /// tangential one by (1 - friction).
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 #include "protocol/messages.hpp"
+#include "sph/particle_set.hpp"
 
 namespace fluidcast::sph {
 
@@ -34,6 +37,21 @@ inline bool bounce_into_box(float (&x)[3], float (&v)[3], const Box3f& box, floa
       if (normal_axis[a] == 0) v[a] *= keep_tangential;
   }
   return hit;
+}
+
+/// Both solvers' last step for particle i: the new position `x` (NaN counts as lost) through the
+/// box, then position and velocity `v` stored. Adds to `non_finite` and `clamped` what it repaired.
+inline void store_guarded(ParticleSet& particles, std::size_t i, float (&x)[3], float (&v)[3], const Box3f& box,
+                          float restitution, float keep_tangential, bool lost, std::uint64_t& non_finite,
+                          std::uint64_t& clamped) {
+  if (lost || !(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]))) ++non_finite;
+  if (bounce_into_box(x, v, box, restitution, keep_tangential)) ++clamped;
+  particles.x[i] = x[0];
+  particles.y[i] = x[1];
+  particles.z[i] = x[2];
+  particles.vx[i] = v[0];
+  particles.vy[i] = v[1];
+  particles.vz[i] = v[2];
 }
 
 }  // namespace fluidcast::sph

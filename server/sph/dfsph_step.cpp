@@ -149,6 +149,12 @@ void cubic_kernels(const float* r2, std::size_t count, float inv_h, float w_norm
   }
 }
 
+/// Copies the first `count` entries of `from` to `to` from index `at` on.
+template <class T>
+void copy_at(std::vector<T>& to, std::size_t at, const std::vector<T>& from, std::size_t count) {
+  if (count > 0) std::memcpy(to.data() + at, from.data(), count * sizeof(T));
+}
+
 /// Makes room for `needed` entries in each per-pair array (doubling, so appends stay amortised).
 template <class First, class... Rest>
 void grow(std::size_t needed, First& first, Rest&... rest) {
@@ -274,21 +280,16 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
       for (auto* a : {&wall_grad_x_, &wall_grad_y_, &wall_grad_z_, &wall_w_}) a->resize(wall_offset_[n]);
       wall_neighbour_.resize(wall_offset_[n]);
     }
-    const std::size_t first = offset_[begin];
-    if (length > 0) {
-      std::memcpy(neighbour_.data() + first, lists.neighbour.data(), length * sizeof(std::uint32_t));
-      std::memcpy(grad_x_.data() + first, lists.gx.data(), length * sizeof(float));
-      std::memcpy(grad_y_.data() + first, lists.gy.data(), length * sizeof(float));
-      std::memcpy(grad_z_.data() + first, lists.gz.data(), length * sizeof(float));
-    }
-    const std::size_t wall_first = wall_offset_[begin];
-    if (wall_length > 0) {
-      std::memcpy(wall_neighbour_.data() + wall_first, lists.wall.data(), wall_length * sizeof(std::uint32_t));
-      std::memcpy(wall_grad_x_.data() + wall_first, lists.wall_gx.data(), wall_length * sizeof(float));
-      std::memcpy(wall_grad_y_.data() + wall_first, lists.wall_gy.data(), wall_length * sizeof(float));
-      std::memcpy(wall_grad_z_.data() + wall_first, lists.wall_gz.data(), wall_length * sizeof(float));
-      std::memcpy(wall_w_.data() + wall_first, lists.wall_w.data(), wall_length * sizeof(float));
-    }
+    const std::size_t first = offset_[begin], wall_first = wall_offset_[begin];
+    copy_at(neighbour_, first, lists.neighbour, length);
+    copy_at(grad_x_, first, lists.gx, length);
+    copy_at(grad_y_, first, lists.gy, length);
+    copy_at(grad_z_, first, lists.gz, length);
+    copy_at(wall_neighbour_, wall_first, lists.wall, wall_length);
+    copy_at(wall_grad_x_, wall_first, lists.wall_gx, wall_length);
+    copy_at(wall_grad_y_, wall_first, lists.wall_gy, wall_length);
+    copy_at(wall_grad_z_, wall_first, lists.wall_gz, wall_length);
+    copy_at(wall_w_, wall_first, lists.wall_w, wall_length);
   }
   if (boundary_ != nullptr) update_walls(n);
   // The particles' pressure p = k rho^2 / rho0 from the last density solve.
@@ -625,19 +626,11 @@ Repairs DfsphStep::advect(ParticleSet& particles, float dt) {
   for (Index ii = 0; ii < n; ++ii) {
     const std::size_t i = at(ii);
     float v[3] = {particles.vx[i], particles.vy[i], particles.vz[i]};
-    if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]))) {
-      // A lost velocity stops the particle rather than spreading through the solves.
-      v[0] = v[1] = v[2] = 0.0f;
-      ++non_finite;
-    }
+    // A lost velocity stops the particle rather than spreading through the solves.
+    const bool lost = !(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]));
+    if (lost) v[0] = v[1] = v[2] = 0.0f;
     float x[3] = {particles.x[i] + dt * v[0], particles.y[i] + dt * v[1], particles.z[i] + dt * v[2]};
-    if (bounce_into_box(x, v, box, restitution, keep_tangential)) ++clamped;
-    particles.x[i] = x[0];
-    particles.y[i] = x[1];
-    particles.z[i] = x[2];
-    particles.vx[i] = v[0];
-    particles.vy[i] = v[1];
-    particles.vz[i] = v[2];
+    store_guarded(particles, i, x, v, box, restitution, keep_tangential, lost, non_finite, clamped);
   }
   return {0, non_finite, clamped};
 }

@@ -96,13 +96,10 @@ double Solver::choose_dt(double remaining) const {
   return step_.time_step(step_.extremes(particles_), remaining);
 }
 
-void Solver::dfsph_substep(float dt, FrameStats& stats) {
+Repairs Solver::dfsph_substep(float dt, FrameStats& stats) {
   dfsph_->apply_non_pressure_forces(particles_, dt);
   const SolveResult density = dfsph_->solve_density(particles_, dt);
-  Repairs repairs = dfsph_->advect(particles_, dt);
-  if (!boundary_) repairs.positions_clamped = 0;
-  stats.repairs += repairs;
-  totals_.repairs += repairs;
+  const Repairs repairs = dfsph_->advect(particles_, dt);
   step_.sort_by_cell(particles_, grid_);
   dfsph_->update_neighbours(particles_, grid_);
   const SolveResult divergence = dfsph_->solve_divergence(particles_, dt);
@@ -118,19 +115,21 @@ void Solver::dfsph_substep(float dt, FrameStats& stats) {
   totals_.density_iterations += static_cast<std::uint64_t>(density.iterations);
   totals_.divergence_iterations += static_cast<std::uint64_t>(divergence.iterations);
   totals_.unconverged_solves += static_cast<std::uint64_t>(unconverged);
+  return repairs;
 }
 
 void Solver::substep(double dt, FrameStats& stats) {
+  Repairs repairs;
   if (dfsph_) {
-    dfsph_substep(static_cast<float>(dt), stats);
+    repairs = dfsph_substep(static_cast<float>(dt), stats);
   } else {
-    Repairs repairs = step_.integrate(particles_, static_cast<float>(dt));
-    // With the bouncing box as the walls, its hits are the wall model at work, not a repair.
-    if (!boundary_) repairs.positions_clamped = 0;
-    stats.repairs += repairs;
-    totals_.repairs += repairs;
+    repairs = step_.integrate(particles_, static_cast<float>(dt));
     evaluate();
   }
+  // With the bouncing box as the walls, its hits are the wall model at work, not a repair.
+  if (!boundary_) repairs.positions_clamped = 0;
+  stats.repairs += repairs;
+  totals_.repairs += repairs;
   ++totals_.substeps;
 }
 

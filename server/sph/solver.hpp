@@ -114,8 +114,9 @@ class Solver {
   void evaluate();
   /// One substep of `dt` (the solver's own choice) and its statistics.
   void substep(double dt, FrameStats& stats);
-  /// DFSPH's substep: non-pressure forces, density solve, advection, neighbours, divergence solve.
-  void dfsph_substep(float dt, FrameStats& stats);
+  /// DFSPH's substep: non-pressure forces, density solve, advection, neighbours, divergence solve;
+  /// returns what the advection's guards repaired.
+  [[nodiscard]] Repairs dfsph_substep(float dt, FrameStats& stats);
   [[nodiscard]] double choose_dt(double remaining) const;
 
   scene::InitialParticles initial_;

@@ -433,15 +433,7 @@ Repairs WcsphStep::integrate(ParticleSet& particles, float dt) const {
     float x[3] = {particles.x[i] + dt * (v[0] + (xsph ? particles.xsph_x[i] : 0.0f)),
                   particles.y[i] + dt * (v[1] + (xsph ? particles.xsph_y[i] : 0.0f)),
                   particles.z[i] + dt * (v[2] + (xsph ? particles.xsph_z[i] : 0.0f))};
-    lost = lost || !(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]));
-    if (lost) ++non_finite;
-    if (bounce_into_box(x, v, box, restitution, keep_tangential)) ++clamped;
-    particles.x[i] = x[0];
-    particles.y[i] = x[1];
-    particles.z[i] = x[2];
-    particles.vx[i] = v[0];
-    particles.vy[i] = v[1];
-    particles.vz[i] = v[2];
+    store_guarded(particles, i, x, v, box, restitution, keep_tangential, lost, non_finite, clamped);
   }
   return {limited, non_finite, clamped};
 }

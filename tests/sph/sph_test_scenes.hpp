@@ -2,7 +2,9 @@
 // Small scenes built in code for the solver tests, and the invariants every run must keep.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "scene/scene.hpp"
@@ -39,6 +41,31 @@ inline void expect_sane(const Solver& solver, const Box3f& domain, double max_sp
         << what << " particle " << i;
     ASSERT_LE(solver.densities()[i] / rho0, max_density_ratio) << what << " particle " << i;
   }
+}
+
+/// Adds an 8 x 8 x 8 block at `spacing` from the origin, moving at (1, 0, 0) m/s plus a random
+/// +-0.5 m/s per component (seed 11): the momentum tests' fluid.
+inline void add_moving_block(scene::Scene& scene, float spacing) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> jitter(-0.5f, 0.5f);
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i)
+        scene.particles.push_back({{spacing * static_cast<float>(i), spacing * static_cast<float>(j),
+                                    spacing * static_cast<float>(k)},
+                                   {1.0f + jitter(rng), jitter(rng), jitter(rng)}});
+}
+
+/// Total momentum (kg m/s) of the fluid.
+inline std::array<double, 3> total_momentum(const Solver& s) {
+  std::array<double, 3> p{0, 0, 0};
+  const double m = s.parameters().particle_mass;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    p[0] += m * s.vx()[i];
+    p[1] += m * s.vy()[i];
+    p[2] += m * s.vz()[i];
+  }
+  return p;
 }
 
 /// Asserts that no guard acted in the last frame: no speed cut to the limit, no NaN repaired, no

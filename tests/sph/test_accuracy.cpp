@@ -29,6 +29,44 @@ double last_free_front_time(const std::vector<FrontPoint>& reference, const scen
   return t_last;
 }
 
+/// The SPH pressure field at particle i: the Shepard-normalised kernel interpolant
+/// sum_j V_j p_j W_ij / sum_j V_j W_ij, V_j = m / rho_j, with W from `weight(r^2)` (all
+/// neighbours are fluid here).
+template <class Weight>
+double shepard_pressure(const Solver& solver, std::size_t i, Weight&& weight) {
+  double weighted = 0, weights = 0;
+  for (std::size_t j = 0; j < solver.size(); ++j) {
+    const float dx = solver.x()[i] - solver.x()[j], dy = solver.y()[i] - solver.y()[j],
+                dz = solver.z()[i] - solver.z()[j];
+    const double w = weight(dx * dx + dy * dy + dz * dz) / solver.densities()[j];
+    weighted += w * solver.pressures()[j];
+    weights += w;
+  }
+  return weighted / weights;
+}
+
+/// Least-squares slope of p(y), p = pressure(i), over the particles of a column `width` wide
+/// that lie at least `margin` from its walls and floor and below `top - margin`; `count` gets
+/// how many took part.
+template <class Pressure>
+double pressure_slope(const Solver& solver, double width, double top, double margin, Pressure&& pressure,
+                      int& count) {
+  double syy = 0, sy = 0, sp = 0, syp = 0;
+  count = 0;
+  for (std::size_t i = 0; i < solver.size(); ++i) {
+    const double x = solver.x()[i], y = solver.y()[i], z = solver.z()[i];
+    if (y > top - margin || y < margin || x < margin || x > width - margin || z < margin || z > width - margin)
+      continue;
+    const double p = pressure(i);
+    sy += y;
+    syy += y * y;
+    sp += p;
+    syp += y * p;
+    ++count;
+  }
+  return (count * syp - sy * sp) / (count * syy - sy * sy);
+}
+
 // The shipped hydrostatic scene as it ships (a 0.2 x 0.4 x 0.2 m column at dx = 0.01, WCSPH,
 // boundary particles, alpha 0.5), settled for 0.75 s, with no repair by any guard.
 TEST(Accuracy, HydrostaticColumnAtRest) {
@@ -43,37 +81,16 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
   const double g = 9.81;
   const double h = solver.parameters().support_radius;
   const Kernels kernels(solver.parameters().support_radius);
-  // The SPH pressure field at particle i: the Shepard-normalised kernel interpolant
-  // sum_j V_j p_j W_ij / sum_j V_j W_ij, V_j = m / rho_j (all neighbours are fluid here).
-  const auto interpolated_pressure = [&](std::size_t i) {
-    double weighted = 0, weights = 0;
-    for (std::size_t j = 0; j < solver.size(); ++j) {
-      const float dx_ij = solver.x()[i] - solver.x()[j], dy_ij = solver.y()[i] - solver.y()[j],
-                  dz_ij = solver.z()[i] - solver.z()[j];
-      const double w = kernels.poly6(dx_ij * dx_ij + dy_ij * dy_ij + dz_ij * dz_ij) /
-                       solver.densities()[j];
-      weighted += w * solver.pressures()[j];
-      weights += w;
-    }
-    return weighted / weights;
-  };
   // Least-squares slope of p(y) over particles away from the walls and the free surface, with
-  // the particles' own pressures or the interpolated field.
-  const auto pressure_slope = [&](double column, bool interpolated) {
-    double syy = 0, sy = 0, sp = 0, syp = 0;
+  // the particles' own pressures or the interpolated field (poly6, as WCSPH's density).
+  const auto column_slope = [&](bool interpolated) {
     int count = 0;
-    for (std::size_t i = 0; i < solver.size(); ++i) {
-      const double x = solver.x()[i], y = solver.y()[i], z = solver.z()[i];
-      if (y > column - h || x < h || x > width - h || z < h || z > width - h || y < h) continue;
-      const double p = interpolated ? interpolated_pressure(i) : solver.pressures()[i];
-      sy += y;
-      syy += y * y;
-      sp += p;
-      syp += y * p;
-      ++count;
-    }
+    const double slope = pressure_slope(solver, width, height, h, [&](std::size_t i) {
+      return interpolated ? shepard_pressure(solver, i, [&](float r2) { return kernels.poly6(r2); })
+                          : static_cast<double>(solver.pressures()[i]);
+    }, count);
     EXPECT_GT(count, 20);
-    return (count * syp - sy * sp) / (count * syy - sy * sy);
+    return slope;
   };
   std::vector<double> kinetic;
   double slope_sum = 0, interpolated_slope_sum = 0;
@@ -93,8 +110,8 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
     // The column keeps a small acoustic oscillation (period 4 H / c = 0.04 s) whose
     // accelerations move the instantaneous gradient: average over the last 0.25 s.
     if (frame >= 30) {
-      slope_sum += pressure_slope(height, false);
-      interpolated_slope_sum += pressure_slope(height, true);
+      slope_sum += column_slope(false);
+      interpolated_slope_sum += column_slope(true);
       ++slope_frames;
     }
   }
@@ -229,8 +246,9 @@ TEST(Accuracy, DfsphDamBreakAtTheShippedSettingsMatchesMartinMoyce) {
 // The dam break's column held at rest by walls, at the shipped scene's own settings (DFSPH,
 // dx = 0.02): density, hydrostatic pressure slope and height after 0.75 s, with the gates.
 // DISABLED: it fails today, and that is the open defect of the solver (docs/performance/sph.md,
-// "DFSPH: a column at rest does not stay at rest"): the column churns at 0.16 m/s r.m.s. after
-// 0.75 s, stands 2.0 % too tall, mean |rho/rho0 - 1| 0.104 %, slope 0.978 rho0 g. Run it with
+// "DFSPH: a column at rest does not stay at rest"): the column churns at 0.17 m/s r.m.s. after
+// 0.75 s, stands 3.2 % too tall, mean |rho/rho0 - 1| 0.113 %, slope 0.975 rho0 g (2026-12-17,
+// with the step halved on a growing error; before it 0.16 m/s, 2.0 %, 0.104 %, 0.978). Run it with
 // --gtest_also_run_disabled_tests.
 TEST(Accuracy, DISABLED_DfsphColumnAtRestAtTheShippedSettings) {
   auto scene = scene::load_scene("dam_break");
@@ -250,29 +268,14 @@ TEST(Accuracy, DISABLED_DfsphColumnAtRestAtTheShippedSettings) {
     if (frame < 30) continue;
     top = 0;
     for (const float y : solver.y()) top = std::max<double>(top, y);
-    // Least-squares slope of the Shepard-interpolated pressure against y away from walls and surface.
-    double syy = 0, sy = 0, sp = 0, syp = 0;
+    // Least-squares slope of the Shepard-interpolated pressure (cubic, as DFSPH's density) against
+    // y away from walls and surface.
     int count = 0;
-    for (std::size_t i = 0; i < solver.size(); ++i) {
-      const double x = solver.x()[i], y = solver.y()[i], z = solver.z()[i];
-      if (y > top - h || y < h || x < h || x > width - h || z < h || z > width - h) continue;
-      double weighted = 0, weights = 0;
-      for (std::size_t j = 0; j < solver.size(); ++j) {
-        const float dx = solver.x()[i] - solver.x()[j], dy = solver.y()[i] - solver.y()[j],
-                    dz = solver.z()[i] - solver.z()[j];
-        const double w = kernels.cubic(std::sqrt(dx * dx + dy * dy + dz * dz)) / solver.densities()[j];
-        weighted += w * solver.pressures()[j];
-        weights += w;
-      }
-      const double p = weighted / weights;
-      sy += y;
-      syy += y * y;
-      sp += p;
-      syp += y * p;
-      ++count;
-    }
+    const double slope = pressure_slope(solver, width, top, h, [&](std::size_t i) {
+      return shepard_pressure(solver, i, [&](float r2) { return kernels.cubic(std::sqrt(r2)); });
+    }, count);
     ASSERT_GT(count, 20);
-    slope_sum += (count * syp - sy * sp) / (count * syy - sy * sy);
+    slope_sum += slope;
     ++slope_frames;
   }
   const double column_height = top + 0.5 * scene.particle_spacing;

@@ -25,16 +25,6 @@ scene::Scene dfsph(scene::Scene s) {
   return s;
 }
 
-std::array<double, 3> momentum(const Solver& s) {
-  std::array<double, 3> p{0, 0, 0};
-  const double m = s.parameters().particle_mass;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    p[0] += m * s.vx()[i];
-    p[1] += m * s.vy()[i];
-    p[2] += m * s.vz()[i];
-  }
-  return p;
-}
 
 // Without gravity and walls, every pressure, viscosity and XSPH term is a pair term with
 // opposite signs for i and j: total momentum stays. A lattice block at rest density with random
@@ -46,16 +36,9 @@ TEST(Dfsph, MomentumConservedWithoutGravityAndWalls) {
   scene.physics.gravity = {0, 0, 0};
   scene.physics.kinematic_viscosity = 1e-4f;
   scene.physics.xsph = 0.05f;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> jitter(-0.5f, 0.5f);
-  for (int k = 0; k < 8; ++k)
-    for (int j = 0; j < 8; ++j)
-      for (int i = 0; i < 8; ++i)
-        scene.particles.push_back(
-            {{0.02f * static_cast<float>(i), 0.02f * static_cast<float>(j), 0.02f * static_cast<float>(k)},
-             {1.0f + jitter(rng), jitter(rng), jitter(rng)}});
+  testing::add_moving_block(scene, 0.02f);
   Solver solver(scene, 1);
-  const auto p0 = momentum(solver);
+  const auto p0 = testing::total_momentum(solver);
   const double norm = std::sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
   ASSERT_GT(norm, 0.0);
   double max_pressure = 0;
@@ -63,7 +46,7 @@ TEST(Dfsph, MomentumConservedWithoutGravityAndWalls) {
     solver.advance_substep(1e-4);
     for (const float p : solver.pressures()) max_pressure = std::max<double>(max_pressure, p);
   }
-  const auto p1 = momentum(solver);
+  const auto p1 = testing::total_momentum(solver);
   const double drift = std::sqrt((p1[0] - p0[0]) * (p1[0] - p0[0]) + (p1[1] - p0[1]) * (p1[1] - p0[1]) +
                                  (p1[2] - p0[2]) * (p1[2] - p0[2]));
   EXPECT_LE(drift / norm, 1e-6) << "p0 (" << p0[0] << ", " << p0[1] << ", " << p0[2] << ") p1 (" << p1[0]

@@ -14,20 +14,6 @@ namespace {
 
 using testing::box_scene;
 
-struct Momentum {
-  double x = 0, y = 0, z = 0;
-};
-
-Momentum total_momentum(const Solver& s) {
-  Momentum p;
-  const double m = s.parameters().particle_mass;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    p.x += m * s.vx()[i];
-    p.y += m * s.vy()[i];
-    p.z += m * s.vz()[i];
-  }
-  return p;
-}
 
 // Without gravity and walls (a domain far larger than the fluid), the symmetric pressure and
 // viscosity forces conserve total momentum. A compressed, randomly moving block makes the
@@ -40,25 +26,18 @@ TEST(Solver, MomentumConservedWithoutGravityAndWalls) {
   scene.physics.speed_of_sound = 20.0f;
   // The safety clamp on |v| is not momentum conserving; keep it out of reach.
   scene.time_stepping.speed_limit = 1000.0f;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> jitter(-0.5f, 0.5f);
-  for (int k = 0; k < 8; ++k)
-    for (int j = 0; j < 8; ++j)
-      for (int i = 0; i < 8; ++i)
-        scene.particles.push_back(
-            {{0.019f * static_cast<float>(i), 0.019f * static_cast<float>(j), 0.019f * static_cast<float>(k)},
-             {1.0f + jitter(rng), jitter(rng), jitter(rng)}});
+  testing::add_moving_block(scene, 0.019f);
   Solver solver(scene, 1);
-  const Momentum p0 = total_momentum(solver);
-  const double norm = std::sqrt(p0.x * p0.x + p0.y * p0.y + p0.z * p0.z);
+  const auto p0 = testing::total_momentum(solver);
+  const double norm = std::sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
   ASSERT_GT(norm, 0.0);
   double max_pressure = 0;
   for (const float p : solver.pressures()) max_pressure = std::max<double>(max_pressure, p);
   ASSERT_GT(max_pressure, 1000.0) << "the block should start compressed";
   for (int step = 0; step < 1000; ++step) solver.advance_substep(1e-4);
-  const Momentum p1 = total_momentum(solver);
-  const double drift = std::sqrt((p1.x - p0.x) * (p1.x - p0.x) + (p1.y - p0.y) * (p1.y - p0.y) +
-                                 (p1.z - p0.z) * (p1.z - p0.z));
+  const auto p1 = testing::total_momentum(solver);
+  const double drift = std::sqrt((p1[0] - p0[0]) * (p1[0] - p0[0]) + (p1[1] - p0[1]) * (p1[1] - p0[1]) +
+                                 (p1[2] - p0[2]) * (p1[2] - p0[2]));
   EXPECT_LE(drift / norm, 1e-6);
   // The block really moved and expanded.
   EXPECT_GT(solver.time(), 0.01);
