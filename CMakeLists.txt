@@ -24,6 +24,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(zstd REQUIRED)               # cmake/Findzstd.cmake
 find_package(lz4 REQUIRED)                # cmake/Findlz4.cmake
 find_package(PNG REQUIRED)
+find_package(OpenSSL 3.0 REQUIRED)         # TLS for remote streams, through Asio's SSL streams
 if(FLUIDCAST_BUILD_GL)
   find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
   find_package(glfw3 CONFIG REQUIRED)

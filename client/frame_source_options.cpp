@@ -4,12 +4,14 @@
 #include "render/synthetic_frame_source.hpp"
 #include "recording_frame_sources.hpp"
 #include "stream_frame_source.hpp"
+#include "transport/tls_options.hpp"
 
 namespace fluidcast::client {
 
 void add_frame_source_options(CLI::App& app, FrameSourceOptions& options) {
   app.add_option("--connect", options.connect, "Server to attach to, HOST:PORT");
   app.add_option("--token-file", options.token_file, "File holding the server's access token");
+  transport::add_tls_client_options(app, options.tls);
   app.add_option("--synthetic", options.synthetic_balls,
                  "No server: N balls moving on analytic paths in the unit box")
       ->check(CLI::Range(1u, 10'000'000u));
@@ -30,6 +32,11 @@ std::unique_ptr<render::FrameSource> open_input(const FrameSourceOptions& option
     error = "choose one frame source: --connect, --replay or --synthetic";
     return nullptr;
   }
+  if ((options.synthetic_balls > 0 || !options.replay.empty()) &&
+      (options.tls.enabled || !options.tls.ca_file.empty() || options.tls.insecure || !options.tls.cert_file.empty())) {
+    error = "the TLS flags apply to --connect only";
+    return nullptr;
+  }
   if (!options.replay.empty()) {
     try {
       return std::make_unique<ReplayFrameSource>(options.replay);
@@ -48,6 +55,8 @@ std::unique_ptr<render::FrameSource> open_input(const FrameSourceOptions& option
     return nullptr;
   }
   ClientOptions client;
+  client.tls = options.tls;
+  transport::finish_tls_client_options(client.tls);
   try {
     parse_endpoint(options.connect, client.host, client.port);
     if (!options.token_file.empty()) client.token = app::read_token_file(options.token_file);
@@ -58,7 +67,12 @@ std::unique_ptr<render::FrameSource> open_input(const FrameSourceOptions& option
   }
   client.client_name = options.client_name;
   client.reconnect.enabled = options.reconnect;
-  return std::make_unique<StreamFrameSource>(std::move(client), options.exit_when_gone);
+  try {
+    return std::make_unique<StreamFrameSource>(std::move(client), options.exit_when_gone);
+  } catch (const std::exception& e) {  // a TLS file that does not load
+    error = e.what();
+    return nullptr;
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "render/frame_source.hpp"
+#include "transport/tls_context.hpp"
 
 namespace fluidcast::client {
 
@@ -15,6 +16,8 @@ namespace fluidcast::client {
 struct FrameSourceOptions {
   std::string connect;
   std::string token_file;
+  /// --tls and friends, for --connect.
+  transport::TlsClientConfig tls;
   std::uint32_t synthetic_balls = 0;
   float synthetic_radius = 0;
   bool synthetic_q16 = false;
@@ -29,7 +32,8 @@ struct FrameSourceOptions {
   bool exit_when_gone = false;
 };
 
-/// Adds --connect, --token-file, --synthetic, --synthetic-radius, --synthetic-q16.
+/// Adds --connect, --token-file, the TLS flags (--tls, --tls-ca, --tls-insecure, --tls-cert,
+/// --tls-key), --synthetic, --synthetic-radius, --synthetic-q16, --replay, --record.
 void add_frame_source_options(CLI::App& app, FrameSourceOptions& options);
 
 /// Opens the chosen source; nullptr with `error` when it cannot.

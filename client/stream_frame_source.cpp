@@ -77,8 +77,10 @@ std::string StreamFrameSource::status() const {
     case ClientState::connecting: return "connecting to " + endpoint_;
     case ClientState::server_gone: return "waiting for server " + endpoint_;
     case ClientState::rejected: {
+      // The server's Error when it sent one; else why the connection failed (a TLS handshake).
       const auto error = client_.last_server_error();
-      return "rejected by " + endpoint_ + (error ? ": " + error->message : "");
+      if (error) return "rejected by " + endpoint_ + ": " + error->message;
+      return client_.last_disconnect_reason();
     }
     default: return state_name(state);
   }

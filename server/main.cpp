@@ -26,6 +26,7 @@
 #include "sources/live_source.hpp"
 #include "sources/recorder_sink.hpp"
 #include "sources/replay_source.hpp"
+#include "transport/tls_options.hpp"
 #include "protocol/protocol.hpp"
 
 namespace {
@@ -44,6 +45,7 @@ struct ServerArgs {
   std::size_t queue_depth = 3;
   bool allow_control = false;
   std::string token_file;
+  transport::TlsServerConfig tls;
   bool insecure = false;
   // q16 halves the bytes per frame for 0.0004 particle spacings of error (docs/REPORT.md, 7).
   std::string encoding = "q16";
@@ -99,9 +101,23 @@ int run(const ServerArgs& args) {
   if (args.queue_depth == 0) throw std::runtime_error("--queue-depth must be >= 1");
   std::string token;
   if (!args.token_file.empty()) token = app::read_token_file(args.token_file);
-  if (token.empty() && !is_loopback(args.bind) && !args.insecure)
-    throw std::runtime_error("--bind " + args.bind +
-                             " is not a loopback address: give --token-file F (or state --insecure)");
+  // Off the machine, the token must not cross the network in clear text, and someone must be
+  // asked who they are: TLS, and a token or client certificates.
+  const bool authenticated = !token.empty() || !args.tls.client_ca_file.empty();
+  if (!is_loopback(args.bind) && !args.insecure && (!args.tls.enabled() || !authenticated)) {
+    const std::string missing = !args.tls.enabled() && !authenticated ? "neither TLS nor a token"
+                                : !args.tls.enabled()                  ? "no TLS (the token would cross the network in clear text)"
+                                                                       : "no token (anyone who can reach it could connect)";
+    throw std::runtime_error(fmt::format(
+        "--bind {} is not a loopback address, and the server has {}. Three ways forward:\n"
+        "  1. encrypt and authenticate: --tls-cert FILE --tls-key FILE and --token-file FILE (or\n"
+        "     --tls-client-ca FILE for client certificates); scripts/make-test-cert DIR makes a\n"
+        "     throw-away CA and certificates to try it;\n"
+        "  2. stay on loopback (the default) and reach it through a tunnel, e.g.\n"
+        "     ssh -L {}:127.0.0.1:{} this-host;\n"
+        "  3. on a network you trust completely, accept the risk with --insecure.",
+        args.bind, missing, args.port, args.port));
+  }
 
   auto source = make_source(args);
   net::Broadcaster broadcaster(source->scene_info());
@@ -126,12 +142,16 @@ int run(const ServerArgs& args) {
   net::FrameLoop loop(*source, broadcaster, loop_options);
 
   asio::io_context io(1);
+  // Before the address is printed: a SIGTERM sent as soon as it appears is a clean shutdown too
+  // (the set queues signals until the wait below).
+  asio::signal_set signals(io, SIGINT, SIGTERM);
   net::StreamServerOptions server_options;
   server_options.bind_address = args.bind;
   server_options.port = args.port;
   server_options.max_clients = args.max_clients;
   server_options.session.queue_depth = args.queue_depth;
   server_options.session.token = token;
+  server_options.tls = args.tls;
   server_options.session.handshake_timeout = std::chrono::milliseconds(args.handshake_timeout_ms);
   server_options.session.write_timeout = std::chrono::milliseconds(args.write_timeout_ms);
   net::StreamServer server(io, broadcaster, server_options,
@@ -144,10 +164,13 @@ int run(const ServerArgs& args) {
       args.bind.find(':') != std::string::npos ? "[" + args.bind + "]" : args.bind;
   fmt::print("fluidcast-server: scene '{}', {} particles, {} frames/s, encoding {}\n",
              scene.scene_name, scene.particle_count, scene.frame_rate, args.encoding);
-  fmt::print("listening on {}:{}{}\n", address, server.port(),
-             args.allow_control ? " (control allowed)" : "");
-  fmt::print("attach a viewer: fluidcast-viewer --connect {}:{}{}\n", address, server.port(),
-             args.token_file.empty() ? "" : " --token-file " + args.token_file);
+  fmt::print("listening on {}:{}{}{}\n", address, server.port(), args.tls.enabled() ? " (TLS" : " (plain TCP",
+             std::string(args.tls.client_ca_file.empty() ? "" : ", client certificates required") +
+                 (args.allow_control ? ", control allowed)" : ")"));
+  fmt::print("attach a viewer: fluidcast-viewer --connect {}:{}{}{}\n", address, server.port(),
+             args.tls.enabled() ? " --tls --tls-ca CA.pem" : "",
+             std::string(args.tls.client_ca_file.empty() ? "" : " --tls-cert CLIENT.pem --tls-key CLIENT.key") +
+                 (args.token_file.empty() ? "" : " --token-file " + args.token_file));
   std::fflush(stdout);
 
   // Shutdown: stop accepting, Bye to everyone, close within 2 s.
@@ -171,7 +194,6 @@ int run(const ServerArgs& args) {
     shutdown_deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
     poll_sessions();
   };
-  asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const std::error_code& ec, int signal) {
     if (!ec) begin_shutdown(signal == SIGINT ? "server interrupted (SIGINT)" : "server terminated (SIGTERM)");
   });
@@ -236,7 +258,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--allow-control", args.allow_control, "Let clients pause, resume, step and reset");
   app.add_option("--token-file", args.token_file, "File whose first line is the token clients must send");
-  app.add_flag("--insecure", args.insecure, "Allow a non-loopback --bind without a token");
+  fluidcast::transport::add_tls_server_options(app, args.tls);
+  app.add_flag("--insecure", args.insecure, "Allow a non-loopback --bind without TLS or without a token");
   app.add_option("--encoding", args.encoding, "Particle encoding: f32 or q16")
       ->check(CLI::IsMember({"f32", "q16"}))
       ->capture_default_str();

@@ -13,6 +13,9 @@
 #include <spdlog/spdlog.h>
 
 #include "protocol/message_parser.hpp"
+#include "transport/byte_stream.hpp"
+
+#include <openssl/ssl.h>
 
 namespace fluidcast::client {
 
@@ -35,7 +38,6 @@ class StreamClient::Connection {
       : owner_(owner),
         work_(asio::make_work_guard(io_)),
         resolver_(io_),
-        socket_(io_),
         timer_(io_),
         read_buffer_(256 * 1024) {}
 
@@ -47,12 +49,10 @@ class StreamClient::Connection {
   void stop() {
     asio::post(io_, [this] {
       stopped_ = true;
-      if (welcomed_ && socket_.is_open()) {
+      if (welcomed_ && stream_ && stream_->socket().is_open()) {
         // Best effort, never blocking: a Bye that does not fit the socket buffer is skipped.
-        std::error_code ignored;
-        socket_.non_blocking(true, ignored);
         const auto bye = encode_bye("client stopped");
-        socket_.write_some(asio::buffer(bye->bytes().data(), bye->bytes().size()), ignored);
+        stream_->try_write(asio::buffer(bye->bytes().data(), bye->bytes().size()));
       }
       close_socket();
       timer_.cancel();
@@ -64,7 +64,7 @@ class StreamClient::Connection {
 
   void send(SharedBuffer message) {
     asio::post(io_, [this, message = std::move(message)] {
-      if (!welcomed_ || !socket_.is_open()) return;
+      if (!welcomed_ || !stream_ || !stream_->socket().is_open()) return;
       writes_.push_back(message);
       if (writes_.size() == 1) write_next();
     });
@@ -87,7 +87,11 @@ class StreamClient::Connection {
         [this, generation](const std::error_code& ec, asio::ip::tcp::resolver::results_type results) {
           if (generation != generation_ || stopped_) return;
           if (ec) return lost("cannot resolve " + where() + ": " + ec.message());
-          asio::async_connect(socket_, results,
+          stream_ = owner_.tls_context_
+                        ? transport::make_tls_stream(io_.get_executor(), owner_.tls_context_,
+                                                     asio::ssl::stream_base::client, owner_.options_.host)
+                        : transport::make_plain_stream(io_.get_executor());
+          asio::async_connect(stream_->socket(), results,
                               [this, generation](const std::error_code& cec, const auto&) {
                                 if (generation != generation_ || stopped_) return;
                                 if (cec) return lost("cannot connect to " + where() + ": " + cec.message());
@@ -98,7 +102,27 @@ class StreamClient::Connection {
 
   void connected() {
     std::error_code ignored;
-    socket_.set_option(asio::ip::tcp::no_delay(true), ignored);
+    stream_->socket().set_option(asio::ip::tcp::no_delay(true), ignored);
+    if (!stream_->encrypted()) return say_hello();
+    const auto generation = generation_;
+    stream_->async_handshake([this, generation](const std::error_code& ec) {
+      if (generation != generation_ || stopped_) return;
+      if (ec) {
+        std::string why = stream_->explain(ec);
+        if (ERR_GET_REASON(static_cast<unsigned long>(ec.value())) == SSL_R_WRONG_VERSION_NUMBER &&
+            ec.category() == asio::error::get_ssl_category())
+          why += " (the server answered in plain TCP: is it started with --tls-cert and --tls-key?)";
+        // A certificate that fails its checks, or a server that does not speak TLS, will do so
+        // again: say so once instead of retrying forever. A handshake cut short is retried.
+        if (transport::is_tls_failure(ec)) rejected_ = true;
+        return lost("TLS handshake with " + where() + " failed: " + why);
+      }
+      spdlog::debug("{}: {}", where(), stream_->description());
+      say_hello();
+    });
+  }
+
+  void say_hello() {
     parser_ = std::make_unique<MessageParser>(ParserLimits{owner_.options_.max_message_bytes, 16, 64});
     last_sequence_ = 0;
     HelloData hello;
@@ -114,10 +138,10 @@ class StreamClient::Connection {
   void write_next() {
     const auto generation = generation_;
     const auto bytes = writes_.front()->bytes();
-    asio::async_write(socket_, asio::buffer(bytes.data(), bytes.size()),
+    stream_->async_write(asio::buffer(bytes.data(), bytes.size()),
                       [this, generation](const std::error_code& ec, std::size_t) {
                         if (generation != generation_ || stopped_) return;
-                        if (ec) return lost("write to " + where() + " failed: " + ec.message());
+                        if (ec) return lost("write to " + where() + " failed: " + stream_->explain(ec));
                         writes_.pop_front();
                         if (!writes_.empty()) write_next();
                       });
@@ -125,12 +149,18 @@ class StreamClient::Connection {
 
   void read() {
     const auto generation = generation_;
-    socket_.async_read_some(
+    stream_->async_read_some(
         asio::buffer(read_buffer_), [this, generation](const std::error_code& ec, std::size_t n) {
           if (generation != generation_ || stopped_) return;
           if (ec) {
-            return lost(ec == asio::error::eof ? "the server closed the connection"
-                                               : "read from " + where() + " failed: " + ec.message());
+            if (ec == asio::error::eof || transport::is_truncation(ec)) return lost("the server closed the connection");
+            // Before the Welcome, a TLS alert is the server refusing this client (TLS 1.3 checks
+            // the client's certificate after the client's side of the handshake is done).
+            if (transport::is_tls_failure(ec) && !welcomed_) {
+              rejected_ = true;
+              return lost("refused by " + where() + " in TLS: " + stream_->explain(ec));
+            }
+            return lost("read from " + where() + " failed: " + stream_->explain(ec));
           }
           {
             const std::lock_guard lock(owner_.mutex_);
@@ -243,7 +273,8 @@ class StreamClient::Connection {
           owner_.server_error_ = e;
         }
         owner_.changed_.notify_all();
-        if (e.code == wire::ErrorCode::Unauthorized || e.code == wire::ErrorCode::VersionMismatch) {
+        if (e.code == wire::ErrorCode::Unauthorized || e.code == wire::ErrorCode::VersionMismatch ||
+            e.code == wire::ErrorCode::TlsRequired) {
           rejected_ = true;
           lost("refused by " + where() + ": " + e.message);
           return false;
@@ -296,9 +327,7 @@ class StreamClient::Connection {
   }
 
   void close_socket() {
-    std::error_code ignored;
-    socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
-    socket_.close(ignored);
+    if (stream_) stream_->close();
     writes_.clear();
   }
 
@@ -306,7 +335,8 @@ class StreamClient::Connection {
   asio::io_context io_;
   asio::executor_work_guard<asio::io_context::executor_type> work_;
   asio::ip::tcp::resolver resolver_;
-  asio::ip::tcp::socket socket_;
+  // One per connection attempt: a TLS stream cannot be reused once it has ended.
+  std::unique_ptr<transport::ByteStream> stream_;
   asio::steady_timer timer_;
   std::vector<std::uint8_t> read_buffer_;
   std::unique_ptr<MessageParser> parser_;
@@ -320,7 +350,9 @@ class StreamClient::Connection {
   std::thread thread_;
 };
 
-StreamClient::StreamClient(ClientOptions options) : options_(std::move(options)) {}
+StreamClient::StreamClient(ClientOptions options) : options_(std::move(options)) {
+  if (options_.tls.enabled) tls_context_ = transport::make_client_context(options_.tls);
+}
 
 StreamClient::~StreamClient() { stop(); }
 

@@ -17,6 +17,7 @@
 #include "net/frame_mailbox.hpp"
 #include "protocol/messages.hpp"
 #include "protocol/protocol.hpp"
+#include "transport/tls_context.hpp"
 
 namespace fluidcast::client {
 
@@ -55,6 +56,9 @@ struct ClientOptions {
   std::chrono::milliseconds connect_timeout{3000};
   /// Latency samples kept for stats().recent_latency_ms.
   std::size_t latency_samples = 1024;
+  /// TLS on every connection when enabled: the server's certificate is verified against
+  /// tls.ca_file (or the system store) and must carry `host`.
+  transport::TlsClientConfig tls;
 };
 
 /// A control request's acknowledgement as plain data.
@@ -94,6 +98,7 @@ struct ClientStats {
 /// One stream from one server. All methods are thread-safe.
 class StreamClient {
  public:
+  /// Throws std::runtime_error naming the flag and file when a TLS file cannot be loaded.
   explicit StreamClient(ClientOptions options);
   ~StreamClient();
   StreamClient(const StreamClient&) = delete;
@@ -134,6 +139,7 @@ class StreamClient {
   void set_state(ClientState state);
 
   ClientOptions options_;
+  std::shared_ptr<asio::ssl::context> tls_context_;
   FrameMailbox mailbox_;
   std::mutex tap_mutex_;
   FrameTap tap_;

@@ -11,5 +11,5 @@ add_library(fluidcast_server_net STATIC
 add_library(fluidcast::server_net ALIAS fluidcast_server_net)
 target_include_directories(fluidcast_server_net PUBLIC "${PROJECT_SOURCE_DIR}/server")
 target_link_libraries(fluidcast_server_net
-  PUBLIC fluidcast::protocol Asio::asio Threads::Threads
+  PUBLIC fluidcast::protocol fluidcast::transport Asio::asio Threads::Threads
   PRIVATE fluidcast::warnings spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)

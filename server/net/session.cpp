@@ -23,16 +23,16 @@ std::string endpoint_text(const asio::ip::tcp::socket& socket) {
 }
 }  // namespace
 
-Session::Session(asio::ip::tcp::socket socket, Broadcaster& broadcaster, SessionOptions options,
+Session::Session(std::unique_ptr<transport::ByteStream> stream, Broadcaster& broadcaster, SessionOptions options,
                  ControlHandler control, ClosedCallback on_closed)
-    : socket_(std::move(socket)),
-      handshake_timer_(socket_.get_executor()),
-      write_timer_(socket_.get_executor()),
+    : stream_(std::move(stream)),
+      handshake_timer_(stream_->socket().get_executor()),
+      write_timer_(stream_->socket().get_executor()),
       broadcaster_(broadcaster),
       options_(std::move(options)),
       control_(std::move(control)),
       on_closed_(std::move(on_closed)),
-      peer_(endpoint_text(socket_)),
+      peer_(endpoint_text(stream_->socket())),
       parser_(ParserLimits{options_.max_message_bytes, 16, 64}) {}
 
 bool Session::fail(const std::error_code& ec, std::string_view what) {
@@ -40,23 +40,84 @@ bool Session::fail(const std::error_code& ec, std::string_view what) {
 }
 
 void Session::start() {
-  asio::post(socket_.get_executor(), [self = shared_from_this()] {
+  asio::post(stream_->socket().get_executor(), [self = shared_from_this()] {
     std::error_code ignored;
-    self->socket_.set_option(asio::ip::tcp::no_delay(true), ignored);
+    self->stream_->socket().set_option(asio::ip::tcp::no_delay(true), ignored);
     self->arm_handshake_timer();
-    self->read();
+    self->secure_then([self] { self->read(); });
   });
 }
 
 void Session::reject(wire::ErrorCode code, std::string text) {
-  asio::post(socket_.get_executor(), [self = shared_from_this(), code, text = std::move(text)] {
-    self->send_and_close(encode_error(code, text), text);
+  asio::post(stream_->socket().get_executor(), [self = shared_from_this(), code, text = std::move(text)] {
+    self->arm_handshake_timer();
+    self->secure_then([self, code, text] { self->send_and_close(encode_error(code, text), text); });
+  });
+}
+
+void Session::secure_then(std::function<void()> then) {
+  if (!stream_->encrypted()) {
+    then();
+    return;
+  }
+  phase_ = Phase::tls_handshake;
+  sniff(std::move(then));
+}
+
+// Looks at the first bytes before handing them to OpenSSL: a plain fluidcast client on a TLS port
+// gets a plain Error it can read and show, not a TLS alert it would take for a message length.
+void Session::sniff(std::function<void()> then) {
+  stream_->socket().async_wait(asio::ip::tcp::socket::wait_read, [self = shared_from_this(), then = std::move(then)](
+                                                                      const std::error_code& ec) mutable {
+    if (self->phase_ != Phase::tls_handshake) return;
+    if (ec) {
+      self->fail(ec, "waiting for the TLS handshake");
+      self->close("connection failed before the TLS handshake");
+      return;
+    }
+    std::array<unsigned char, 3> head{};
+    std::error_code peek_ec;
+    const std::size_t n = self->stream_->socket().receive(asio::buffer(head), asio::socket_base::message_peek, peek_ec);
+    if (peek_ec || n == 0) {
+      self->close("client closed the connection before the TLS handshake");
+      return;
+    }
+    if (!transport::looks_like_tls(head.data(), n)) {
+      const std::string text = "this server speaks TLS only: connect with --tls (and --tls-ca FILE for its CA)";
+      spdlog::warn("client {}: plain TCP on the TLS port; answered in plain text that it needs --tls", self->peer_);
+      self->stream_ = transport::make_plain_stream(std::move(self->stream_->socket()));
+      self->phase_ = Phase::awaiting_hello;
+      self->send_and_close(encode_error(wire::ErrorCode::TlsRequired, text), "plain TCP on the TLS port");
+      return;
+    }
+    if (n < head.size()) {  // a record header still arriving: look again shortly (the timer bounds it)
+      self->write_timer_.expires_after(std::chrono::milliseconds(5));
+      self->write_timer_.async_wait([self, then = std::move(then)](const std::error_code& wait_ec) mutable {
+        if (!wait_ec) self->sniff(std::move(then));
+      });
+      return;
+    }
+    self->stream_->async_handshake([self, then = std::move(then)](const std::error_code& hec) {
+      if (self->phase_ != Phase::tls_handshake) return;
+      if (hec) {
+        const std::string why = self->stream_->explain(hec);
+        spdlog::warn("client {}: TLS handshake failed: {}", self->peer_, why);
+        self->close("TLS handshake failed: " + why);
+        return;
+      }
+      self->phase_ = Phase::awaiting_hello;
+      const std::string subject = self->stream_->peer_subject();
+      spdlog::debug("client {}: {}{}", self->peer_, self->stream_->description(),
+                    subject.empty() ? "" : ", certificate " + subject);
+      then();
+    });
   });
 }
 
 void Session::shutdown(std::string reason) {
-  asio::post(socket_.get_executor(), [self = shared_from_this(), reason = std::move(reason)] {
+  asio::post(stream_->socket().get_executor(), [self = shared_from_this(), reason = std::move(reason)] {
     if (self->phase_ == Phase::closing || self->phase_ == Phase::closed) return;
+    if (self->phase_ == Phase::tls_handshake) return self->close("server shutdown");
     self->send_and_close(encode_bye(reason), "server shutdown");
   });
 }
@@ -64,7 +125,14 @@ void Session::shutdown(std::string reason) {
 void Session::arm_handshake_timer() {
   handshake_timer_.expires_after(options_.handshake_timeout);
   handshake_timer_.async_wait([self = shared_from_this()](const std::error_code& ec) {
-    if (ec || self->phase_ != Phase::awaiting_hello) return;
+    if (ec) return;
+    if (self->phase_ == Phase::tls_handshake) {
+      spdlog::warn("client {}: no TLS handshake within {} ms, disconnecting", self->peer_,
+                   self->options_.handshake_timeout.count());
+      self->close("TLS handshake timed out");
+      return;
+    }
+    if (self->phase_ != Phase::awaiting_hello) return;
     self->send_and_close(
         encode_error(wire::ErrorCode::HandshakeTimeout,
                      fmt::format("no Hello within {} ms", self->options_.handshake_timeout.count())),
@@ -73,17 +141,18 @@ void Session::arm_handshake_timer() {
 }
 
 void Session::read() {
-  socket_.async_read_some(
+  stream_->async_read_some(
       asio::buffer(read_buffer_),
       [self = shared_from_this()](const std::error_code& ec, std::size_t n) {
         if (self->phase_ == Phase::closed) return;
         if (ec) {
-          if (ec == asio::error::eof) {
+          if (ec == asio::error::eof || transport::is_truncation(ec)) {
             // A half-closed socket sends nothing more: nothing left to wait for.
             self->close("client closed the connection");
           } else {
+            const std::string why = self->stream_->explain(ec);
             self->fail(ec, "read");
-            self->close("read failed");
+            self->close("read failed: " + why);
           }
           return;
         }
@@ -93,7 +162,11 @@ void Session::read() {
           const auto next = self->parser_.next();
           if (next.status == ParseStatus::need_more) break;
           if (next.status == ParseStatus::bad) {
-            const std::string text = "bad message from client: " + next.error;
+            const bool tls = self->phase_ == Phase::awaiting_hello && n >= 3 &&
+                             transport::looks_like_tls(self->read_buffer_.data(), 3);
+            const std::string text =
+                tls ? "the client speaks TLS, but this server is plain TCP (start it with --tls-cert and --tls-key)"
+                    : "bad message from client: " + next.error;
             self->send_and_close(encode_error(wire::ErrorCode::BadMessage, text), text);
             return;
           }
@@ -173,7 +246,7 @@ void Session::handle_control(const wire::Control& control) {
   control_(request, [weak = weak_from_this(), request](const ControlResult& result) {
     const auto self = weak.lock();
     if (!self) return;
-    asio::post(self->socket_.get_executor(), [self, request, result] {
+    asio::post(self->stream_->socket().get_executor(), [self, request, result] {
       if (self->phase_ != Phase::streaming) return;
       if (result.accepted)
         self->send_reply(encode_control_ack(request.request_id, request.action, result.sim_time,
@@ -198,7 +271,7 @@ void Session::on_frame(const EncodedFrame& frame) {
     counters_.max_queued_frames = std::max(counters_.max_queued_frames, frames_.size());
     if (!write_scheduled_) schedule = write_scheduled_ = true;
   }
-  if (schedule) asio::post(socket_.get_executor(), [self = shared_from_this()] { self->write_next(); });
+  if (schedule) asio::post(stream_->socket().get_executor(), [self = shared_from_this()] { self->write_next(); });
 }
 
 void Session::send_reply(SharedBuffer reply) {
@@ -274,8 +347,8 @@ void Session::write_next() {
     self->close("client stopped reading");
   });
   const auto bytes = in_flight_->bytes();
-  asio::async_write(
-      socket_, asio::buffer(bytes.data(), bytes.size()),
+  stream_->async_write(
+      asio::buffer(bytes.data(), bytes.size()),
       [self = shared_from_this()](const std::error_code& ec, std::size_t written) {
         if (self->phase_ == Phase::closed) return;
         const bool was_frame = self->in_flight_ &&
@@ -311,9 +384,7 @@ void Session::close(const std::string& reason) {
   broadcaster_.unsubscribe(this);
   handshake_timer_.cancel();
   write_timer_.cancel();
-  std::error_code ignored;
-  socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
-  socket_.close(ignored);
+  stream_->close();
   if (was_streaming)
     spdlog::info("client {} ('{}') left: {}", peer_, client_name_, reason);
   else

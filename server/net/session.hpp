@@ -1,9 +1,9 @@
 #pragma once
-/// One TCP connection of the StreamServer: handshake, a bounded frame queue that drops the
-/// oldest frame, replies that are never dropped, one async_write in flight, and a timer on every
-/// wait (the Hello, the progress of each write).
+/// One connection of the StreamServer, plain TCP or TLS (the same code over either transport):
+/// handshake, a bounded frame queue that drops the oldest frame, replies that are never dropped,
+/// one async_write in flight, and a timer on every wait (the TLS handshake and the Hello
+/// together, the progress of each write).
 
-#include <asio/ip/tcp.hpp>
 #include <asio/steady_timer.hpp>
 #include <array>
 #include <atomic>
@@ -19,6 +19,7 @@
 #include "net/control.hpp"
 #include "protocol/message_parser.hpp"
 #include "protocol/protocol.hpp"
+#include "transport/byte_stream.hpp"
 
 namespace fluidcast::net {
 
@@ -26,7 +27,7 @@ namespace fluidcast::net {
 struct SessionOptions {
   /// Frames queued per session; when full the oldest is dropped.
   std::size_t queue_depth = 3;
-  /// Time from connect to a complete Hello.
+  /// Time from connect to a complete Hello (the TLS handshake included).
   std::chrono::milliseconds handshake_timeout{5000};
   /// Time one write may take; a client that stops reading is disconnected after it.
   std::chrono::milliseconds write_timeout{5000};
@@ -54,12 +55,13 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   /// Called once when the session has closed, on its strand.
   using ClosedCallback = std::function<void(Session&)>;
 
-  Session(asio::ip::tcp::socket socket, Broadcaster& broadcaster, SessionOptions options,
+  Session(std::unique_ptr<transport::ByteStream> stream, Broadcaster& broadcaster, SessionOptions options,
           ControlHandler control, ClosedCallback on_closed);
 
-  /// Starts the handshake: waits for Hello, then streams.
+  /// Starts the handshake (TLS first, if the stream is TLS): waits for Hello, then streams.
   void start();
-  /// Answers the connection with an Error (server full, ...) and closes it.
+  /// Answers the connection with an Error (server full, ...) and closes it (after the TLS
+  /// handshake, so that the client can read it).
   void reject(wire::ErrorCode code, std::string text);
   /// Sends Bye, then closes once it is written (or the write timeout passes). Any thread.
   void shutdown(std::string reason);
@@ -74,6 +76,9 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   [[nodiscard]] bool streaming() const { return streaming_flag_.load(); }
 
  private:
+  /// TLS: checks that the client speaks TLS at all, handshakes, then runs `then`; plain: runs it.
+  void secure_then(std::function<void()> then);
+  void sniff(std::function<void()> then);
   void read();
   void handle(const wire::Message& message);
   void handle_hello(const wire::Hello& hello);
@@ -85,7 +90,7 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   void close(const std::string& reason);
   bool fail(const std::error_code& ec, std::string_view what);
 
-  asio::ip::tcp::socket socket_;
+  std::unique_ptr<transport::ByteStream> stream_;
   asio::steady_timer handshake_timer_;
   asio::steady_timer write_timer_;
   Broadcaster& broadcaster_;
@@ -107,7 +112,7 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   SessionCounters counters_;
 
   // Strand only.
-  enum class Phase { awaiting_hello, streaming, closing, closed };
+  enum class Phase { tls_handshake, awaiting_hello, streaming, closing, closed };
   Phase phase_ = Phase::awaiting_hello;
   std::string close_reason_;
   SharedBuffer in_flight_;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "net/net_error.hpp"
+#include "transport/byte_stream.hpp"
 
 namespace fluidcast::net {
 
@@ -25,6 +26,7 @@ StreamServer::~StreamServer() {
 }
 
 void StreamServer::start() {
+  if (options_.tls.enabled()) tls_context_ = transport::make_server_context(options_.tls);
   std::error_code ec;
   const auto address = asio::ip::make_address(options_.bind_address, ec);
   if (ec)
@@ -56,6 +58,9 @@ void StreamServer::accept() {
         };
         bool full = false;
         std::shared_ptr<Session> session;
+        auto stream = tls_context_ ? transport::make_tls_stream(std::move(socket), tls_context_,
+                                                                asio::ssl::stream_base::server)
+                                   : transport::make_plain_stream(std::move(socket));
         {
           const std::lock_guard lock(mutex_);
           if (shutting_down_) return;
@@ -63,10 +68,10 @@ void StreamServer::accept() {
           full = sessions_.size() >= options_.max_clients;
           if (full) {
             ++rejected_full_;
-            session = std::make_shared<Session>(std::move(socket), broadcaster_,
+            session = std::make_shared<Session>(std::move(stream), broadcaster_,
                                                 options_.session, ControlHandler{}, nullptr);
           } else {
-            session = std::make_shared<Session>(std::move(socket), broadcaster_,
+            session = std::make_shared<Session>(std::move(stream), broadcaster_,
                                                 options_.session, control_, closed);
             sessions_.push_back(session);
           }

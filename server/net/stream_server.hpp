@@ -13,6 +13,7 @@
 #include "net/broadcaster.hpp"
 #include "net/control.hpp"
 #include "net/session.hpp"
+#include "transport/tls_context.hpp"
 
 namespace fluidcast::net {
 
@@ -23,6 +24,8 @@ struct StreamServerOptions {
   std::uint16_t port = kDefaultPort;
   std::size_t max_clients = 32;
   SessionOptions session;
+  /// TLS on every connection when enabled (a certificate and key given); else plain TCP.
+  transport::TlsServerConfig tls;
 };
 
 /// What one connected client looks like from the outside (stats, tests).
@@ -52,7 +55,8 @@ class StreamServer {
   StreamServer(const StreamServer&) = delete;
   StreamServer& operator=(const StreamServer&) = delete;
 
-  /// Binds and listens. Throws std::runtime_error naming the address when that fails.
+  /// Loads the TLS certificate and key (if any), binds and listens. Throws std::runtime_error
+  /// naming the file or address when that fails.
   void start();
   /// The port actually bound.
   [[nodiscard]] std::uint16_t port() const { return bound_port_; }
@@ -70,6 +74,7 @@ class StreamServer {
   StreamServerOptions options_;
   ControlHandler control_;
   asio::ip::tcp::acceptor acceptor_;
+  std::shared_ptr<asio::ssl::context> tls_context_;
   std::uint16_t bound_port_ = 0;
 
   mutable std::mutex mutex_;

@@ -9,6 +9,10 @@ fluidcast_test(test_net_stream
   SOURCES test_streaming.cpp test_hostile_peers.cpp test_control.cpp raw_peer.cpp loopback_server.cpp
   LIBS fluidcast::server_net fluidcast::client_net Asio::asio
   LABELS net integration)
+fluidcast_test(test_net_tls
+  SOURCES test_tls.cpp raw_peer.cpp loopback_server.cpp
+  LIBS fluidcast::server_net fluidcast::client_net fluidcast::test_support Asio::asio OpenSSL::SSL spdlog::spdlog
+  LABELS net integration)
 fluidcast_test(test_net_process
   SOURCES test_server_process.cpp
   LIBS fluidcast::client_net fluidcast::test_support nlohmann_json::nlohmann_json

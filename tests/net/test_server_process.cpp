@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "test_certificates.hpp"
 #include "net/stream_client.hpp"
 
 namespace fluidcast::testing {
@@ -26,6 +27,12 @@ class ServerProcess : public ChildProcess {
  public:
   explicit ServerProcess(std::vector<std::string> args)
       : ChildProcess(FLUIDCAST_SERVER_EXE, std::move(args)) {}
+  /// The port of "listening on 127.0.0.1:PORT (plain TCP|TLS...)".
+  std::optional<std::string> wait_for_port(std::chrono::milliseconds timeout) {
+    auto line = wait_for_output("listening on 127.0.0.1:", timeout);
+    if (line) line = line->substr(0, line->find(' '));
+    return line;
+  }
 };
 
 // A client of the server listening on `port` (as printed) that does not reconnect.
@@ -41,7 +48,7 @@ TEST(ServerProcess, StreamsThenSaysByeAndExitsZeroOnSigterm) {
   std::remove(stats_path.c_str());
   ServerProcess server({"--scene", "synthetic:500", "--port", "0", "--stats-interval", "0.5",
                         "--stats-json", stats_path});
-  const auto port = server.wait_for_output("listening on 127.0.0.1:", 10s);
+  const auto port = server.wait_for_port(10s);
   ASSERT_TRUE(port.has_value()) << server.output();
   EXPECT_NE(server.output().find("500 particles"), std::string::npos) << server.output();
   EXPECT_NE(server.output().find("fluidcast-viewer --connect 127.0.0.1:" + *port), std::string::npos);
@@ -141,7 +148,7 @@ TEST(ServerProcess, RepairsAreCountedAndWarnedOnce) {
 
 TEST(ServerProcess, AClientCountsTheFramesTheServerMarkedAsRepaired) {
   ServerProcess server({"--scene", write_speed_limited_scene(), "--port", "0"});
-  const auto port = server.wait_for_output("listening on 127.0.0.1:", 10s);
+  const auto port = server.wait_for_port(10s);
   ASSERT_TRUE(port.has_value()) << server.output();
   client::StreamClient client(one_shot_client(*port));
   client.start();
@@ -167,13 +174,44 @@ TEST(ServerProcess, StrictStopsAtTheFirstRepairWithAnErrorNamingTheFrame) {
   EXPECT_NE(server.output().find("speeds cut to the speed limit"), std::string::npos) << server.output();
 }
 
-TEST(ServerProcess, NonLoopbackBindWithoutTokenIsRefused) {
-  ServerProcess server({"--bind", "0.0.0.0", "--port", "0"});
-  const auto code = server.wait_exit(5s);
-  ASSERT_TRUE(code.has_value());
-  EXPECT_NE(*code, 0);
-  (void)server.wait_for_output("token", 1s);
-  EXPECT_NE(server.output().find("--token-file"), std::string::npos) << server.output();
+// Off loopback the server needs TLS (or the token crosses the network in clear text) and a
+// token or client certificates; the refusal names what is missing and the three ways forward.
+TEST(ServerProcess, NonLoopbackBindWithoutTlsOrWithoutTokenIsRefused) {
+  const std::string certs = test_certificates();
+  ASSERT_FALSE(certs.empty());
+  const std::string token = certs + "/token";
+  {
+    std::ofstream(token) << "a-token-for-the-test\n";
+  }
+  const std::vector<std::string> tls{"--tls-cert", certs + "/server.pem", "--tls-key", certs + "/server.key"};
+  const auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  const std::vector<std::string> bind{"--bind", "0.0.0.0", "--port", "0", "--scene", "synthetic:100"};
+  const std::vector<std::pair<std::vector<std::string>, std::string>> refused{
+      {bind, "neither TLS nor a token"},
+      {with(bind, {"--token-file", token}), "no TLS (the token would cross the network in clear text)"},
+      {with(bind, tls), "no token"},
+  };
+  for (const auto& [args, missing] : refused) {
+    ServerProcess server(args);
+    const auto code = server.wait_exit(5s);
+    ASSERT_TRUE(code.has_value()) << missing;
+    EXPECT_NE(*code, 0);
+    (void)server.wait_for_output("--insecure", 1s);
+    for (const std::string& part : std::vector<std::string>{missing, "--tls-cert FILE --tls-key FILE", "--token-file FILE", "ssh -L", "--insecure",
+                                   "scripts/make-test-cert"})
+      EXPECT_NE(server.output().find(part), std::string::npos) << part << " in:\n" << server.output();
+  }
+  // TLS and a token, client certificates instead of a token, or the risk stated: it serves.
+  for (const auto& args : {with(with(bind, tls), {"--token-file", token}),
+                           with(with(bind, tls), {"--tls-client-ca", certs + "/ca.pem"}), with(bind, {"--insecure"})}) {
+    ServerProcess server(args);
+    EXPECT_TRUE(server.wait_for_output("listening on 0.0.0.0:", 10s).has_value()) << server.output();
+    server.signal(SIGTERM);
+    EXPECT_EQ(server.wait_exit(5s), std::optional<int>(0)) << server.output();
+  }
 }
 
 TEST(ServerProcess, BadSceneAndMissingTokenFileAreNamed) {
