@@ -3,10 +3,16 @@
 // delivered, MB/s, latency median and p99, drops, and the simulation rate against no clients.
 // With --scene the source is the real SPH solver on that scene, unpaced, and every client
 // decodes every frame it receives (without rendering): the slowdown a user of the server sees.
+// With --compare-tls DIR (a scripts/make-test-cert folder): the same stream over plain TCP and
+// over TLS, alternating, with the server's CPU per frame (encoding + the I/O thread's sending
+// and encrypting) and the whole process's (clients' decryption included).
 #include <algorithm>
 #include <asio/executor_work_guard.hpp>
 #include <asio/io_context.hpp>
 #include <chrono>
+#include <ctime>
+#include <pthread.h>
+#include <sys/resource.h>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -83,7 +89,27 @@ struct StreamResult {
   double latency_median_ms = 0;
   double latency_p99_ms = 0;
   std::uint64_t drops = 0;
+  bool tls = false;
+  /// Per frame produced: encoding (frame-loop thread), the server I/O thread's CPU (writes, and
+  /// encryption under TLS), and the CPU of the whole process (clients included).
+  double encode_ms_per_frame = 0;
+  double send_cpu_ms_per_frame = 0;
+  double process_cpu_ms_per_frame = 0;
 };
+
+double thread_cpu_seconds(std::thread& thread) {
+  clockid_t clock{};
+  timespec t{};
+  if (pthread_getcpuclockid(thread.native_handle(), &clock) != 0 || clock_gettime(clock, &t) != 0) return 0;
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 /// The solver's frames timed with --scene: the same simulated work in every row (a CFL step
 /// makes a frame's cost depend on where the flow is), after a warm-up.
@@ -93,9 +119,11 @@ struct SolverFrames {
 
 /// `scene` empty: the synthetic source for `seconds`; else the live solver on that scene with
 /// `threads`, timed over `frames`.
+/// `tls_dir` non-empty: TLS with that folder's server.pem/.key, the clients trusting its ca.pem.
 StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encoding encoding,
                             net::Pacing pacing, std::size_t clients, double seconds,
-                            const std::string& scene = "", int threads = 0, SolverFrames frames = {}) {
+                            const std::string& scene = "", int threads = 0, SolverFrames frames = {},
+                            const std::string& tls_dir = "") {
   std::unique_ptr<net::FrameSource> owned;
   double duration = 0;
   if (scene.empty()) {
@@ -112,6 +140,10 @@ StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encod
   net::StreamServerOptions options;
   options.port = 0;
   options.max_clients = 64;
+  if (!tls_dir.empty()) {
+    options.tls.cert_file = tls_dir + "/server.pem";
+    options.tls.key_file = tls_dir + "/server.key";
+  }
   net::StreamServer server(io, broadcaster, options, {});
   server.start();
   std::thread io_thread([&] {
@@ -124,6 +156,10 @@ StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encod
     o.port = server.port();
     o.client_name = fmt::format("bench-{}", i);
     o.latency_samples = 100000;
+    if (!tls_dir.empty()) {
+      o.tls.enabled = true;
+      o.tls.ca_file = tls_dir + "/ca.pem";
+    }
     streams.push_back(std::make_unique<client::StreamClient>(o));
     if (!scene.empty()) {
       // Each client decodes every frame on its I/O thread, as a viewer's upload would.
@@ -145,6 +181,7 @@ StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encod
   const auto server0 = server.counters();
   std::vector<client::ClientStats> before;
   for (auto& s : streams) before.push_back(s->stats());
+  const double io_cpu0 = thread_cpu_seconds(io_thread), process_cpu0 = process_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   if (scene.empty()) {
     std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
@@ -153,10 +190,17 @@ StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encod
     std::this_thread::sleep_for(50ms);  // the last frames reach the clients
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double io_cpu1 = thread_cpu_seconds(io_thread), process_cpu1 = process_cpu_seconds();
   const auto loop1 = loop.counters();
   const auto server1 = server.counters();
 
   StreamResult r;
+  r.tls = !tls_dir.empty();
+  if (const auto produced = static_cast<double>(loop1.frames - loop0.frames); produced > 0) {
+    r.encode_ms_per_frame = 1e3 * (loop1.encode_seconds - loop0.encode_seconds) / produced;
+    r.send_cpu_ms_per_frame = 1e3 * (io_cpu1 - io_cpu0) / produced;
+    r.process_cpu_ms_per_frame = 1e3 * (process_cpu1 - process_cpu0) / produced;
+  }
   r.encoding = encoding == wire::Encoding::Q16 ? "q16" : "f32";
   r.pace = pacing == net::Pacing::max ? "max" : "realtime";
   r.clients = clients;
@@ -196,6 +240,74 @@ std::vector<std::size_t> parse_list(const std::string& text) {
   return out;
 }
 
+/// Plain TCP against TLS on the same q16 stream: rows per client count and transport, the median
+/// of `repeat` alternating rounds (by server CPU per frame), and the TLS/plain ratio.
+int compare_transports(std::size_t particles, float frame_rate, const std::vector<std::size_t>& counts,
+                       double seconds, int repeat, const std::string& tls_dir, bool json) {
+  struct Row {
+    std::size_t clients;
+    StreamResult plain, tls;
+  };
+  std::vector<Row> rows;
+  const auto server_cpu = [](const StreamResult& r) { return r.encode_ms_per_frame + r.send_cpu_ms_per_frame; };
+  try {
+    for (const auto n : counts) {
+      std::vector<StreamResult> plain, tls;
+      for (int round = 0; round < repeat; ++round) {
+        plain.push_back(measure_stream(particles, frame_rate, wire::Encoding::Q16, net::Pacing::realtime, n, seconds));
+        tls.push_back(measure_stream(particles, frame_rate, wire::Encoding::Q16, net::Pacing::realtime, n, seconds, "",
+                                     0, {}, tls_dir));
+      }
+      const auto median = [&](std::vector<StreamResult> v) {
+        std::sort(v.begin(), v.end(), [&](const auto& a, const auto& b) { return server_cpu(a) < server_cpu(b); });
+        return v[v.size() / 2];
+      };
+      rows.push_back({n, median(plain), median(tls)});
+    }
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "--compare-tls {}: {}\n", tls_dir, e.what());
+    return 2;
+  }
+  const auto ratio = [&](const Row& r) {
+    return server_cpu(r.plain) > 0 ? server_cpu(r.tls) / server_cpu(r.plain) : 0.0;
+  };
+  if (json) {
+    nlohmann::json j;
+    j["particles"] = particles;
+    j["frame_rate"] = frame_rate;
+    j["encoding"] = "q16";
+    j["repeat"] = repeat;
+    for (const auto& r : rows)
+      for (const auto* s : {&r.plain, &r.tls})
+        j["streams"].push_back({{"transport", s->tls ? "tls" : "plain"}, {"clients", r.clients},
+                                {"steps_per_second", s->steps_per_second},
+                                {"delivered_fraction", s->delivered_fraction},
+                                {"megabytes_per_second", s->megabytes_per_second},
+                                {"encode_ms_per_frame", s->encode_ms_per_frame},
+                                {"send_cpu_ms_per_frame", s->send_cpu_ms_per_frame},
+                                {"server_cpu_ms_per_frame", server_cpu(*s)},
+                                {"process_cpu_ms_per_frame", s->process_cpu_ms_per_frame},
+                                {"latency_median_ms", s->latency_median_ms},
+                                {"tls_over_plain_server_cpu", s->tls ? ratio(r) : 1.0}});
+    fmt::print("{}\n", j.dump(2));
+    return 0;
+  }
+  fmt::print("plain TCP against TLS: {} particles, q16, {} frames/s target, {} s per row, median of {} alternating "
+             "rounds\nserver CPU = encoding + the server I/O thread (writes; TLS: encryption); process CPU includes "
+             "the clients' reading (and decryption)\n",
+             particles, frame_rate, seconds, repeat);
+  fmt::print("{:<6} {:>7} {:>9} {:>8} {:>9} {:>10} {:>11} {:>13} {:>11} {:>12} {:>10}\n", "trans", "clients", "frames/s",
+             "deliv %", "MB/s", "encode ms", "send cpu ms", "send/client ms", "server ms", "process ms", "TLS/plain");
+  for (const auto& r : rows)
+    for (const auto* s : {&r.plain, &r.tls})
+      fmt::print("{:<6} {:>7} {:>9.1f} {:>8.1f} {:>9.1f} {:>10.3f} {:>11.3f} {:>13.3f} {:>11.3f} {:>12.3f} {:>10}\n",
+                 s->tls ? "tls" : "plain", r.clients, s->steps_per_second, 100 * s->delivered_fraction,
+                 s->megabytes_per_second, s->encode_ms_per_frame, s->send_cpu_ms_per_frame,
+                 r.clients > 0 ? s->send_cpu_ms_per_frame / static_cast<double>(r.clients) : 0.0, server_cpu(*s),
+                 s->process_cpu_ms_per_frame, s->tls ? fmt::format("{:.2f}x", ratio(r)) : std::string("1"));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -230,6 +342,11 @@ int main(int argc, char** argv) {
   app.add_option("--encoding", encoding_name, "Wire encoding with --scene: f32 or q16")
       ->check(CLI::IsMember({"f32", "q16"}))
       ->capture_default_str();
+  std::string compare_tls;
+  app.add_option("--compare-tls", compare_tls,
+                 "Only compare plain TCP with TLS (q16, real-time pacing, each --clients count, --repeat "
+                 "alternating rounds), with this scripts/make-test-cert folder's certificates")
+      ->check(CLI::ExistingDirectory);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);
   std::vector<std::size_t> counts;
@@ -239,6 +356,8 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "--clients '{}': expected numbers separated by commas\n", client_list);
     return 2;
   }
+
+  if (!compare_tls.empty()) return compare_transports(particles, frame_rate, counts, seconds, repeat, compare_tls, json);
 
   if (!scene.empty()) {
     const auto encoding = encoding_name == "f32" ? wire::Encoding::F32 : wire::Encoding::Q16;

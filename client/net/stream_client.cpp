@@ -87,6 +87,9 @@ class StreamClient::Connection {
         [this, generation](const std::error_code& ec, asio::ip::tcp::resolver::results_type results) {
           if (generation != generation_ || stopped_) return;
           if (ec) return lost("cannot resolve " + where() + ": " + ec.message());
+          // The last attempt's stream stays alive one attempt longer: its cancelled operations
+          // (a TLS stream's reach into the stream's own state) have long run by then.
+          previous_stream_ = std::move(stream_);
           stream_ = owner_.tls_context_
                         ? transport::make_tls_stream(io_.get_executor(), owner_.tls_context_,
                                                      asio::ssl::stream_base::client, owner_.options_.host)
@@ -336,7 +339,7 @@ class StreamClient::Connection {
   asio::executor_work_guard<asio::io_context::executor_type> work_;
   asio::ip::tcp::resolver resolver_;
   // One per connection attempt: a TLS stream cannot be reused once it has ended.
-  std::unique_ptr<transport::ByteStream> stream_;
+  std::unique_ptr<transport::ByteStream> stream_, previous_stream_;
   asio::steady_timer timer_;
   std::vector<std::uint8_t> read_buffer_;
   std::unique_ptr<MessageParser> parser_;
