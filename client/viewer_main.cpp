@@ -69,7 +69,9 @@ int main(int argc, char** argv) {
   fluidcast::app::add_log_level_option(app, log_level);
   fluidcast::client::add_frame_source_options(app, source_options);
   fluidcast::client::add_render_options(app, render_options, /*with_iso=*/false);
-  app.add_option("--frames", frames, "Exit after N rendered frames (0: run until closed)")->check(CLI::Range(0, 100'000'000));
+  app.add_option("--frames", frames,
+                 "Exit after N frames received from the source and drawn, however slow it is (0: run until closed)")
+      ->check(CLI::Range(0, 100'000'000));
   app.add_option("--screenshot", screenshot, "PNG written with --frames at exit, and by the S key");
   app.add_option("--width", width, "Window width")->check(CLI::Range(64, 8192));
   app.add_option("--height", height, "Window height")->check(CLI::Range(64, 8192));
@@ -170,7 +172,8 @@ int main(int argc, char** argv) {
   using clock = std::chrono::steady_clock;
   auto last = clock::now();
   auto title_time = last;
-  int rendered = 0, frames_since_title = 0;
+  const auto started = last;
+  int rendered = 0, received = 0, frames_since_title = 0;
   std::int64_t latency_ns = 0;
   while (!window->should_close()) {
     window->poll_events();
@@ -187,6 +190,7 @@ int main(int argc, char** argv) {
           have_scene = true;
         }
         renderer->update(*input->frame);
+        ++received;
         if (input->frame->send_time_ns() > 0) latency_ns = fluidcast::wall_clock_ns() - input->frame->send_time_ns();
       }
     }
@@ -203,7 +207,9 @@ int main(int argc, char** argv) {
     renderer->draw(camera, std::max(1, fb_width), std::max(1, fb_height));
     ++rendered;
     ++frames_since_title;
-    const bool last_frame = frames > 0 && rendered >= frames;
+    // --frames counts what came from the source: a slow server must not end the run (and write
+    // the screenshot) on an empty box.
+    const bool last_frame = frames > 0 && received >= frames;
     if (take_screenshot || last_frame) {
       std::string path = screenshot;
       if (take_screenshot && !last_frame && screenshot_count > 0) path = fmt::format("{}.{}.png", screenshot, screenshot_count);
@@ -213,7 +219,12 @@ int main(int argc, char** argv) {
     }
     window->swap_buffers();
     const double since_title = std::chrono::duration<double>(now - title_time).count();
-    if (since_title > 0.5) {
+    if (since_title > 0.5 && received == 0) {
+      window->set_title(fmt::format("fluidcast | waiting for the first frame, {:.1f} s | {}",
+                                    std::chrono::duration<double>(now - started).count(), source->status()));
+      title_time = now;
+      frames_since_title = 0;
+    } else if (since_title > 0.5) {
       const auto& s = renderer->stats();
       window->set_title(fmt::format("fluidcast | {:.1f} fps | frame {} | latency {:.1f} ms | {} particles | {} triangles | "
                                     "iso {:.3f} grid {} | {}{}",
@@ -226,6 +237,6 @@ int main(int argc, char** argv) {
     }
     if (last_frame) break;
   }
-  spdlog::info("viewer rendered {} frames", rendered);
+  spdlog::info("viewer drew {} times; {} frames received", rendered, received);
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <png.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -94,6 +95,42 @@ TEST(EndToEnd, LiveServerToHeadlessPngs) {
   }
   EXPECT_EQ(lines, 24);
 
+  server->signal(SIGINT);
+  EXPECT_EQ(server->wait_exit(5s), 0) << server->output();
+}
+
+// The viewer's --frames counts frames received, not draws: against a server slower than its draw
+// loop it waits for them, and its screenshot shows fluid rather than the empty box it drew while
+// waiting.
+TEST(EndToEnd, ViewerFramesCountsFramesReceivedFromASlowServer) {
+  const std::string dir = scratch_dir();
+  std::uint16_t port = 0;
+  auto server = start_server({"--scene", "synthetic:60", "--frame-rate", "4"}, port);
+  ASSERT_NE(port, 0) << server->output();
+  std::vector<std::string> env = headless_env();
+  env.erase(std::remove_if(env.begin(), env.end(), [](const std::string& e) { return e.rfind("EGL_PLATFORM", 0) == 0; }),
+            env.end());
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto result = run_program("/usr/bin/xvfb-run",
+                                  {"-a", "-s", "-screen 0 1024x768x24", FLUIDCAST_VIEWER_EXE, "--connect",
+                                   "127.0.0.1:" + std::to_string(port), "--frames", "4", "--grid", "40", "--width",
+                                   "320", "--height", "240", "--screenshot", dir + "/shot.png"},
+                                  120s, env);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  // The first frame comes at once (the latest one), the next three at 4 frames/s.
+  EXPECT_GE(seconds, 0.7) << result.output;
+  const auto at = result.output.find(" frames received");
+  ASSERT_NE(at, std::string::npos) << result.output;
+  const auto drew = result.output.rfind("viewer drew ", at);
+  ASSERT_NE(drew, std::string::npos) << result.output;
+  const int draws = std::atoi(result.output.c_str() + drew + 12);
+  const int received = std::atoi(result.output.c_str() + result.output.rfind("; ", at) + 2);
+  EXPECT_EQ(received, 4) << result.output;
+  EXPECT_GT(draws, received) << "the draw loop should be faster than a 4 frames/s server";
+  const Image shot = read_png(dir + "/shot.png");
+  ASSERT_EQ(shot.width, 320);
+  EXPECT_GT(fluid_fraction(shot), 0.002) << "the screenshot shows no fluid";
   server->signal(SIGINT);
   EXPECT_EQ(server->wait_exit(5s), 0) << server->output();
 }
