@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
   std::string video;
   fluidcast::app::add_log_level_option(app, log_level);
   fluidcast::client::add_frame_source_options(app, source_options);
-  app.add_option("--frames", frames, "Frames to render, then exit")->check(CLI::Range(1, 1'000'000));
+  app.add_option("--frames", frames, "Frames received from the source to render, then exit")->check(CLI::Range(1, 1'000'000));
   app.add_option("--png-dir", png_dir, "Directory for frame_NNNNNN.png");
   app.add_option("--every", every, "Write every K-th frame")->check(CLI::Range(1, 1'000'000));
   app.add_option("--width", width, "Image width")->check(CLI::Range(16, 8192));
@@ -224,10 +224,10 @@ int main(int argc, char** argv) {
     }
     if (stats_file != nullptr) {
       std::fprintf(stats_file,
-                   "{\"frame\":%d,\"sequence\":%llu,\"particles\":%zu,\"active_cells\":%zu,\"triangles\":%zu,"
+                   "{\"frame\":%d,\"sequence\":%llu,\"sim_time\":%.6f,\"particles\":%zu,\"active_cells\":%zu,\"triangles\":%zu,"
                    "\"drawn_triangles\":%zu,\"occlusion_culled\":%s,\"upload_ms\":%.3f,\"field_ms\":%.3f,\"cells_ms\":%.3f,"
                    "\"marching_cubes_ms\":%.3f,\"draw_ms\":%.3f}\n",
-                   rendered, static_cast<unsigned long long>(stats.sequence), stats.particles, stats.active_cells,
+                   rendered, static_cast<unsigned long long>(stats.sequence), input->frame->sim_time(), stats.particles, stats.active_cells,
                    stats.triangles, stats.drawn_triangles, stats.occlusion_culled ? "true" : "false", stats.upload_ms,
                    stats.field_ms, stats.cells_ms, stats.marching_cubes_ms, stats.draw_ms);
     }

@@ -61,6 +61,13 @@ void Broadcaster::publish(const EncodedFrame& frame) {
   for (const auto& sink : lossless) sink->on_frame(frame);
 }
 
+void Broadcaster::publish_preview(const EncodedFrame& frame) {
+  const std::lock_guard lock(mutex_);
+  latest_ = frame;
+  for (const auto& w : lossy_)
+    if (const auto sink = w.lock()) sink->on_frame(frame);
+}
+
 std::optional<EncodedFrame> Broadcaster::latest_frame() const {
   const std::lock_guard lock(mutex_);
   return latest_;

@@ -46,6 +46,10 @@ class Broadcaster {
   [[nodiscard]] bool any_wants_speed() const;
   /// Hands `frame` to every subscriber and keeps it as the latest frame. Simulation thread only.
   void publish(const EncodedFrame& frame);
+  /// Hands `frame` to the lossy subscribers and keeps it as the latest frame, but not to the
+  /// lossless sinks: a preview of the state before the first step, which a recording (of the
+  /// stepped frames) does not hold. Simulation thread only.
+  void publish_preview(const EncodedFrame& frame);
   /// The last published frame, if any.
   [[nodiscard]] std::optional<EncodedFrame> latest_frame() const;
   /// Number of lossy subscribers.

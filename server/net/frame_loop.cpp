@@ -1,5 +1,7 @@
 #include "net/frame_loop.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <exception>
 
@@ -113,6 +115,15 @@ void FrameLoop::apply(const ControlRequest& request, const ControlDone& done) {
 }
 
 void FrameLoop::run() {
+  // The state before the first step, at once: the first step of a large scene takes seconds.
+  try {
+    if (auto initial = source_.initial_frame({next_sequence_, broadcaster_.any_wants_speed()})) {
+      ++next_sequence_;
+      broadcaster_.publish_preview(*initial);
+    }
+  } catch (const std::exception& e) {
+    spdlog::warn("the initial frame could not be encoded: {}", e.what());
+  }
   const auto interval = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(frame_interval_ / (options_.speed > 0 ? options_.speed : 1.0)));
   auto deadline = Clock::now();

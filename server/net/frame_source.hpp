@@ -57,6 +57,12 @@ class FrameSource {
   [[nodiscard]] virtual SceneInfoData scene_info() const = 0;
   /// Advances by one frame interval (1 / frame_rate simulated seconds) and encodes the result.
   [[nodiscard]] virtual EncodedFrame next_frame(const FrameRequest& request) = 0;
+  /// The state before the first step, encoded (sim time 0), for sources whose first frame takes
+  /// long to compute (a simulation): clients see the fluid at once instead of an empty box.
+  /// Nothing for sources whose next_frame is immediate.
+  [[nodiscard]] virtual std::optional<EncodedFrame> initial_frame(const FrameRequest& /*request*/) {
+    return std::nullopt;
+  }
   /// Simulated time of the last produced frame (0 before the first).
   [[nodiscard]] virtual double sim_time() const = 0;
   /// Back to the initial state; the next frame is the first one again (sequence continues).

@@ -60,14 +60,22 @@ net::EncodedFrame LiveSource::next_frame(const net::FrameRequest& request) {
   if (options_.strict && stats.eventful())
     throw std::runtime_error(fmt::format("--strict: frame {} (t = {:.4f} s) had {}; stopping instead of streaming it",
                                          solver_.frame_index(), solver_.time(), describe_events(stats)));
-  const auto started = std::chrono::steady_clock::now();
   const auto saturate = [](std::uint64_t v) {
     return static_cast<std::uint32_t>(std::min<std::uint64_t>(v, std::numeric_limits<std::uint32_t>::max()));
   };
-  FrameHeader header{request.sequence, solver_.time(), 0,
-                     wire::FrameRepairs(saturate(stats.repairs.speed_limited), saturate(stats.repairs.non_finite),
-                                        saturate(stats.repairs.positions_clamped),
-                                        saturate(static_cast<std::uint64_t>(stats.unconverged_solves)))};
+  return encode(request, wire::FrameRepairs(saturate(stats.repairs.speed_limited), saturate(stats.repairs.non_finite),
+                                            saturate(stats.repairs.positions_clamped),
+                                            saturate(static_cast<std::uint64_t>(stats.unconverged_solves))));
+}
+
+std::optional<net::EncodedFrame> LiveSource::initial_frame(const net::FrameRequest& request) {
+  if (solver_.frame_index() != 0) return std::nullopt;
+  return encode(request, wire::FrameRepairs{});
+}
+
+net::EncodedFrame LiveSource::encode(const net::FrameRequest& request, const wire::FrameRepairs& repairs) {
+  const auto started = std::chrono::steady_clock::now();
+  FrameHeader header{request.sequence, solver_.time(), 0, repairs};
   FrameEncoding encoding{options_.encoding, info_.domain, false};
   ParticleView view{solver_.x(), solver_.y(), solver_.z(), info_.particle_radius, {}, {}};
 

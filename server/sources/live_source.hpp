@@ -33,6 +33,8 @@ class LiveSource final : public net::FrameSource {
 
   [[nodiscard]] SceneInfoData scene_info() const override { return info_; }
   [[nodiscard]] net::EncodedFrame next_frame(const net::FrameRequest& request) override;
+  /// The solver's current state, before any step (nothing once a frame was stepped).
+  [[nodiscard]] std::optional<net::EncodedFrame> initial_frame(const net::FrameRequest& request) override;
   [[nodiscard]] double sim_time() const override { return solver_.time(); }
   void reset() override { solver_.reset(); }
 
@@ -40,6 +42,9 @@ class LiveSource final : public net::FrameSource {
   [[nodiscard]] std::optional<net::SolverCounters> solver_counters() const override;
 
  private:
+  // The solver's current state as a frame, marked with `repairs`.
+  net::EncodedFrame encode(const net::FrameRequest& request, const wire::FrameRepairs& repairs);
+
   scene::Scene scene_;
   LiveSourceOptions options_;
   sph::Solver solver_;

@@ -99,6 +99,30 @@ TEST(EndToEnd, LiveServerToHeadlessPngs) {
   EXPECT_EQ(server->wait_exit(5s), 0) << server->output();
 }
 
+// A scene whose first step takes seconds (drop: 26k particles, ~2 s a frame here): the client's
+// first frame is the initial state, sent as soon as it joins, and it shows the fluid.
+TEST(EndToEnd, FirstFrameIsTheInitialStateSentBeforeTheFirstStep) {
+  const std::string dir = scratch_dir();
+  std::uint16_t port = 0;
+  auto server = start_server({"--scene", "drop"}, port);
+  ASSERT_NE(port, 0) << server->output();
+  const auto result = run_program(FLUIDCAST_HEADLESS_EXE,
+                                  {"--connect", "127.0.0.1:" + std::to_string(port), "--frames", "1", "--png-dir",
+                                   dir + "/png", "--width", "320", "--height", "240", "--grid", "48", "--stats-json",
+                                   dir + "/stats.jsonl"},
+                                  120s, headless_env());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  std::ifstream stats(dir + "/stats.jsonl");
+  std::string line;
+  ASSERT_TRUE(std::getline(stats, line));
+  EXPECT_NE(line.find("\"sim_time\":0.000000"), std::string::npos) << "not the initial state: " << line;
+  EXPECT_NE(line.find("\"particles\":25925"), std::string::npos) << line;
+  const Image image = read_png(dir + "/png/frame_000000.png");
+  ASSERT_EQ(image.width, 320);
+  EXPECT_GT(fluid_fraction(image), 0.01) << "an empty box";
+  // The server is inside its first steps; a kill ends it (its SIGTERM would wait for the step).
+}
+
 // The viewer's --frames counts frames received, not draws: against a server slower than its draw
 // loop it waits for them, and its screenshot shows fluid rather than the empty box it drew while
 // waiting.

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -151,15 +152,36 @@ TEST(ServerProcess, AClientCountsTheFramesTheServerMarkedAsRepaired) {
   const auto port = server.wait_for_port(10s);
   ASSERT_TRUE(port.has_value()) << server.output();
   client::StreamClient client(one_shot_client(*port));
+  std::mutex mutex;
+  std::vector<std::pair<double, bool>> seen;  // sim time, marked
+  client.set_frame_tap([&](const client::ReceivedFrame& f, const SceneInfoData&) {
+    const auto* frame = f.frame();
+    const std::lock_guard lock(mutex);
+    seen.emplace_back(frame->sim_time(), frame->repairs() != nullptr && any_repairs(*frame->repairs()));
+  });
   client.start();
   ASSERT_TRUE(client.wait_for_state(ClientState::streaming, 5s)) << client.last_disconnect_reason();
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   while (client.stats().frames_received < 5 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(10ms);
+  client.stop();  // every frame counted is in `seen` now, and no more come
   const auto stats = client.stats();
   ASSERT_GE(stats.frames_received, 5u);
-  // The column falls faster than its 5 cm/s limit from the first frame on: every frame is marked.
-  EXPECT_EQ(stats.frames_with_repairs, stats.frames_received);
+  // The column falls faster than its 5 cm/s limit from the first step on: every stepped frame is
+  // marked. The initial state (t = 0, sent before the first step) was not stepped, so not repaired.
+  const std::lock_guard lock(mutex);
+  EXPECT_EQ(seen.size(), stats.frames_received);
+  std::uint64_t stepped = 0;
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    if (seen[i].first == 0) {
+      EXPECT_EQ(i, 0u) << "the initial state comes first";
+      EXPECT_FALSE(seen[i].second) << "the initial state is marked as repaired";
+    } else {
+      EXPECT_TRUE(seen[i].second) << "frame at t = " << seen[i].first << " is not marked";
+      ++stepped;
+    }
+  }
+  EXPECT_EQ(stats.frames_with_repairs, stepped);
   server.signal(SIGTERM);
   EXPECT_TRUE(server.wait_exit(5s).has_value());
 }
