@@ -9,6 +9,7 @@
 #include "net/broadcaster.hpp"
 #include "net/frame_loop.hpp"
 #include "net/stream_server.hpp"
+#include "net/stream_client.hpp"
 #include "net/synthetic_source.hpp"
 
 namespace fluidcast::testing {
@@ -46,5 +47,13 @@ class LoopbackServer {
   std::unique_ptr<net::StreamServer> server_;
   std::thread io_thread_;
 };
+
+/// A good client beside hostile peers: still streaming on its first connection, with at least 10
+/// frames received since `frames_before`.
+void expect_good_client_unharmed(const client::StreamClient& good, std::uint64_t frames_before);
+
+/// After a test's other peers are gone: the server holds exactly one session and the broadcaster
+/// one subscriber, the good client's; once it is reset too, none. A peer must not leak either.
+void expect_only_the_good_session_left(LoopbackServer& server, std::unique_ptr<client::StreamClient>& good);
 
 }  // namespace fluidcast::testing

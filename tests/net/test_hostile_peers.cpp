@@ -30,33 +30,12 @@ class HostilePeers : public ::testing::Test {
     frames_before_ = good_->stats().frames_received;
   }
   // The good client is still streaming and received new frames meanwhile.
-  void expect_good_client_unharmed() {
-    const auto deadline = std::chrono::steady_clock::now() + 3s;
-    while (good_->stats().frames_received < frames_before_ + 10 && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(10ms);
-    EXPECT_GE(good_->stats().frames_received, frames_before_ + 10);
-    EXPECT_EQ(good_->state(), ClientState::streaming);
-    EXPECT_EQ(good_->stats().connections, 1u);
-  }
+  void expect_good_client_unharmed() { fluidcast::testing::expect_good_client_unharmed(*good_, frames_before_); }
   RawPeer peer() { return RawPeer(server_->port()); }
   // After each case (its hostile peers are gone by now): the server holds exactly one session and
   // the broadcaster one subscriber, the good client's. A hostile peer must not leak either.
   void TearDown() override {
-    if (!server_ || !good_) return;
-    const auto deadline = std::chrono::steady_clock::now() + 3s;
-    while ((server_->server().sessions().size() != 1 || server_->broadcaster().subscriber_count() != 1) &&
-           std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(10ms);
-    EXPECT_EQ(server_->server().sessions().size(), 1u) << "sessions left behind";
-    EXPECT_EQ(server_->broadcaster().subscriber_count(), 1u) << "broadcaster subscribers left behind";
-    // And once the good client is gone too, nothing is left at all.
-    good_.reset();
-    const auto empty_by = std::chrono::steady_clock::now() + 3s;
-    while ((!server_->server().sessions().empty() || server_->broadcaster().subscriber_count() != 0) &&
-           std::chrono::steady_clock::now() < empty_by)
-      std::this_thread::sleep_for(10ms);
-    EXPECT_TRUE(server_->server().sessions().empty());
-    EXPECT_EQ(server_->broadcaster().subscriber_count(), 0u);
+    if (server_ && good_) expect_only_the_good_session_left(*server_, good_);
   }
 
   std::string good_token_;

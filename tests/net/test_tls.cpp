@@ -123,30 +123,11 @@ class Tls : public ::testing::Test {
     return bad.last_disconnect_reason();
   }
 
-  void expect_good_client_unharmed() {
-    const auto deadline = std::chrono::steady_clock::now() + 3s;
-    while (good_->stats().frames_received < frames_before_ + 10 && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(10ms);
-    EXPECT_GE(good_->stats().frames_received, frames_before_ + 10);
-    EXPECT_EQ(good_->state(), ClientState::streaming);
-    EXPECT_EQ(good_->stats().connections, 1u);
-  }
+  void expect_good_client_unharmed() { fluidcast::testing::expect_good_client_unharmed(*good_, frames_before_); }
 
   // As for the hostile peers: one session (the good client's) until it goes, then none.
   void TearDown() override {
-    if (!server_ || !good_) return;
-    const auto deadline = std::chrono::steady_clock::now() + 3s;
-    while ((server_->server().sessions().size() != 1 || server_->broadcaster().subscriber_count() != 1) &&
-           std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(10ms);
-    EXPECT_EQ(server_->server().sessions().size(), 1u) << "sessions left behind";
-    EXPECT_EQ(server_->broadcaster().subscriber_count(), 1u);
-    good_.reset();
-    const auto empty_by = std::chrono::steady_clock::now() + 3s;
-    while (!server_->server().sessions().empty() && std::chrono::steady_clock::now() < empty_by)
-      std::this_thread::sleep_for(10ms);
-    EXPECT_TRUE(server_->server().sessions().empty());
-    EXPECT_EQ(server_->broadcaster().subscriber_count(), 0u);
+    if (server_ && good_) expect_only_the_good_session_left(*server_, good_);
   }
 
   std::string certs_;
