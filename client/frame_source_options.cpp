@@ -32,8 +32,9 @@ std::unique_ptr<render::FrameSource> open_input(const FrameSourceOptions& option
     error = "choose one frame source: --connect, --replay or --synthetic";
     return nullptr;
   }
-  if ((options.synthetic_balls > 0 || !options.replay.empty()) &&
-      (options.tls.enabled || !options.tls.ca_file.empty() || options.tls.insecure || !options.tls.cert_file.empty())) {
+  transport::TlsClientConfig tls = options.tls;
+  transport::finish_tls_client_options(tls);  // --tls-ca, --tls-insecure, --tls-cert imply --tls
+  if ((options.synthetic_balls > 0 || !options.replay.empty()) && tls.enabled) {
     error = "the TLS flags apply to --connect only";
     return nullptr;
   }
@@ -55,8 +56,7 @@ std::unique_ptr<render::FrameSource> open_input(const FrameSourceOptions& option
     return nullptr;
   }
   ClientOptions client;
-  client.tls = options.tls;
-  transport::finish_tls_client_options(client.tls);
+  client.tls = tls;
   try {
     parse_endpoint(options.connect, client.host, client.port);
     if (!options.token_file.empty()) client.token = app::read_token_file(options.token_file);

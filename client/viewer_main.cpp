@@ -219,19 +219,18 @@ int main(int argc, char** argv) {
     }
     window->swap_buffers();
     const double since_title = std::chrono::duration<double>(now - title_time).count();
-    if (since_title > 0.5 && received == 0) {
-      window->set_title(fmt::format("fluidcast | waiting for the first frame, {:.1f} s | {}",
-                                    std::chrono::duration<double>(now - started).count(), source->status()));
-      title_time = now;
-      frames_since_title = 0;
-    } else if (since_title > 0.5) {
+    if (since_title > 0.5) {
       const auto& s = renderer->stats();
-      window->set_title(fmt::format("fluidcast | {:.1f} fps | frame {} | latency {:.1f} ms | {} particles | {} triangles | "
-                                    "iso {:.3f} grid {} | {}{}",
-                                    frames_since_title / since_title, s.sequence, static_cast<double>(latency_ns) * 1e-6,
-                                    s.particles, s.triangles, renderer->settings().iso_level, renderer->settings().grid,
-                                    source->status(), paused ? " | paused" : "") +
-                        replay_progress(scene, sim_time));
+      window->set_title(received == 0
+                            ? fmt::format("fluidcast | waiting for the first frame, {:.1f} s | {}",
+                                          std::chrono::duration<double>(now - started).count(), source->status())
+                            : fmt::format("fluidcast | {:.1f} fps | frame {} | latency {:.1f} ms | {} particles | {} "
+                                          "triangles | iso {:.3f} grid {} | {}{}",
+                                          frames_since_title / since_title, s.sequence,
+                                          static_cast<double>(latency_ns) * 1e-6, s.particles, s.triangles,
+                                          renderer->settings().iso_level, renderer->settings().grid, source->status(),
+                                          paused ? " | paused" : "") +
+                                  replay_progress(scene, sim_time));
       title_time = now;
       frames_since_title = 0;
     }

@@ -164,13 +164,18 @@ int run(const ServerArgs& args) {
       args.bind.find(':') != std::string::npos ? "[" + args.bind + "]" : args.bind;
   fmt::print("fluidcast-server: scene '{}', {} particles, {} frames/s, encoding {}\n",
              scene.scene_name, scene.particle_count, scene.frame_rate, args.encoding);
-  fmt::print("listening on {}:{}{}{}\n", address, server.port(), args.tls.enabled() ? " (TLS" : " (plain TCP",
-             std::string(args.tls.client_ca_file.empty() ? "" : ", client certificates required") +
-                 (args.allow_control ? ", control allowed)" : ")"));
-  fmt::print("attach a viewer: fluidcast-viewer --connect {}:{}{}{}\n", address, server.port(),
-             args.tls.enabled() ? " --tls --tls-ca CA.pem" : "",
-             std::string(args.tls.client_ca_file.empty() ? "" : " --tls-cert CLIENT.pem --tls-key CLIENT.key") +
-                 (args.token_file.empty() ? "" : " --token-file " + args.token_file));
+  const bool client_certificates = !args.tls.client_ca_file.empty();
+  std::string mode = args.tls.enabled() ? "TLS" : "plain TCP";
+  std::string attach;
+  if (args.tls.enabled()) attach += " --tls --tls-ca CA.pem";
+  if (client_certificates) {
+    mode += ", client certificates required";
+    attach += " --tls-cert CLIENT.pem --tls-key CLIENT.key";
+  }
+  if (args.allow_control) mode += ", control allowed";
+  if (!args.token_file.empty()) attach += " --token-file " + args.token_file;
+  fmt::print("listening on {}:{} ({})\n", address, server.port(), mode);
+  fmt::print("attach a viewer: fluidcast-viewer --connect {}:{}{}\n", address, server.port(), attach);
   std::fflush(stdout);
 
   // Shutdown: stop accepting, Bye to everyone, close within 2 s.

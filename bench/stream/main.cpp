@@ -12,7 +12,6 @@
 #include <chrono>
 #include <ctime>
 #include <pthread.h>
-#include <sys/resource.h>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -97,18 +96,16 @@ struct StreamResult {
   double process_cpu_ms_per_frame = 0;
 };
 
-double thread_cpu_seconds(std::thread& thread) {
-  clockid_t clock{};
+double cpu_seconds(clockid_t clock) {
   timespec t{};
-  if (pthread_getcpuclockid(thread.native_handle(), &clock) != 0 || clock_gettime(clock, &t) != 0) return 0;
+  if (clock_gettime(clock, &t) != 0) return 0;
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-double process_cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+// CPU time of another thread of this process (the server's I/O thread).
+double thread_cpu_seconds(std::thread& thread) {
+  clockid_t clock{};
+  return pthread_getcpuclockid(thread.native_handle(), &clock) == 0 ? cpu_seconds(clock) : 0;
 }
 
 /// The solver's frames timed with --scene: the same simulated work in every row (a CFL step
@@ -181,7 +178,7 @@ StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encod
   const auto server0 = server.counters();
   std::vector<client::ClientStats> before;
   for (auto& s : streams) before.push_back(s->stats());
-  const double io_cpu0 = thread_cpu_seconds(io_thread), process_cpu0 = process_cpu_seconds();
+  const double io_cpu0 = thread_cpu_seconds(io_thread), process_cpu0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
   const auto t0 = std::chrono::steady_clock::now();
   if (scene.empty()) {
     std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
@@ -190,7 +187,7 @@ StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encod
     std::this_thread::sleep_for(50ms);  // the last frames reach the clients
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double io_cpu1 = thread_cpu_seconds(io_thread), process_cpu1 = process_cpu_seconds();
+  const double io_cpu1 = thread_cpu_seconds(io_thread), process_cpu1 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
   const auto loop1 = loop.counters();
   const auto server1 = server.counters();
 

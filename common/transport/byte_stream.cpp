@@ -98,21 +98,18 @@ class TlsStream final : public ByteStream {
     stream_.write_some(buffer, ignored);
   }
   std::string description() const override {
-    SSL* ssl = const_cast<TlsStream*>(this)->stream_.native_handle();
-    const char* cipher = SSL_get_cipher_name(ssl);
-    return fmt::format("{}, {}", SSL_get_version(ssl), cipher ? cipher : "no cipher");
+    const char* cipher = SSL_get_cipher_name(ssl());
+    return fmt::format("{}, {}", SSL_get_version(ssl()), cipher ? cipher : "no cipher");
   }
   std::string explain(const std::error_code& ec) const override {
     std::string text = ec.message();
     if (is_truncation(ec)) return "the peer closed the connection";
-    SSL* ssl = const_cast<TlsStream*>(this)->stream_.native_handle();
-    if (const long result = SSL_get_verify_result(ssl); result != X509_V_OK)
+    if (const long result = SSL_get_verify_result(ssl()); result != X509_V_OK)
       text += fmt::format(": {}", X509_verify_cert_error_string(result));
     return text;
   }
   std::string peer_subject() const override {
-    SSL* ssl = const_cast<TlsStream*>(this)->stream_.native_handle();
-    X509* cert = SSL_get1_peer_certificate(ssl);
+    X509* cert = SSL_get1_peer_certificate(ssl());
     if (cert == nullptr) return {};
     char line[256];
     X509_NAME_oneline(X509_get_subject_name(cert), line, sizeof line);
@@ -121,6 +118,9 @@ class TlsStream final : public ByteStream {
   }
 
  private:
+  // OpenSSL's connection object (asio hands it out only from a non-const stream).
+  SSL* ssl() const { return const_cast<asio::ssl::stream<asio::ip::tcp::socket>&>(stream_).native_handle(); }
+
   std::shared_ptr<asio::ssl::context> context_;
   asio::ssl::stream<asio::ip::tcp::socket> stream_;
   asio::ssl::stream_base::handshake_type role_;

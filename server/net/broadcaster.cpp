@@ -53,9 +53,7 @@ void Broadcaster::publish(const EncodedFrame& frame) {
   std::vector<std::shared_ptr<FrameSink>> lossless;
   {
     const std::lock_guard lock(mutex_);
-    latest_ = frame;
-    for (const auto& w : lossy_)
-      if (const auto sink = w.lock()) sink->on_frame(frame);
+    publish_to_lossy_locked(frame);
     lossless = lossless_;
   }
   for (const auto& sink : lossless) sink->on_frame(frame);
@@ -63,6 +61,10 @@ void Broadcaster::publish(const EncodedFrame& frame) {
 
 void Broadcaster::publish_preview(const EncodedFrame& frame) {
   const std::lock_guard lock(mutex_);
+  publish_to_lossy_locked(frame);
+}
+
+void Broadcaster::publish_to_lossy_locked(const EncodedFrame& frame) {
   latest_ = frame;
   for (const auto& w : lossy_)
     if (const auto sink = w.lock()) sink->on_frame(frame);

@@ -56,6 +56,9 @@ class Broadcaster {
   [[nodiscard]] std::size_t subscriber_count() const;
 
  private:
+  // Keeps `frame` as the latest and hands it to the lossy sinks; mutex_ held.
+  void publish_to_lossy_locked(const EncodedFrame& frame);
+
   mutable std::mutex mutex_;
   SceneInfoData scene_;
   std::optional<EncodedFrame> latest_;

@@ -252,33 +252,32 @@ TEST_F(Tls, MutualTlsRefusesAClientWithoutCertificate) {
   expect_good_client_unharmed();
 }
 
+// The message `load` threw, or "(nothing thrown)".
+template <class Load>
+std::string refusal(Load&& load) {
+  try {
+    load();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
 TEST_F(Tls, FilesThatDoNotLoadAreNamed) {
   transport::TlsServerConfig server;
+  const auto load_server = [&] { (void)transport::make_server_context(server); };
   server.cert_file = file("server.pem");
   server.key_file = "/nonexistent/server.key";
-  try {
-    (void)transport::make_server_context(server);
-    ADD_FAILURE() << "a missing key was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("--tls-key /nonexistent/server.key"), std::string::npos) << e.what();
-  }
+  const std::string missing_key = refusal(load_server);
+  EXPECT_NE(missing_key.find("--tls-key /nonexistent/server.key"), std::string::npos) << missing_key;
   server.key_file = file("client.key");  // another certificate's key
-  try {
-    (void)transport::make_server_context(server);
-    ADD_FAILURE() << "a key that does not match was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("is not the key of --tls-cert"), std::string::npos) << e.what();
-  }
+  const std::string wrong_key = refusal(load_server);
+  EXPECT_NE(wrong_key.find("is not the key of --tls-cert"), std::string::npos) << wrong_key;
   server.cert_file = file("server.key");  // a key where a certificate belongs
   server.key_file = file("server.key");
-  EXPECT_THROW((void)transport::make_server_context(server), std::runtime_error);
-  client::ClientOptions client = tls_client(1, "nope.pem");
-  try {
-    StreamClient c(client);
-    ADD_FAILURE() << "a missing CA file was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("--tls-ca " + file("nope.pem")), std::string::npos) << e.what();
-  }
+  EXPECT_THROW(load_server(), std::runtime_error);
+  const std::string missing_ca = refusal([&] { StreamClient c(tls_client(1, "nope.pem")); });
+  EXPECT_NE(missing_ca.find("--tls-ca " + file("nope.pem")), std::string::npos) << missing_ca;
 }
 
 }  // namespace
