@@ -94,7 +94,8 @@ class Relay {
           captured_.insert(captured_.end(), chunk.begin(), chunk.begin() + n);
         }
         for (ssize_t sent = 0; sent < n;) {
-          const ssize_t m = ::write(to, chunk.data() + sent, static_cast<std::size_t>(n - sent));
+          // MSG_NOSIGNAL: a side that closed first must end this pump, not the test process.
+          const ssize_t m = ::send(to, chunk.data() + sent, static_cast<std::size_t>(n - sent), MSG_NOSIGNAL);
           if (m <= 0) {
             open = false;
             break;
