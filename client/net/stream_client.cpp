@@ -261,8 +261,9 @@ class StreamClient::Connection {
         const auto* ack = message.payload_as_ControlAck();
         {
           const std::lock_guard lock(owner_.mutex_);
-          owner_.acks_.push_back({ack->request_id(), ack->action(), ack->sim_time(), ack->paused()});
+          owner_.acks_.push_back({ack->request_id(), ack->action(), ack->sim_time(), ack->paused(), ack->speed()});
           if (owner_.acks_.size() > 64) owner_.acks_.pop_front();
+          ++owner_.stats_.control_acks;
         }
         owner_.changed_.notify_all();
         return true;
@@ -274,6 +275,7 @@ class StreamClient::Connection {
         {
           const std::lock_guard lock(owner_.mutex_);
           owner_.server_error_ = e;
+          if (e.code == wire::ErrorCode::ControlRefused) ++owner_.stats_.control_refusals;
         }
         owner_.changed_.notify_all();
         if (e.code == wire::ErrorCode::Unauthorized || e.code == wire::ErrorCode::VersionMismatch ||
@@ -413,14 +415,22 @@ ClientStats StreamClient::stats() const {
   return s;
 }
 
-std::uint32_t StreamClient::send_control(wire::ControlAction action, double seek_time) {
+std::uint32_t StreamClient::send_control(wire::ControlAction action, double value) {
   std::uint32_t id = 0;
   {
     const std::lock_guard lock(mutex_);
     id = next_request_id_++;
   }
-  if (connection_) connection_->send(encode_control(action, seek_time, id));
+  const double seek_time = action == wire::ControlAction::Seek ? value : 0;
+  const double speed = action == wire::ControlAction::SetSpeed ? value : 0;
+  if (connection_) connection_->send(encode_control(action, seek_time, id, speed));
   return id;
+}
+
+std::optional<ControlAckData> StreamClient::last_control_ack() const {
+  const std::lock_guard lock(mutex_);
+  if (acks_.empty()) return std::nullopt;
+  return acks_.back();
 }
 
 std::optional<ControlAckData> StreamClient::wait_for_control_ack(

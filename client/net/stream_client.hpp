@@ -61,13 +61,7 @@ struct ClientOptions {
   transport::TlsClientConfig tls;
 };
 
-/// A control request's acknowledgement as plain data.
-struct ControlAckData {
-  std::uint32_t request_id = 0;
-  wire::ControlAction action = wire::ControlAction::Pause;
-  double sim_time = 0;
-  bool paused = false;
-};
+using fluidcast::ControlAckData;
 
 /// An Error message the server sent.
 struct ServerError {
@@ -93,6 +87,9 @@ struct ClientStats {
   /// Frames the server marked with solver repairs (speed cuts, NaN, wall clamps, unconverged
   /// solves; the first is logged as a warning).
   std::uint64_t frames_with_repairs = 0;
+  /// ControlAcks received, and Errors refusing a control (ControlRefused).
+  std::uint64_t control_acks = 0;
+  std::uint64_t control_refusals = 0;
 };
 
 /// One stream from one server. All methods are thread-safe.
@@ -122,8 +119,11 @@ class StreamClient {
   using FrameTap = std::function<void(const ReceivedFrame&, const SceneInfoData&)>;
   void set_frame_tap(FrameTap tap);
   [[nodiscard]] ClientStats stats() const;
-  /// Sends a Control message (when streaming); returns its request id.
-  std::uint32_t send_control(wire::ControlAction action, double seek_time = 0);
+  /// Sends a Control message (when streaming); returns its request id. `value`: the target
+  /// time of a Seek, the factor of a SetSpeed (ignored by the other actions).
+  std::uint32_t send_control(wire::ControlAction action, double value = 0);
+  /// The newest ControlAck received, if any.
+  [[nodiscard]] std::optional<ControlAckData> last_control_ack() const;
   /// Waits for the ControlAck of `request_id`.
   [[nodiscard]] std::optional<ControlAckData> wait_for_control_ack(
       std::uint32_t request_id, std::chrono::milliseconds timeout) const;

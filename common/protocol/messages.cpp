@@ -164,16 +164,16 @@ SharedBuffer encode_frame(const FrameHeader& header, std::span<const wire::Parti
 }
 
 SharedBuffer encode_control(wire::ControlAction action, double seek_time,
-                            std::uint32_t request_id) {
+                            std::uint32_t request_id, double speed) {
   FlatBufferBuilder fbb(128);
-  const auto control = wire::CreateControl(fbb, action, seek_time, request_id);
+  const auto control = wire::CreateControl(fbb, action, seek_time, request_id, speed);
   return finish(fbb, wire::Payload::Control, control.Union());
 }
 
 SharedBuffer encode_control_ack(std::uint32_t request_id, wire::ControlAction action,
-                                double sim_time, bool paused) {
+                                double sim_time, bool paused, double speed) {
   FlatBufferBuilder fbb(128);
-  const auto ack = wire::CreateControlAck(fbb, request_id, action, sim_time, paused);
+  const auto ack = wire::CreateControlAck(fbb, request_id, action, sim_time, paused, speed);
   return finish(fbb, wire::Payload::ControlAck, ack.Union());
 }
 

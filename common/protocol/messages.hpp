@@ -57,6 +57,18 @@ struct SceneInfoData {
   friend bool operator==(const SceneInfoData&, const SceneInfoData&) = default;
 };
 
+/// A ControlAck as plain data: the producer's answer to a control request (request_id 0: a
+/// change no request asked for, such as a local replay pausing at its end).
+struct ControlAckData {
+  std::uint32_t request_id = 0;
+  wire::ControlAction action = wire::ControlAction::Pause;
+  /// Simulated time after the action.
+  double sim_time = 0;
+  bool paused = false;
+  /// Pacing speed after the action.
+  double speed = 1;
+};
+
 /// Particle positions as the solver holds them (structure of arrays), borrowed for encoding.
 struct ParticleView {
   std::span<const float> x, y, z;
@@ -106,9 +118,9 @@ struct FrameHeader {
                                         const FrameEncoding& encoding = {},
                                         std::span<const float> speed = {});
 [[nodiscard]] SharedBuffer encode_control(wire::ControlAction action, double seek_time = 0,
-                                          std::uint32_t request_id = 0);
+                                          std::uint32_t request_id = 0, double speed = 0);
 [[nodiscard]] SharedBuffer encode_control_ack(std::uint32_t request_id, wire::ControlAction action,
-                                              double sim_time, bool paused);
+                                              double sim_time, bool paused, double speed = 1);
 [[nodiscard]] SharedBuffer encode_error(wire::ErrorCode code, std::string_view message);
 [[nodiscard]] SharedBuffer encode_bye(std::string_view reason);
 

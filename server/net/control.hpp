@@ -1,5 +1,5 @@
 #pragma once
-/// Control requests from clients (pause, resume, step, reset, seek) and their results, passed
+/// Control requests from clients (pause, resume, step, reset, seek, speed) and their results, passed
 /// from a session to whatever drives the frame source (the FrameLoop).
 
 #include <cstdint>
@@ -15,6 +15,8 @@ struct ControlRequest {
   wire::ControlAction action = wire::ControlAction::Pause;
   double seek_time = 0;
   std::uint32_t request_id = 0;
+  /// SetSpeed's factor.
+  double speed = 0;
 };
 
 /// What became of a ControlRequest once it was applied on the simulation thread.
@@ -25,6 +27,8 @@ struct ControlResult {
   /// Simulated time after the action.
   double sim_time = 0;
   bool paused = false;
+  /// Pacing speed after the action.
+  double speed = 1;
 };
 
 /// Called with each result, possibly on another thread.

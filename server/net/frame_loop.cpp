@@ -1,5 +1,6 @@
 #include "net/frame_loop.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -14,7 +15,8 @@ FrameLoop::FrameLoop(FrameSource& source, Broadcaster& broadcaster, FrameLoopOpt
       broadcaster_(broadcaster),
       options_(options),
       frame_interval_(1.0 / std::max(1e-3, static_cast<double>(source.scene_info().frame_rate))),
-      paused_(options.start_paused) {
+      paused_(options.start_paused),
+      speed_(options.speed > 0 ? options.speed : 1.0) {
   counters_.paused = paused_;
 }
 
@@ -99,6 +101,15 @@ void FrameLoop::apply(const ControlRequest& request, const ControlDone& done) {
         result.error = "this frame source cannot seek";
       }
       break;
+    case wire::ControlAction::SetSpeed:
+      // NaN fails both comparisons and is refused with the rest.
+      if (!(request.speed >= kMinSpeed && request.speed <= kMaxSpeed)) {
+        result.accepted = false;
+        result.error = fmt::format("speed {} is outside {} to {}", request.speed, kMinSpeed, kMaxSpeed);
+      } else {
+        speed_ = request.speed;
+      }
+      break;
     default:
       result.accepted = false;
       result.error = "unknown control action";
@@ -106,6 +117,7 @@ void FrameLoop::apply(const ControlRequest& request, const ControlDone& done) {
   }
   result.sim_time = source_.sim_time();
   result.paused = paused_;
+  result.speed = speed_;
   {
     const std::lock_guard lock(mutex_);
     counters_.paused = paused_;
@@ -124,8 +136,10 @@ void FrameLoop::run() {
   } catch (const std::exception& e) {
     spdlog::warn("the initial frame could not be encoded: {}", e.what());
   }
-  const auto interval = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(frame_interval_ / (options_.speed > 0 ? options_.speed : 1.0)));
+  const auto interval_at = [this] {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(frame_interval_ / speed_));
+  };
+  auto interval = interval_at();
   auto deadline = Clock::now();
   for (;;) {
     std::deque<std::pair<ControlRequest, ControlDone>> commands;
@@ -145,8 +159,15 @@ void FrameLoop::run() {
     }
     if (!commands.empty()) {
       const bool was_paused = paused_;
+      const double was_speed = speed_;
       for (const auto& [request, done] : commands) apply(request, done);
       if (was_paused && !paused_) deadline = Clock::now();
+      if (speed_ != was_speed) {
+        // The next frame comes one new interval after the last one, not after the old one.
+        const auto next = interval_at();
+        deadline += next - interval;
+        interval = next;
+      }
       continue;
     }
     if (paused_ || (options_.pacing == Pacing::realtime && Clock::now() < deadline)) continue;

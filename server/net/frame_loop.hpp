@@ -54,6 +54,10 @@ struct FrameLoopCounters {
 /// Drives one FrameSource on its own thread.
 class FrameLoop {
  public:
+  /// The pacing speeds a SetSpeed control may ask for.
+  static constexpr double kMinSpeed = 0.01;
+  static constexpr double kMaxSpeed = 64;
+
   FrameLoop(FrameSource& source, Broadcaster& broadcaster, FrameLoopOptions options);
   ~FrameLoop();
   FrameLoop(const FrameLoop&) = delete;
@@ -89,6 +93,8 @@ class FrameLoop {
   std::deque<std::pair<ControlRequest, ControlDone>> commands_;
   bool stop_requested_ = false;
   bool paused_ = false;
+  /// Wall-clock pacing speed (options.speed, then SetSpeed controls).
+  double speed_ = 1.0;
   FrameLoopCounters counters_;
   std::uint64_t next_sequence_ = 1;
   std::function<void()> on_finished_;

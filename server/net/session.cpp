@@ -237,7 +237,7 @@ void Session::handle_hello(const wire::Hello& wire_hello) {
 }
 
 void Session::handle_control(const wire::Control& control) {
-  const ControlRequest request{control.action(), control.seek_time(), control.request_id()};
+  const ControlRequest request{control.action(), control.seek_time(), control.request_id(), control.speed()};
   if (!control_) {
     send_reply(encode_error(wire::ErrorCode::ControlRefused,
                             "control is not allowed on this server (start it with --allow-control)"));
@@ -250,7 +250,7 @@ void Session::handle_control(const wire::Control& control) {
       if (self->phase_ != Phase::streaming) return;
       if (result.accepted)
         self->send_reply(encode_control_ack(request.request_id, request.action, result.sim_time,
-                                            result.paused));
+                                            result.paused, result.speed));
       else
         self->send_reply(encode_error(wire::ErrorCode::ControlRefused, result.error));
     });

@@ -57,6 +57,47 @@ TEST(Control, PauseFreezesStepAdvancesOneFrameResumeContinues) {
   EXPECT_EQ(client.state(), ClientState::streaming);
 }
 
+// SetSpeed paces frames at a multiple of the scene's rate; the ControlAck carries the speed in
+// force; a speed outside the accepted range is refused and changes nothing.
+TEST(Control, SetSpeedSlowsThePacingAndOutOfRangeSpeedsAreRefused) {
+  LoopbackOptions options;
+  options.allow_control = true;
+  LoopbackServer server(options);
+  client::ClientOptions o;
+  o.port = server.port();
+  StreamClient client(o);
+  client.start();
+  ASSERT_TRUE(client.wait_for_state(ClientState::streaming, 5s));
+  const auto advance_over = [&](std::chrono::milliseconds wall) {
+    const double from = newest_sim_time(client, 50ms);
+    return newest_sim_time(client, wall, from) - from;
+  };
+  // At speed 1 the scene's 100 frames/s: well over a quarter of the wall time.
+  EXPECT_GT(advance_over(600ms), 0.25 * 0.6 + 0.03);
+
+  const auto slow = client.wait_for_control_ack(client.send_control(wire::ControlAction::SetSpeed, 0.25), 3s);
+  ASSERT_TRUE(slow.has_value());
+  EXPECT_DOUBLE_EQ(slow->speed, 0.25);
+  EXPECT_FALSE(slow->paused);
+  // A quarter of real time at most (a loaded machine only makes it slower), and still running.
+  const double slowed = advance_over(600ms);
+  EXPECT_LE(slowed, 0.25 * 0.65 + 0.02);
+  EXPECT_GT(slowed, 0.0);
+
+  const auto too_fast = client.send_control(wire::ControlAction::SetSpeed, 1000);
+  EXPECT_FALSE(client.wait_for_control_ack(too_fast, 500ms).has_value());
+  ASSERT_TRUE(client.last_server_error().has_value());
+  EXPECT_EQ(client.last_server_error()->code, wire::ErrorCode::ControlRefused);
+  EXPECT_NE(client.last_server_error()->message.find("speed 1000"), std::string::npos)
+      << client.last_server_error()->message;
+  EXPECT_EQ(client.stats().control_refusals, 1u);
+  EXPECT_EQ(client.stats().control_acks, 1u);
+  const auto pause = client.wait_for_control_ack(client.send_control(wire::ControlAction::Pause), 3s);
+  ASSERT_TRUE(pause.has_value());
+  EXPECT_DOUBLE_EQ(pause->speed, 0.25) << "the refused speed must not have been applied";
+  EXPECT_EQ(client.state(), ClientState::streaming);
+}
+
 TEST(Control, RefusedWithoutAllowControlAndTheConnectionStays) {
   LoopbackServer server;
   client::ClientOptions o;
