@@ -40,7 +40,7 @@ std::unique_ptr<render::FrameSource> open_input(const FrameSourceOptions& option
   }
   if (!options.replay.empty()) {
     try {
-      return std::make_unique<ReplayFrameSource>(options.replay);
+      return std::make_unique<ReplayFrameSource>(options.replay, options.paced_replay);
     } catch (const std::exception& e) {
       error = e.what();
       return nullptr;

@@ -23,6 +23,9 @@ struct FrameSourceOptions {
   bool synthetic_q16 = false;
   /// Render a recording file instead (no server).
   std::string replay;
+  /// --replay at the recording's pace, with pause, step, seek and speed (the viewer), instead of
+  /// every frame as fast as they are asked for (the headless client).
+  bool paced_replay = false;
   /// Record every received frame to this MCAP file (a tap on the stream).
   std::string record;
   /// Stream client: the name sent in Hello, whether to reconnect, whether alive() ends once the

@@ -10,11 +10,13 @@
 #include <cstdio>
 #include <thread>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
@@ -25,6 +27,8 @@
 #include "render/metaball_renderer.hpp"
 #include "render/offscreen_target.hpp"
 #include "render/png_writer.hpp"
+#include "ui/overlay.hpp"
+#include "ui/viewer_model.hpp"
 
 namespace {
 
@@ -109,7 +113,11 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", frame_timeout, "Give up when no frame arrives for this many seconds")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--video", video, "Also encode the PNGs into this MP4 (needs ffmpeg and --png-dir)");
-  app.add_option("--stats-json", stats_json, "Per-frame stats as JSON lines");
+  app.add_option("--stats-json", stats_json, "Per-frame stats as JSON lines (with --overlay, its panels' rectangles too)");
+  bool with_overlay = false;
+  app.add_flag("--overlay", with_overlay,
+               "Draw the viewer's status panel (and a replay's timeline) into the PNGs and the video; without it they "
+               "show the fluid alone");
   app.add_option("--mesh-out", mesh_out, "Directory for the emitted triangles as mesh_NNNNNN.ply");
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
@@ -165,6 +173,21 @@ int main(int argc, char** argv) {
     spdlog::error("GL: the off-screen framebuffer ({}x{}) is incomplete", width, height);
     return 3;
   }
+  std::unique_ptr<fluidcast::ui::Overlay> overlay;
+  std::optional<fluidcast::ui::ViewerModel> model;
+  const auto started = std::chrono::steady_clock::now();
+  const auto seconds_now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  if (with_overlay) {
+    overlay = fluidcast::ui::Overlay::create(nullptr, error);
+    if (!overlay) {
+      spdlog::error("--overlay: {}", error);
+      return 3;
+    }
+    // The headless client only shows; it sends no control.
+    model.emplace([](fluidcast::wire::ControlAction, double) -> std::uint32_t { return 0; }, seconds_now());
+    model->set_renderer_name(context->renderer_name());
+    model->set_interactive(false);
+  }
   fluidcast::render::OrbitCamera camera;
   bool have_scene = false;
   fluidcast::SceneInfoData scene;
@@ -200,10 +223,27 @@ int main(int argc, char** argv) {
       have_scene = true;
     }
     renderer->update(*input->frame);
-    camera.advance(1.0 / static_cast<double>(scene.frame_rate > 0 ? scene.frame_rate : 30.0f));
+    const double frame_step = 1.0 / static_cast<double>(scene.frame_rate > 0 ? scene.frame_rate : 30.0f);
+    camera.advance(frame_step);
     target.bind();
     renderer->draw(camera, width, height);
     const auto& stats = renderer->stats();
+    std::string overlay_json;
+    if (overlay) {
+      const double now = seconds_now();
+      model->on_scene(scene);
+      model->on_report(source->report(), now);
+      model->on_frame(input->frame->sim_time(), input->frame->sequence(), stats.particles, now);
+      overlay->draw(*model, width, height, now, frame_step);
+      model->on_draw(stats.triangles, now);
+      // Where the overlay is, so that a reader can tell its pixels from the render's.
+      overlay_json = ",\"overlay\":[";
+      for (std::size_t i = 0; i < overlay->rects().size(); ++i) {
+        const auto& r = overlay->rects()[i];
+        overlay_json += fmt::format("{}[{},{},{},{}]", i == 0 ? "" : ",", r.x, r.y, r.width, r.height);
+      }
+      overlay_json += "]";
+    }
     if (!png_dir.empty() && rendered % every == 0) {
       const auto pixels = target.read_rgba();
       char name[64];
@@ -226,10 +266,10 @@ int main(int argc, char** argv) {
       std::fprintf(stats_file,
                    "{\"frame\":%d,\"sequence\":%llu,\"sim_time\":%.6f,\"particles\":%zu,\"active_cells\":%zu,\"triangles\":%zu,"
                    "\"drawn_triangles\":%zu,\"occlusion_culled\":%s,\"upload_ms\":%.3f,\"field_ms\":%.3f,\"cells_ms\":%.3f,"
-                   "\"marching_cubes_ms\":%.3f,\"draw_ms\":%.3f}\n",
+                   "\"marching_cubes_ms\":%.3f,\"draw_ms\":%.3f%s}\n",
                    rendered, static_cast<unsigned long long>(stats.sequence), input->frame->sim_time(), stats.particles, stats.active_cells,
                    stats.triangles, stats.drawn_triangles, stats.occlusion_culled ? "true" : "false", stats.upload_ms,
-                   stats.field_ms, stats.cells_ms, stats.marching_cubes_ms, stats.draw_ms);
+                   stats.field_ms, stats.cells_ms, stats.marching_cubes_ms, stats.draw_ms, overlay_json.c_str());
     }
     ++rendered;
   }

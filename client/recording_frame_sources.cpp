@@ -1,5 +1,7 @@
 #include "recording_frame_sources.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -8,26 +10,140 @@
 
 namespace fluidcast::client {
 
-ReplayFrameSource::ReplayFrameSource(const std::filesystem::path& path)
-    : name_(path.string()), reader_(path), scene_(reader_.scene_info()) {
+ReplayFrameSource::ReplayFrameSource(const std::filesystem::path& path, bool paced)
+    : name_(path.string()), reader_(path), scene_(reader_.scene_info()), paced_(paced) {
   scene_.source = wire::Source::Replay;
   scene_.start_time = reader_.start_time();
   scene_.end_time = reader_.end_time();
+  // Paced, this source answers control itself.
+  scene_.control_allowed = paced;
   for (const auto& warning : reader_.warnings()) spdlog::warn("{}: {}", name_, warning);
+  anchor(scene_.start_time);
+  if (reader_.frame_count() > 0) forced_ = 0;  // the first frame at once
 }
 
-std::optional<render::FrameInput> ReplayFrameSource::poll() {
-  if (next_ >= reader_.frame_count()) return std::nullopt;
-  mcap::RecordedFrame recorded = reader_.read_frame(next_++);
+render::FrameInput ReplayFrameSource::read(std::size_t index) {
+  mcap::RecordedFrame recorded = reader_.read_frame(index);
   render::FrameInput input;
   input.scene = scene_;
   input.frame = message_root(recorded.message->bytes())->payload_as_Frame();
   input.bytes = std::move(recorded.message);
+  next_ = index + 1;
+  ++delivered_;
+  shown_time_ = recorded.sim_time;
   return input;
 }
 
+double ReplayFrameSource::play_time(Clock::time_point now) const {
+  return anchor_time_ + speed_ * std::chrono::duration<double>(now - anchor_wall_).count();
+}
+
+void ReplayFrameSource::anchor(double sim_time) {
+  anchor_time_ = sim_time;
+  anchor_wall_ = Clock::now();
+}
+
+std::optional<render::FrameInput> ReplayFrameSource::poll() {
+  const std::size_t count = reader_.frame_count();
+  if (!paced_) {
+    if (next_ >= count) return std::nullopt;
+    return read(next_);
+  }
+  if (forced_) {
+    const std::size_t index = *forced_;
+    forced_.reset();
+    return read(index);
+  }
+  if (paused_ || next_ >= count) return std::nullopt;
+  // The newest frame due by now; frames the render loop was too slow for are skipped, as a
+  // server's latest-frame mailbox would.
+  const double now = play_time(Clock::now());
+  if (reader_.frame_time(next_) > now) return std::nullopt;
+  std::size_t index = next_;
+  while (index + 1 < count && reader_.frame_time(index + 1) <= now) ++index;
+  auto input = read(index);
+  if (next_ >= count) {
+    // The end: stay on the last frame, and say so as a Pause answer no request asked for (id 0).
+    paused_ = true;
+    anchor(shown_time_);
+    last_reply_ = render::ControlReply{0, wire::ControlAction::Pause, shown_time_, true, speed_};
+    ++replies_;
+  }
+  return input;
+}
+
+std::uint32_t ReplayFrameSource::control(wire::ControlAction action, double value) {
+  if (!paced_) return 0;
+  const std::uint32_t id = next_request_++;
+  const std::size_t count = reader_.frame_count();
+  bool accepted = true;
+  switch (action) {
+    case wire::ControlAction::Pause:
+      paused_ = true;
+      anchor(shown_time_);
+      break;
+    case wire::ControlAction::Resume:
+      if (next_ >= count && count > 0) forced_ = 0;  // resumed at the end: from the start
+      paused_ = false;
+      anchor(next_ >= count ? scene_.start_time : shown_time_);
+      break;
+    case wire::ControlAction::Step:
+      paused_ = true;
+      // After a seek its frame is the step; else the next one.
+      if (!forced_ && next_ < count) forced_ = next_;
+      break;
+    case wire::ControlAction::Reset:
+      if (count > 0) forced_ = 0;
+      anchor(scene_.start_time);
+      break;
+    case wire::ControlAction::Seek:
+      if (count > 0 && std::isfinite(value)) {
+        forced_ = reader_.seek(value);
+        anchor(reader_.frame_time(*forced_));
+      } else {
+        accepted = false;
+        last_refusal_ = "seek to a time that is not a number";
+      }
+      break;
+    case wire::ControlAction::SetSpeed:
+      if (value >= 0.01 && value <= 64) {
+        anchor(play_time(Clock::now()));
+        speed_ = value;
+      } else {
+        accepted = false;
+        last_refusal_ = fmt::format("speed {} is outside 0.01 to 64", value);
+      }
+      break;
+    default:
+      accepted = false;
+      last_refusal_ = "unknown control action";
+      break;
+  }
+  if (!accepted) {
+    ++refusals_;
+    return id;
+  }
+  // What the frame on screen will be once the next poll has run.
+  const double sim_time = forced_ ? reader_.frame_time(*forced_) : shown_time_;
+  last_reply_ = render::ControlReply{id, action, sim_time, paused_, speed_};
+  ++replies_;
+  return id;
+}
+
+render::SourceReport ReplayFrameSource::report() const {
+  render::SourceReport r;
+  r.status = status();
+  r.frames_received = delivered_;
+  r.control_replies = replies_;
+  r.last_reply = last_reply_;
+  r.control_refusals = refusals_;
+  r.last_refusal = last_refusal_;
+  return r;
+}
+
 std::string ReplayFrameSource::status() const {
-  return fmt::format("replaying {} (frame {} of {})", name_, next_, reader_.frame_count());
+  return fmt::format("replaying {} (frame {} of {})", std::filesystem::path(name_).filename().string(), next_,
+                     reader_.frame_count());
 }
 
 RecordingTap::RecordingTap(std::unique_ptr<render::FrameSource> inner, std::filesystem::path path,

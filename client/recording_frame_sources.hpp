@@ -2,6 +2,7 @@
 /// Recordings on the client side: render a recording straight from its file (no server), and
 /// tap any frame source to record exactly the frames the client received.
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -17,22 +18,49 @@ namespace fluidcast::client {
 
 class StreamFrameSource;
 
-/// Every frame of a recording, in order, as fast as the render loop asks (no pacing: an
-/// off-screen render of a recording should take as long as rendering takes).
+/// A recording straight from its file. Unpaced (the headless client): every frame in order, as
+/// fast as the render loop asks, since an off-screen render of a recording should take as long
+/// as rendering takes. Paced (the viewer): the frame due at the recording's own times (times a
+/// speed), with pause, resume, step, seek, reset and speed answered here as a replay server
+/// would answer them; at the end it pauses on the last frame.
 class ReplayFrameSource final : public render::FrameSource {
  public:
   /// Opens the recording; throws mcap::McapError naming the file when it is unusable.
-  explicit ReplayFrameSource(const std::filesystem::path& path);
+  explicit ReplayFrameSource(const std::filesystem::path& path, bool paced = false);
 
   [[nodiscard]] std::optional<render::FrameInput> poll() override;
-  [[nodiscard]] bool alive() const override { return next_ < reader_.frame_count(); }
+  [[nodiscard]] bool alive() const override { return paced_ || next_ < reader_.frame_count(); }
   [[nodiscard]] std::string status() const override;
+  [[nodiscard]] render::SourceReport report() const override;
+  std::uint32_t control(wire::ControlAction action, double value = 0) override;
 
  private:
+  using Clock = std::chrono::steady_clock;
+  /// The recording's time now (paced).
+  [[nodiscard]] double play_time(Clock::time_point now) const;
+  void anchor(double sim_time);
+  [[nodiscard]] render::FrameInput read(std::size_t index);
+
   std::string name_;
   mcap::RecordingReader reader_;
   SceneInfoData scene_;
   std::size_t next_ = 0;
+  std::uint64_t delivered_ = 0;
+
+  bool paced_ = false;
+  bool paused_ = false;
+  double speed_ = 1;
+  /// Paced: play_time = anchor_time_ + speed_ * (now - anchor_wall_).
+  double anchor_time_ = 0;
+  Clock::time_point anchor_wall_;
+  /// A frame to hand out on the next poll whatever the clock says (after a step or a seek).
+  std::optional<std::size_t> forced_;
+  double shown_time_ = 0;
+  std::uint32_t next_request_ = 1;
+  std::uint64_t replies_ = 0;
+  std::uint64_t refusals_ = 0;
+  std::optional<render::ControlReply> last_reply_;
+  std::string last_refusal_;
 };
 
 /// Passes frames through from another source and writes each one to a recording — the

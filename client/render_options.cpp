@@ -1,5 +1,8 @@
 #include "render_options.hpp"
 
+#include <algorithm>
+#include <iterator>
+
 #include "surface/field_function.hpp"
 
 namespace fluidcast::client {
@@ -34,6 +37,32 @@ void apply_render_options(const RenderOptions& options, render::RenderSettings& 
   (void)render::parse_field_pass(options.field_pass, settings.field_pass);
   (void)render::parse_occlusion_culling(options.occlusion_culling, settings.occlusion_culling);
   if (options.no_occlusion_culling) settings.occlusion_culling = render::OcclusionCulling::off;
+}
+
+namespace {
+constexpr render::MarchingCubesStage kStages[] = {render::MarchingCubesStage::geometry_shader,
+                                                  render::MarchingCubesStage::compute_shader,
+                                                  render::MarchingCubesStage::cpu};
+static_assert(std::size(kStages) == std::size(ui::kMarchingCubesStages));
+}  // namespace
+
+ui::RenderChoice render_choice(const render::RenderSettings& settings, render::MarchingCubesStage stage) {
+  ui::RenderChoice choice;
+  choice.iso_level = settings.iso_level;
+  choice.grid = settings.grid;
+  choice.field_pass = settings.field_pass == render::FieldPass::compute ? 1 : 0;
+  for (int i = 0; i < static_cast<int>(std::size(kStages)); ++i)
+    if (kStages[i] == stage) choice.marching_cubes = i;
+  choice.wireframe = settings.wireframe;
+  return choice;
+}
+
+void apply_render_choice(const ui::RenderChoice& choice, render::RenderSettings& settings) {
+  settings.iso_level = choice.iso_level;
+  settings.grid = choice.grid;
+  settings.field_pass = choice.field_pass == 1 ? render::FieldPass::compute : render::FieldPass::cpu;
+  settings.marching_cubes = kStages[std::clamp<std::size_t>(static_cast<std::size_t>(choice.marching_cubes), 0, std::size(kStages) - 1)];
+  settings.wireframe = choice.wireframe;
 }
 
 }  // namespace fluidcast::client

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "render/metaball_renderer.hpp"
+#include "ui/viewer_model.hpp"
 
 namespace fluidcast::client {
 
@@ -28,5 +29,11 @@ void add_render_options(CLI::App& app, RenderOptions& options, bool with_iso);
 
 /// Applies the options over the settings a scene gave (call after MetaballRenderer::set_scene).
 void apply_render_options(const RenderOptions& options, render::RenderSettings& settings);
+
+/// The overlay's render widgets as the renderer now stands (`stage`: the marching-cubes stage in
+/// use, automatic resolved).
+[[nodiscard]] ui::RenderChoice render_choice(const render::RenderSettings& settings, render::MarchingCubesStage stage);
+/// Applies what the widgets (or keys) chose.
+void apply_render_choice(const ui::RenderChoice& choice, render::RenderSettings& settings);
 
 }  // namespace fluidcast::client

@@ -63,11 +63,30 @@ bool StreamFrameSource::alive() const {
   return true;
 }
 
-bool StreamFrameSource::control(wire::ControlAction action, double seek_time) {
+std::uint32_t StreamFrameSource::control(wire::ControlAction action, double value) {
   const auto scene = client_.scene_info();
-  if (!scene || !scene->control_allowed || client_.state() != ClientState::streaming) return false;
-  (void)client_.send_control(action, seek_time);
-  return true;
+  if (!scene || !scene->control_allowed || client_.state() != ClientState::streaming) return 0;
+  return client_.send_control(action, value);
+}
+
+render::SourceReport StreamFrameSource::report() const {
+  render::SourceReport r;
+  r.status = status();
+  r.address = endpoint_;
+  r.connected = client_.state() == ClientState::streaming;
+  const ClientStats stats = client_.stats();
+  r.frames_received = stats.frames_received;
+  r.frames_dropped = stats.sequence_gaps;
+  r.frames_with_repairs = stats.frames_with_repairs;
+  r.latency_ms = stats.latency_last_ms;
+  r.control_replies = stats.control_acks;
+  r.control_refusals = stats.control_refusals;
+  if (const auto ack = client_.last_control_ack())
+    r.last_reply = *ack;
+  if (r.control_refusals > 0)
+    if (const auto error = client_.last_server_error(); error && error->code == wire::ErrorCode::ControlRefused)
+      r.last_refusal = error->message;
+  return r;
 }
 
 std::string StreamFrameSource::status() const {

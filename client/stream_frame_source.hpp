@@ -23,8 +23,9 @@ class StreamFrameSource final : public render::FrameSource {
   [[nodiscard]] std::optional<render::FrameInput> poll() override;
   [[nodiscard]] bool alive() const override;
   [[nodiscard]] std::string status() const override;
+  [[nodiscard]] render::SourceReport report() const override;
   /// Sends a Control message when the server said it allows control.
-  bool control(wire::ControlAction action, double seek_time = 0) override;
+  std::uint32_t control(wire::ControlAction action, double value = 0) override;
 
   [[nodiscard]] StreamClient& client() { return client_; }
 

@@ -1,6 +1,6 @@
 // fluidcast-viewer: a window with the live metaball surface of a fluidcast stream (or of
-// synthetic frames). Keys: space pause, +/- iso level, [ ] grid, W wireframe, O orbit, R reset
-// camera, S screenshot, H help, Esc quit. Mouse: drag to orbit, scroll to zoom.
+// synthetic frames), with an on-screen status panel, controls, a timeline for replays and a help
+// panel (ui::Overlay over a ui::ViewerModel). Keys: ui::kKeys (H shows them).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -19,13 +19,17 @@
 #include "platform/glfw_window.hpp"
 #include "render/metaball_renderer.hpp"
 #include "render/png_writer.hpp"
+#include "ui/overlay.hpp"
+#include "ui/viewer_model.hpp"
 
 namespace {
 
-constexpr const char* kHelp =
-    "keys: space pause | +/- iso level | [ ] grid | F field pass (cpu/compute) | M marching cubes (geometry shader/compute "
-    "shader/cpu) | W wireframe | O orbit | R reset camera | "
-    "S screenshot | left/right seek (replays) | H help | Esc quit; mouse: drag orbit, scroll zoom";
+// "space: pause / resume ... | H: this help", for the log.
+std::string key_help() {
+  std::string line;
+  for (const auto& [key, what] : fluidcast::ui::kKeys) line += fmt::format("{}{}: {}", line.empty() ? "" : " | ", key, what);
+  return line;
+}
 
 bool save_screenshot(const std::string& path, int width, int height) {
   std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
@@ -49,14 +53,6 @@ bool save_screenshot(const std::string& path, int width, int height) {
 
 }  // namespace
 
-// " | replay 2.3 / 10.0 s (23 %)" for replays, "" otherwise: where the recording stands.
-static std::string replay_progress(const fluidcast::SceneInfoData& scene, double sim_time) {
-  if (scene.source != fluidcast::wire::Source::Replay || !(scene.end_time > scene.start_time)) return "";
-  const double fraction = (sim_time - scene.start_time) / (scene.end_time - scene.start_time);
-  return fmt::format(" | replay {:.1f} / {:.1f} s ({:.0f} %) | arrows seek", sim_time, scene.end_time,
-                     100.0 * std::clamp(fraction, 0.0, 1.0));
-}
-
 int main(int argc, char** argv) {
   CLI::App app{"fluidcast-viewer: draws a fluidcast stream (or synthetic frames) as metaballs "
                "(marching cubes in a geometry or compute shader) in a window."};
@@ -75,11 +71,15 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", screenshot, "PNG written with --frames at exit, and by the S key");
   app.add_option("--width", width, "Window width")->check(CLI::Range(64, 8192));
   app.add_option("--height", height, "Window height")->check(CLI::Range(64, 8192));
+  bool no_overlay = false, start_hidden = false;
+  app.add_flag("--no-overlay", no_overlay, "No on-screen status and controls (the title bar still shows the status)");
+  app.add_flag("--hide-overlay", start_hidden, "Start with the overlay hidden (U shows it)");
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
 
   std::string error;
   source_options.client_name = "fluidcast-viewer";
+  source_options.paced_replay = true;  // a recording plays at its own pace, with the timeline
   auto source = fluidcast::client::open_frame_source(source_options, error);
   if (!source) {
     spdlog::error("{}", error);
@@ -91,122 +91,125 @@ int main(int argc, char** argv) {
     return 3;
   }
   if (spdlog::get_level() <= spdlog::level::debug) fluidcast::gl::enable_debug_output();
-  spdlog::info("renderer {}; {}", window->renderer_name(), kHelp);
+  spdlog::info("renderer {}; keys: {}", window->renderer_name(), key_help());
   auto renderer = fluidcast::render::MetaballRenderer::create(error);
   if (!renderer) {
     spdlog::error("{}", error);
     return 3;
   }
+  std::unique_ptr<fluidcast::ui::Overlay> overlay;
+  if (!no_overlay) {
+    overlay = fluidcast::ui::Overlay::create(window->native_handle(), error);
+    if (!overlay) spdlog::warn("{}; the viewer runs without its overlay", error);
+  }
+  using clock = std::chrono::steady_clock;
+  const auto started = clock::now();
+  const auto seconds_now = [&] { return std::chrono::duration<double>(clock::now() - started).count(); };
+  fluidcast::ui::ViewerModel model(
+      [&](fluidcast::wire::ControlAction action, double value) { return source->control(action, value); },
+      seconds_now());
+  model.set_renderer_name(window->renderer_name());
+  if (start_hidden) model.toggle_overlay();
   fluidcast::render::OrbitCamera camera;
-  fluidcast::SceneInfoData scene;
-  bool have_scene = false;
-  bool paused = false;
-  bool server_paused = false;
-  double sim_time = 0;
   bool take_screenshot = false;
-  bool refresh = false;
   int screenshot_count = 0;
 
   fluidcast::platform::WindowCallbacks callbacks;
   callbacks.on_key = [&](int key, int /*mods*/) {
-    auto& settings = renderer->settings();
+    if (overlay && overlay->wants_keyboard()) return;
+    auto& r = model.render_choice();
     switch (key) {
       case GLFW_KEY_ESCAPE: window->request_close(); break;
-      case GLFW_KEY_SPACE:
-        paused = !paused;
-        // With a server that allows control the simulation (or replay) pauses for everyone;
-        // otherwise only this window stops taking frames.
-        server_paused = source->control(paused ? fluidcast::wire::ControlAction::Pause
-                                               : fluidcast::wire::ControlAction::Resume) && paused;
-        break;
+      // With a server that allows control the simulation (or replay) pauses for everyone;
+      // otherwise only this window stops taking frames.
+      case GLFW_KEY_SPACE: model.toggle_pause(); break;
+      case GLFW_KEY_N: model.step(); break;
       case GLFW_KEY_LEFT:
       case GLFW_KEY_RIGHT:
-        // Replays: seek a second back or forward (the server must allow control).
-        if (scene.source == fluidcast::wire::Source::Replay) {
-          const double step = key == GLFW_KEY_LEFT ? -1.0 : 1.0;
-          const double target = std::clamp(sim_time + step, scene.start_time, scene.end_time);
-          if (!source->control(fluidcast::wire::ControlAction::Seek, target))
-            spdlog::warn("seeking needs a server started with --allow-control");
-          else if (paused || server_paused)
-            (void)source->control(fluidcast::wire::ControlAction::Step);
-        }
+        if (!model.is_replay()) break;
+        if (!model.timeline_enabled()) spdlog::warn("seeking needs a server started with --allow-control");
+        model.seek_by(key == GLFW_KEY_LEFT ? -1.0 : 1.0);
         break;
       case GLFW_KEY_EQUAL:
-      case GLFW_KEY_KP_ADD: settings.iso_level *= 1.1f; refresh = true; break;
+      case GLFW_KEY_KP_ADD: r.iso_level *= 1.1f; break;
       case GLFW_KEY_MINUS:
-      case GLFW_KEY_KP_SUBTRACT: settings.iso_level /= 1.1f; refresh = true; break;
-      case GLFW_KEY_LEFT_BRACKET: settings.grid = std::max(8, settings.grid - 8); refresh = true; break;
-      case GLFW_KEY_RIGHT_BRACKET: settings.grid = std::min(512, settings.grid + 8); refresh = true; break;
-      case GLFW_KEY_F:
-        settings.field_pass = settings.field_pass == fluidcast::render::FieldPass::cpu ? fluidcast::render::FieldPass::compute
-                                                                                       : fluidcast::render::FieldPass::cpu;
-        spdlog::info("field pass: {}", fluidcast::render::field_pass_name(settings.field_pass));
-        refresh = true;
-        break;
-      case GLFW_KEY_M: {  // geometry -> compute -> cpu -> geometry
-        using fluidcast::render::MarchingCubesStage;
-        const MarchingCubesStage now = renderer->marching_cubes_stage();
-        settings.marching_cubes = now == MarchingCubesStage::geometry_shader  ? MarchingCubesStage::compute_shader
-                                  : now == MarchingCubesStage::compute_shader ? MarchingCubesStage::cpu
-                                                                              : MarchingCubesStage::geometry_shader;
-        spdlog::info("marching cubes stage: {}{}", fluidcast::render::marching_cubes_stage_name(settings.marching_cubes),
-                     settings.marching_cubes != MarchingCubesStage::geometry_shader &&
-                             settings.field_pass == fluidcast::render::FieldPass::compute
-                         ? " (the geometry shader runs while the field pass is compute)"
-                         : "");
-        refresh = true;
-        break;
-      }
-      case GLFW_KEY_W: settings.wireframe = !settings.wireframe; break;
+      case GLFW_KEY_KP_SUBTRACT: r.iso_level /= 1.1f; break;
+      case GLFW_KEY_LEFT_BRACKET: r.grid = std::max(fluidcast::ui::kMinGrid, r.grid - 8); break;
+      case GLFW_KEY_RIGHT_BRACKET: r.grid = std::min(fluidcast::ui::kMaxGrid, r.grid + 8); break;
+      case GLFW_KEY_F: r.field_pass = 1 - r.field_pass; break;
+      case GLFW_KEY_M: r.marching_cubes = (r.marching_cubes + 1) % 3; break;  // geometry -> compute -> cpu
+      case GLFW_KEY_W: r.wireframe = !r.wireframe; break;
       case GLFW_KEY_O: camera.orbiting = !camera.orbiting; break;
       case GLFW_KEY_R: camera.reset(); break;
       case GLFW_KEY_S: take_screenshot = true; break;
-      case GLFW_KEY_H: spdlog::info("{}", kHelp); break;
+      case GLFW_KEY_U: model.toggle_overlay(); break;
+      case GLFW_KEY_H:
+        model.toggle_help();
+        if (!overlay) spdlog::info("{}", key_help());
+        break;
       default: break;
     }
   };
-  callbacks.on_drag = [&](double dx, double dy) { camera.drag(dx, dy); };
-  callbacks.on_scroll = [&](double steps) { camera.zoom(steps); };
+  // Mouse over a panel works the panel, not the camera.
+  callbacks.on_drag = [&](double dx, double dy) {
+    if (!overlay || !overlay->wants_mouse()) camera.drag(dx, dy);
+  };
+  callbacks.on_scroll = [&](double steps) {
+    if (!overlay || !overlay->wants_mouse()) camera.zoom(steps);
+  };
   window->set_callbacks(callbacks);
 
-  using clock = std::chrono::steady_clock;
   auto last = clock::now();
   auto title_time = last;
-  const auto started = last;
-  int rendered = 0, received = 0, frames_since_title = 0;
-  std::int64_t latency_ns = 0;
+  int rendered = 0, received = 0;
+  double last_report = -1;
   while (!window->should_close()) {
     window->poll_events();
+    const double now_s = seconds_now();
+    if (now_s - last_report >= 0.1) {
+      model.on_report(source->report(), now_s);
+      last_report = now_s;
+    }
     // While the server is paused for everyone, frames that come (a step, a seek) are shown.
-    if (!paused || server_paused) {
+    if (model.takes_frames()) {
       if (auto input = source->poll(); input && input->frame != nullptr) {
-        sim_time = input->frame->sim_time();
-        if (!have_scene || !(input->scene == scene)) {
-          scene = input->scene;
-          renderer->set_scene(scene);
+        if (!model.have_scene() || !(input->scene == model.scene())) {
+          renderer->set_scene(input->scene);
           fluidcast::client::apply_render_options(render_options, renderer->settings());
-          const auto& d = scene.domain;
+          model.set_render_choice(fluidcast::client::render_choice(renderer->settings(), renderer->marching_cubes_stage()));
+          const auto& d = input->scene.domain;
           camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
-          have_scene = true;
+          model.on_scene(input->scene);
         }
         renderer->update(*input->frame);
         ++received;
-        if (input->frame->send_time_ns() > 0) latency_ns = fluidcast::wall_clock_ns() - input->frame->send_time_ns();
+        model.on_frame(input->frame->sim_time(), input->frame->sequence(), fluidcast::particle_count(*input->frame), now_s);
       }
     }
-    if (refresh) {
+    if (fluidcast::ui::RenderChoice choice; model.take_render_change(choice)) {
+      const auto before = renderer->settings().marching_cubes;
+      fluidcast::client::apply_render_choice(choice, renderer->settings());
       renderer->refresh();
-      refresh = false;
+      if (renderer->settings().marching_cubes != before)
+        spdlog::info("marching cubes stage: {}{}",
+                     fluidcast::render::marching_cubes_stage_name(renderer->settings().marching_cubes),
+                     renderer->marching_cubes_stage() != renderer->settings().marching_cubes
+                         ? " (the geometry shader runs while the field pass is compute)"
+                         : "");
     }
     const auto now = clock::now();
-    camera.advance(std::chrono::duration<double>(now - last).count());
+    const double dt = std::chrono::duration<double>(now - last).count();
+    camera.advance(dt);
     last = now;
     int fb_width = 0, fb_height = 0;
     window->framebuffer_size(fb_width, fb_height);  // follows resizes
+    fb_width = std::max(1, fb_width);
+    fb_height = std::max(1, fb_height);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    renderer->draw(camera, std::max(1, fb_width), std::max(1, fb_height));
+    renderer->draw(camera, fb_width, fb_height);
+    if (overlay) overlay->draw(model, fb_width, fb_height, now_s, dt);
+    model.on_draw(renderer->stats().triangles, now_s);
     ++rendered;
-    ++frames_since_title;
     // --frames counts what came from the source: a slow server must not end the run (and write
     // the screenshot) on an empty box.
     const bool last_frame = frames > 0 && received >= frames;
@@ -218,21 +221,9 @@ int main(int argc, char** argv) {
       take_screenshot = false;
     }
     window->swap_buffers();
-    const double since_title = std::chrono::duration<double>(now - title_time).count();
-    if (since_title > 0.5) {
-      const auto& s = renderer->stats();
-      window->set_title(received == 0
-                            ? fmt::format("fluidcast | waiting for the first frame, {:.1f} s | {}",
-                                          std::chrono::duration<double>(now - started).count(), source->status())
-                            : fmt::format("fluidcast | {:.1f} fps | frame {} | latency {:.1f} ms | {} particles | {} "
-                                          "triangles | iso {:.3f} grid {} | {}{}",
-                                          frames_since_title / since_title, s.sequence,
-                                          static_cast<double>(latency_ns) * 1e-6, s.particles, s.triangles,
-                                          renderer->settings().iso_level, renderer->settings().grid, source->status(),
-                                          paused ? " | paused" : "") +
-                                  replay_progress(scene, sim_time));
+    if (std::chrono::duration<double>(now - title_time).count() > 0.5) {
+      window->set_title("fluidcast | " + model.summary(now_s));
       title_time = now;
-      frames_since_title = 0;
     }
     if (last_frame) break;
   }

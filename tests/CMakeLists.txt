@@ -22,7 +22,7 @@ function(fluidcast_test name)
 endfunction()
 
 add_subdirectory(support)
-foreach(part common sph net render mcap integration e2e)
+foreach(part common sph net render ui mcap integration e2e)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()

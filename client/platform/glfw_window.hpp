@@ -35,6 +35,8 @@ class GlfwWindow {
   /// Processes pending events (calls the callbacks).
   void poll_events();
   [[nodiscard]] const std::string& renderer_name() const { return renderer_name_; }
+  /// The GLFWwindow*, for libraries that need it (the ImGui overlay's input).
+  [[nodiscard]] void* native_handle() const { return window_; }
 
  private:
   GlfwWindow() = default;

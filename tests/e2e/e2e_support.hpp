@@ -39,4 +39,16 @@ struct Image {
 /// Reads a PNG (8-bit RGBA or RGB); empty image when it cannot.
 Image read_png(const std::string& path);
 
+/// The share of fluid pixels: the surface is shaded blue, clearly bluer than the dark background
+/// and the grey box outline.
+inline double fluid_fraction(const Image& image) {
+  std::size_t fluid = 0;
+  const std::size_t n = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int r = image.rgba[4 * i], g = image.rgba[4 * i + 1], b = image.rgba[4 * i + 2];
+    if (b > 90 && b > r + 40 && b > g + 10) ++fluid;
+  }
+  return static_cast<double>(fluid) / static_cast<double>(n);
+}
+
 }  // namespace fluidcast::testing

@@ -1,0 +1,5 @@
+# The viewer's UI model (what the overlay shows and does), driven without a window or GL.
+fluidcast_test(test_ui_model
+  SOURCES test_viewer_model.cpp
+  LIBS fluidcast::ui_model
+  LABELS unit)
