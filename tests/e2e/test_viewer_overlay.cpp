@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <thread>
 
 #include "e2e_support.hpp"
@@ -33,10 +32,15 @@ std::vector<Rect> overlay_rects(const std::string& line) {
   std::vector<Rect> rects;
   const auto at = line.find("\"overlay\":[");
   if (at == std::string::npos) return rects;
-  const std::string rest = line.substr(at);
-  const std::regex one(R"(\[(-?\d+),(-?\d+),(\d+),(\d+)\])");
-  for (std::sregex_iterator it(rest.begin(), rest.end(), one), end; it != end; ++it)
-    rects.push_back({std::stoi((*it)[1]), std::stoi((*it)[2]), std::stoi((*it)[3]), std::stoi((*it)[4])});
+  // (No std::regex: GCC 12 warns inside it at -O1 with the sanitizers, and warnings are errors.)
+  const char* p = line.c_str() + at + 11;
+  Rect r{};
+  int used = 0;
+  while (std::sscanf(p, "[%d,%d,%d,%d]%n", &r.x, &r.y, &r.w, &r.h, &used) == 4) {
+    rects.push_back(r);
+    p += used;
+    if (*p == ',') ++p;
+  }
   return rects;
 }
 
