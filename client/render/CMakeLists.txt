@@ -9,7 +9,7 @@ target_link_libraries(fluidcast_mesher PUBLIC fluidcast::surface PRIVATE fluidca
 # shader, Phong shading, camera, box outline; offscreen target and PNG output. No GLFW/EGL here.
 add_library(fluidcast_render STATIC
   camera.cpp compute_field.cpp metaball_texture.cpp metaball_renderer.cpp offscreen_target.cpp png_writer.cpp
-  synthetic_frame_source.cpp)
+  screen_space_renderer.cpp synthetic_frame_source.cpp)
 add_library(fluidcast::render ALIAS fluidcast_render)
 target_include_directories(fluidcast_render PUBLIC "${PROJECT_SOURCE_DIR}/client")
 target_link_libraries(fluidcast_render
@@ -18,7 +18,9 @@ target_link_libraries(fluidcast_render
 foreach(shader field_functions marching_cubes marching_cubes_emit marching_cubes.comp
                surface_accelerated.vert surface_accelerated.geom surface_compute.vert
                surface_seed.vert surface_seed.geom surface.frag box.vert box.frag
-               field_value.comp field_gradient.comp active_cells.comp active_cells_scan.comp)
+               field_value.comp field_gradient.comp active_cells.comp active_cells_scan.comp
+               screen_space_sphere.vert screen_space_ray screen_space_depth.frag screen_space_thickness.frag
+               screen_space_quad.vert screen_space_smooth.frag screen_space_composite.frag)
   string(REPLACE "." "_" _symbol "shader_${shader}")
   if(shader MATCHES "\\.")
     set(_file "${PROJECT_SOURCE_DIR}/shaders/${shader}")

@@ -6,8 +6,8 @@ fluidcast_test(test_mesher
 
 # GL tests: a real EGL context on whatever the machine has (Mesa llvmpipe in CI).
 fluidcast_test(test_render_gl
-  SOURCES test_renderer_gl.cpp test_headless_program.cpp
-  LIBS fluidcast::render fluidcast::platform fluidcast::surface PNG::PNG
+  SOURCES test_renderer_gl.cpp test_headless_program.cpp test_screen_space.cpp
+  LIBS fluidcast::render fluidcast::platform fluidcast::surface fluidcast::sph fluidcast::scene PNG::PNG
   LABELS gl)
 add_dependencies(test_render_gl fluidcast-headless)
 target_compile_definitions(test_render_gl PRIVATE FLUIDCAST_HEADLESS="$<TARGET_FILE:fluidcast-headless>")

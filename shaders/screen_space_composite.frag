@@ -1,0 +1,61 @@
+// Screen-space fluid, shading: the eye-space surface point from the smoothed depth, its normal
+// from the depth's differences (the smaller one on each axis, so silhouettes do not bend it),
+// Phong with the metaball pipeline's light and material, Beer-Lambert absorption of the
+// background by the thickness.
+uniform sampler2D depth_in;
+uniform sampler2D thickness_in;
+uniform mat4 projection;
+uniform mat4 inverse_view;
+uniform vec3 light_direction;  // world, unit, towards the light
+uniform vec3 material_colour;
+uniform float material_ambient;
+uniform float material_specular;
+uniform float material_shininess;
+uniform vec3 background;
+uniform float absorption;  // per metre of fluid
+uniform bool output_normals;  // write the eye-space normal instead (tests)
+out vec4 frag_colour;
+
+vec3 eye_point(ivec2 pixel, float z) {
+  vec3 dir = eye_ray(vec2(pixel) + 0.5);
+  return dir * (z / -dir.z);
+}
+
+void main() {
+  ivec2 here = ivec2(gl_FragCoord.xy);
+  float z = texelFetch(depth_in, here, 0).r;
+  if (z <= 0.0) discard;
+  ivec2 size = textureSize(depth_in, 0);
+  vec3 p = eye_point(here, z);
+  vec3 d[4];
+  float zs[4];
+  ivec2 offsets[4] = ivec2[4](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
+  for (int k = 0; k < 4; ++k) {
+    ivec2 at = here + offsets[k];
+    bool inside = all(greaterThanEqual(at, ivec2(0))) && all(lessThan(at, size));
+    zs[k] = inside ? texelFetch(depth_in, at, 0).r : 0.0;
+    d[k] = zs[k] > 0.0 ? eye_point(at, zs[k]) - p : vec3(0.0);
+  }
+  // Per axis the neighbour on the same surface: the one with fluid and the smaller jump.
+  vec3 dx = (zs[0] > 0.0 && (zs[1] <= 0.0 || abs(d[0].z) <= abs(d[1].z))) ? d[0] : -d[1];
+  vec3 dy = (zs[2] > 0.0 && (zs[3] <= 0.0 || abs(d[2].z) <= abs(d[3].z))) ? d[2] : -d[3];
+  vec3 n = cross(dx, dy);
+  n = dot(n, n) > 0.0 ? normalize(n) : vec3(0.0, 0.0, 1.0);
+  if (n.z < 0.0) n = -n;  // towards the eye
+  if (output_normals) {
+    frag_colour = vec4(n, 1.0);
+  } else {
+    vec3 world_n = normalize(mat3(inverse_view) * n);
+    vec3 world_v = normalize(mat3(inverse_view) * -normalize(p));
+    vec3 l = normalize(light_direction);
+    float diffuse = max(dot(world_n, l), 0.0);
+    vec3 r = reflect(-l, world_n);
+    float specular = diffuse > 0.0 ? pow(max(dot(r, world_v), 0.0), material_shininess) : 0.0;
+    vec3 lit = material_colour * (material_ambient + (1.0 - material_ambient) * diffuse);
+    float thickness = texelFetch(thickness_in, here, 0).r;
+    float opacity = 1.0 - exp(-absorption * thickness);
+    frag_colour = vec4(mix(background, lit, opacity) + vec3(material_specular * specular), 1.0);
+  }
+  vec4 clip = projection * vec4(p, 1.0);
+  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+}
