@@ -20,6 +20,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
+#include "frame_renderer.hpp"
 #include "frame_source_options.hpp"
 #include "render_options.hpp"
 #include "gl/debug_output.hpp"
@@ -133,6 +134,10 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (!mesh_out.empty() && render_options.surface_renderer() != fluidcast::client::SurfaceRenderer::metaballs) {
+    spdlog::error("--mesh-out {} needs --renderer metaballs (the screen-space renderer makes no triangles)", mesh_out);
+    return 2;
+  }
   std::string error;
   source_options.client_name = "fluidcast-headless";
   source_options.exit_when_gone = true;
@@ -163,8 +168,8 @@ int main(int argc, char** argv) {
   }
   if (spdlog::get_level() <= spdlog::level::debug) fluidcast::gl::enable_debug_output();
   spdlog::info("EGL {} platform, renderer {}", context->platform_name(), context->renderer_name());
-  auto renderer = MetaballRenderer::create(error);
-  if (!renderer) {
+  auto frame_renderer = fluidcast::client::FrameRenderer::create(render_options.surface_renderer(), error);
+  if (!frame_renderer) {
     spdlog::error("{}", error);
     return 3;
   }
@@ -216,18 +221,27 @@ int main(int argc, char** argv) {
     }
     if (!have_scene || !(input->scene == scene)) {
       scene = input->scene;
-      renderer->set_scene(scene);
-      fluidcast::client::apply_render_options(render_options, renderer->settings());
+      frame_renderer->set_scene(scene);
+      fluidcast::client::apply_render_options(render_options, *frame_renderer);
       const auto& d = scene.domain;
       camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
       have_scene = true;
     }
-    renderer->update(*input->frame);
+    frame_renderer->update(input->bytes, *input->frame);
     const double frame_step = 1.0 / static_cast<double>(scene.frame_rate > 0 ? scene.frame_rate : 30.0f);
     camera.advance(frame_step);
     target.bind();
-    renderer->draw(camera, width, height);
-    const auto& stats = renderer->stats();
+    frame_renderer->draw(camera, width, height);
+    const bool metaballs = frame_renderer->in_use() == fluidcast::client::SurfaceRenderer::metaballs;
+    // The screen-space renderer has no grid and no triangles: its rows say so with zeros.
+    fluidcast::render::FrameStats stats = metaballs ? frame_renderer->metaballs().stats() : fluidcast::render::FrameStats{};
+    if (!metaballs) {
+      const auto& ss = frame_renderer->screen_space().stats();
+      stats.sequence = ss.sequence;
+      stats.particles = ss.particles;
+      stats.upload_ms = ss.upload_ms;
+      stats.draw_ms = ss.draw_ms;
+    }
     std::string overlay_json;
     if (overlay) {
       const double now = seconds_now();
@@ -257,7 +271,7 @@ int main(int argc, char** argv) {
       char name[64];
       std::snprintf(name, sizeof name, "mesh_%06d.ply", rendered);
       const std::string path = (std::filesystem::path(mesh_out) / name).string();
-      if (!write_ply(path, renderer->capture_triangles())) {
+      if (!write_ply(path, frame_renderer->metaballs().capture_triangles())) {
         spdlog::error("{}: cannot write PLY", path);
         return 5;
       }
@@ -266,10 +280,11 @@ int main(int argc, char** argv) {
       std::fprintf(stats_file,
                    "{\"frame\":%d,\"sequence\":%llu,\"sim_time\":%.6f,\"particles\":%zu,\"active_cells\":%zu,\"triangles\":%zu,"
                    "\"drawn_triangles\":%zu,\"occlusion_culled\":%s,\"upload_ms\":%.3f,\"field_ms\":%.3f,\"cells_ms\":%.3f,"
-                   "\"marching_cubes_ms\":%.3f,\"draw_ms\":%.3f%s}\n",
+                   "\"marching_cubes_ms\":%.3f,\"draw_ms\":%.3f,\"renderer\":\"%s\"%s}\n",
                    rendered, static_cast<unsigned long long>(stats.sequence), input->frame->sim_time(), stats.particles, stats.active_cells,
                    stats.triangles, stats.drawn_triangles, stats.occlusion_culled ? "true" : "false", stats.upload_ms,
-                   stats.field_ms, stats.cells_ms, stats.marching_cubes_ms, stats.draw_ms, overlay_json.c_str());
+                   stats.field_ms, stats.cells_ms, stats.marching_cubes_ms, stats.draw_ms,
+                   fluidcast::client::surface_renderer_name(frame_renderer->in_use()), overlay_json.c_str());
     }
     ++rendered;
   }

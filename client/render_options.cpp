@@ -8,6 +8,14 @@
 namespace fluidcast::client {
 
 void add_render_options(CLI::App& app, RenderOptions& options, bool with_iso) {
+  app.add_option("--renderer", options.renderer,
+                 "metaballs (marching cubes over a grid), screen-space (particles as spheres, depth smoothed on "
+                 "screen: no grid, for large particle counts) or auto (screen-space from " +
+                     std::to_string(kAutoScreenSpaceParticles) + " particles on)")
+      ->check(CLI::IsMember({"metaballs", "screen-space", "auto"}))->capture_default_str();
+  app.add_option("--depth-filter", options.depth_filter,
+                 "The screen-space renderer's depth smoothing: narrow-range (Truong & Yuksel 2018), bilateral or none")
+      ->check(CLI::IsMember({"narrow-range", "bilateral", "none"}))->capture_default_str();
   app.add_option("--grid", options.grid, "Marching-cubes cells along the domain's longest side")->check(CLI::Range(2, 1024));
   app.add_option("--pipeline", options.pipeline, "accelerated or seed")->check(CLI::IsMember({"accelerated", "seed"}));
   app.add_option("--marching-cubes", options.marching_cubes,
@@ -39,6 +47,20 @@ void apply_render_options(const RenderOptions& options, render::RenderSettings& 
   if (options.no_occlusion_culling) settings.occlusion_culling = render::OcclusionCulling::off;
 }
 
+SurfaceRenderer RenderOptions::surface_renderer() const {
+  SurfaceRenderer out = SurfaceRenderer::metaballs;
+  (void)parse_surface_renderer(renderer, out);
+  return out;
+}
+
+void apply_render_options(const RenderOptions& options, FrameRenderer& renderer) {
+  apply_render_options(options, renderer.metaballs().settings());
+  auto& ss = renderer.screen_space().settings();
+  (void)render::parse_depth_filter(options.depth_filter, ss.filter);
+  ss.material = renderer.metaballs().settings().material;
+  ss.background = renderer.metaballs().settings().background;
+}
+
 namespace {
 constexpr render::MarchingCubesStage kStages[] = {render::MarchingCubesStage::geometry_shader,
                                                   render::MarchingCubesStage::compute_shader,
@@ -46,8 +68,11 @@ constexpr render::MarchingCubesStage kStages[] = {render::MarchingCubesStage::ge
 static_assert(std::size(kStages) == std::size(ui::kMarchingCubesStages));
 }  // namespace
 
-ui::RenderChoice render_choice(const render::RenderSettings& settings, render::MarchingCubesStage stage) {
+ui::RenderChoice render_choice(FrameRenderer& renderer) {
+  const render::RenderSettings& settings = renderer.metaballs().settings();
+  const render::MarchingCubesStage stage = renderer.metaballs().marching_cubes_stage();
   ui::RenderChoice choice;
+  choice.renderer = static_cast<int>(renderer.choice());
   choice.iso_level = settings.iso_level;
   choice.grid = settings.grid;
   choice.field_pass = settings.field_pass == render::FieldPass::compute ? 1 : 0;
@@ -57,12 +82,19 @@ ui::RenderChoice render_choice(const render::RenderSettings& settings, render::M
   return choice;
 }
 
-void apply_render_choice(const ui::RenderChoice& choice, render::RenderSettings& settings) {
+void apply_render_choice(const ui::RenderChoice& choice, FrameRenderer& renderer) {
+  render::RenderSettings& settings = renderer.metaballs().settings();
+  const render::RenderSettings before = settings;
   settings.iso_level = choice.iso_level;
   settings.grid = choice.grid;
   settings.field_pass = choice.field_pass == 1 ? render::FieldPass::compute : render::FieldPass::cpu;
   settings.marching_cubes = kStages[std::clamp<std::size_t>(static_cast<std::size_t>(choice.marching_cubes), 0, std::size(kStages) - 1)];
   settings.wireframe = choice.wireframe;
+  if (settings.iso_level != before.iso_level || settings.grid != before.grid || settings.field_pass != before.field_pass ||
+      settings.marching_cubes != before.marching_cubes)
+    renderer.metaballs().refresh();
+  static_assert(std::size(ui::kRenderers) == 3);
+  renderer.set_choice(static_cast<SurfaceRenderer>(std::clamp(choice.renderer, 0, 2)));
 }
 
 }  // namespace fluidcast::client

@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
+#include "frame_renderer.hpp"
 #include "frame_source_options.hpp"
 #include "render_options.hpp"
 #include "gl/debug_output.hpp"
@@ -92,7 +93,7 @@ int main(int argc, char** argv) {
   }
   if (spdlog::get_level() <= spdlog::level::debug) fluidcast::gl::enable_debug_output();
   spdlog::info("renderer {}; keys: {}", window->renderer_name(), key_help());
-  auto renderer = fluidcast::render::MetaballRenderer::create(error);
+  auto renderer = fluidcast::client::FrameRenderer::create(render_options.surface_renderer(), error);
   if (!renderer) {
     spdlog::error("{}", error);
     return 3;
@@ -137,6 +138,7 @@ int main(int argc, char** argv) {
       case GLFW_KEY_LEFT_BRACKET: r.grid = std::max(fluidcast::ui::kMinGrid, r.grid - 8); break;
       case GLFW_KEY_RIGHT_BRACKET: r.grid = std::min(fluidcast::ui::kMaxGrid, r.grid + 8); break;
       case GLFW_KEY_F: r.field_pass = 1 - r.field_pass; break;
+      case GLFW_KEY_V: r.renderer = (r.renderer + 1) % 3; break;  // metaballs -> screen-space -> auto
       case GLFW_KEY_M: r.marching_cubes = (r.marching_cubes + 1) % 3; break;  // geometry -> compute -> cpu
       case GLFW_KEY_W: r.wireframe = !r.wireframe; break;
       case GLFW_KEY_O: camera.orbiting = !camera.orbiting; break;
@@ -175,27 +177,30 @@ int main(int argc, char** argv) {
       if (auto input = source->poll(); input && input->frame != nullptr) {
         if (!model.have_scene() || !(input->scene == model.scene())) {
           renderer->set_scene(input->scene);
-          fluidcast::client::apply_render_options(render_options, renderer->settings());
-          model.set_render_choice(fluidcast::client::render_choice(renderer->settings(), renderer->marching_cubes_stage()));
+          fluidcast::client::apply_render_options(render_options, *renderer);
+          model.set_render_choice(fluidcast::client::render_choice(*renderer));
           const auto& d = input->scene.domain;
           camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
           model.on_scene(input->scene);
         }
-        renderer->update(*input->frame);
+        renderer->update(input->bytes, *input->frame);
         ++received;
         model.on_frame(input->frame->sim_time(), input->frame->sequence(), fluidcast::particle_count(*input->frame), now_s);
       }
     }
     if (fluidcast::ui::RenderChoice choice; model.take_render_change(choice)) {
-      const auto before = renderer->settings().marching_cubes;
-      fluidcast::client::apply_render_choice(choice, renderer->settings());
-      renderer->refresh();
-      if (renderer->settings().marching_cubes != before)
+      auto& metaballs = renderer->metaballs();
+      const auto before = metaballs.settings().marching_cubes;
+      const auto renderer_before = renderer->choice();
+      fluidcast::client::apply_render_choice(choice, *renderer);
+      if (metaballs.settings().marching_cubes != before)
         spdlog::info("marching cubes stage: {}{}",
-                     fluidcast::render::marching_cubes_stage_name(renderer->settings().marching_cubes),
-                     renderer->marching_cubes_stage() != renderer->settings().marching_cubes
+                     fluidcast::render::marching_cubes_stage_name(metaballs.settings().marching_cubes),
+                     metaballs.marching_cubes_stage() != metaballs.settings().marching_cubes
                          ? " (the geometry shader runs while the field pass is compute)"
                          : "");
+      if (renderer->choice() != renderer_before)
+        spdlog::info("renderer: {}", fluidcast::client::surface_renderer_name(renderer->choice()));
     }
     const auto now = clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();
@@ -208,7 +213,7 @@ int main(int argc, char** argv) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     renderer->draw(camera, fb_width, fb_height);
     if (overlay) overlay->draw(model, fb_width, fb_height, now_s, dt);
-    model.on_draw(renderer->stats().triangles, now_s);
+    model.on_draw(renderer->triangles(), now_s);
     ++rendered;
     // --frames counts what came from the source: a slow server must not end the run (and write
     // the screenshot) on an empty box.

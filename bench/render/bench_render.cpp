@@ -11,6 +11,9 @@
 #include <time.h>
 
 #include <algorithm>
+#include <memory>
+#include <optional>
+#include <stdexcept>
 #include <tuple>
 #include <cstdio>
 #include <string>
@@ -25,7 +28,10 @@
 #include "app/logging.hpp"
 #include "platform/egl_context.hpp"
 #include "render/metaball_renderer.hpp"
+#include "mcap/recording_reader.hpp"
+#include "protocol/message_parser.hpp"
 #include "render/offscreen_target.hpp"
+#include "render/screen_space_renderer.hpp"
 #include "render/synthetic_frame_source.hpp"
 
 namespace {
@@ -62,7 +68,8 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"fluidcast-bench-render: metaball rendering ms per frame, accelerated vs seed."};
+  CLI::App app{"fluidcast-bench-render: rendering ms per frame: the metaball pipelines (accelerated vs seed, "
+               "their field passes and marching-cubes stages) and the screen-space renderer."};
   std::string log_level = "warn";
   std::vector<std::uint32_t> balls{100, 1000, 10000, 100000};
   std::vector<int> grids{32, 64, 80, 128};
@@ -70,6 +77,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> field_passes{"cpu", "compute"};
   std::vector<std::string> stages{"geometry", "compute", "cpu"};
   std::vector<std::string> occlusion{"auto"};
+  std::vector<std::string> renderers{"metaballs"};
+  std::vector<std::string> depth_filters{"narrow-range"};
+  std::string replay;
+  int replay_frame = -1;
   int frames = 5;
   int width = 640, height = 480;
   double max_seed_evaluations = 1.5e9;
@@ -88,6 +99,15 @@ int main(int argc, char** argv) {
                  "The cpu stage's occlusion culling (triangles behind nearer ones at every pixel centre left out): auto "
                  "(the renderer's default: where the frame has at least half a triangle per pixel), on, off, or several")
       ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--renderers", renderers,
+                 "metaballs (the pipelines and stages above) and / or screen-space (one row per depth filter; "
+                 "grids do not apply)")
+      ->check(CLI::IsMember({"metaballs", "screen-space"}));
+  app.add_option("--depth-filters", depth_filters, "The screen-space renderer's depth filters")
+      ->check(CLI::IsMember({"narrow-range", "bilateral", "none"}));
+  app.add_option("--replay", replay, "A recording: its frame --replay-frame instead of synthetic balls (--balls ignored)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--replay-frame", replay_frame, "The recording's frame to draw (default: the last)");
   app.add_option("--frames", frames, "Measured frames per case (after one warm-up)")->check(CLI::Range(1, 1000));
   app.add_option("--width", width, "Image width");
   app.add_option("--height", height, "Image height");
@@ -114,7 +134,8 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   using Variant = std::tuple<std::string, std::string, std::string, std::string>;  // pipeline, field pass, stage, occlusion
   std::vector<Variant> variants;
-  for (const std::string& pipeline_name : pipelines) {
+  const bool with_metaballs = std::find(renderers.begin(), renderers.end(), "metaballs") != renderers.end();
+  for (const std::string& pipeline_name : with_metaballs ? pipelines : std::vector<std::string>{}) {
     if (pipeline_name == "seed") {
       variants.emplace_back(pipeline_name, "-", "geometry", "-");
     } else {
@@ -131,11 +152,81 @@ int main(int argc, char** argv) {
       }
     }
   }
+  if (std::find(renderers.begin(), renderers.end(), "screen-space") != renderers.end())
+    for (const std::string& filter : depth_filters) variants.emplace_back("screen-space", filter, "-", "-");
+  std::unique_ptr<render::ScreenSpaceRenderer> screen_space;
+  if (std::find(renderers.begin(), renderers.end(), "screen-space") != renderers.end()) {
+    screen_space = render::ScreenSpaceRenderer::create(error);
+    if (!screen_space) {
+      spdlog::error("{}", error);
+      return 3;
+    }
+  }
+  // A recorded frame instead of synthetic balls.
+  std::optional<render::FrameInput> recorded;
+  if (!replay.empty()) {
+    try {
+      mcap::RecordingReader reader(replay);
+      if (reader.frame_count() == 0) throw std::runtime_error("no frames");
+      const std::size_t index = replay_frame < 0 ? reader.frame_count() - 1
+                                                 : std::min<std::size_t>(static_cast<std::size_t>(replay_frame),
+                                                                         reader.frame_count() - 1);
+      auto frame = reader.read_frame(index);
+      recorded.emplace();
+      recorded->scene = reader.scene_info();
+      recorded->frame = message_root(frame.message->bytes())->payload_as_Frame();
+      recorded->bytes = std::move(frame.message);
+      balls = {static_cast<std::uint32_t>(particle_count(*recorded->frame))};
+      const auto& d = recorded->scene.domain;
+      camera.frame_box({d.min.x, d.min.y, d.min.z}, {d.max.x, d.max.y, d.max.z});
+    } catch (const std::exception& e) {
+      spdlog::error("--replay {}: {}", replay, e.what());
+      return 2;
+    }
+  }
+  camera.orbiting = false;
   // Cases outside, variants inside: on a shared machine the variants of one case run back to
   // back under the same load. The table lists them variant by variant.
   for (std::uint32_t n : balls) {
     for (int grid : grids) {
       for (const auto& [pipeline_name, field_pass_name, stage_name, occlusion_name] : variants) {
+        if (pipeline_name == "screen-space") {
+          // No grid: measured once per ball count, listed with the first grid.
+          if (grid != grids.front()) continue;
+          Row row{pipeline_name, field_pass_name, stage_name, occlusion_name, n, 0};
+          (void)render::parse_depth_filter(field_pass_name, screen_space->settings().filter);
+          screen_space->settings().timed_passes = true;
+          render::SyntheticFrameSource source(n);
+          std::vector<double> upload, total, draw_cpu_main, frame_cpu, field, cells, shading;
+          for (int f = 0; f <= frames; ++f) {
+            const auto input = recorded ? *recorded : source.frame_at(static_cast<std::uint64_t>(f));
+            screen_space->set_scene(input.scene);
+            const double process_start = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
+            screen_space->update(*input.frame);
+            target.bind();
+            const double draw_start_main = cpu_ms(CLOCK_THREAD_CPUTIME_ID);
+            screen_space->draw(camera, width, height);
+            draw_cpu_main.push_back(cpu_ms(CLOCK_THREAD_CPUTIME_ID) - draw_start_main);
+            frame_cpu.push_back(cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - process_start);
+            if (f == 0) continue;
+            const auto& s = screen_space->stats();
+            upload.push_back(s.upload_ms);
+            total.push_back(s.upload_ms + s.draw_ms);
+            field.push_back(s.depth_ms + s.thickness_ms);  // the particle passes
+            cells.push_back(s.smooth_ms);
+            shading.push_back(s.composite_ms);
+          }
+          row.field = median(field);
+          row.cells = median(cells);
+          row.upload = median(upload);
+          row.total = median(total);
+          row.shading = median(shading);
+          row.draw_cpu_main = median(draw_cpu_main);
+          row.frame_cpu = median(frame_cpu);
+          rows.push_back(row);
+          if (!json) std::fprintf(stderr, "  screen-space/%s %u balls: %.1f ms\n", field_pass_name.c_str(), n, row.total);
+          continue;
+        }
         Row row{pipeline_name, field_pass_name, stage_name, occlusion_name, n, grid};
         render::Pipeline pipeline{};
         (void)render::parse_pipeline(pipeline_name, pipeline);
@@ -154,7 +245,7 @@ int main(int argc, char** argv) {
         render::SyntheticFrameSource source(n);
         std::vector<double> upload, field, cells, mc, shading, total, draw_cpu_main, frame_cpu;
         for (int f = 0; f <= frames; ++f) {
-          const auto input = source.frame_at(static_cast<std::uint64_t>(f));
+          const auto input = recorded ? *recorded : source.frame_at(static_cast<std::uint64_t>(f));
           renderer->set_scene(input.scene);
           renderer->settings().pipeline = pipeline;
           renderer->settings().field_pass = field_pass;

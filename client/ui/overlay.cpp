@@ -202,6 +202,7 @@ void Overlay::build(ViewerModel& model, int width, int height, double now) {
 
     if (ImGui::CollapsingHeader("Render")) {
       RenderChoice& r = model.render_choice();
+      ImGui::Combo("renderer", &r.renderer, kRenderers, static_cast<int>(std::size(kRenderers)));
       ImGui::SliderFloat("iso level", &r.iso_level, 0.01f, 2.0f, "%.3f", ImGuiSliderFlags_Logarithmic);
       ImGui::SliderInt("grid", &r.grid, kMinGrid, kMaxGrid);
       ImGui::Combo("field pass", &r.field_pass, kFieldPasses, static_cast<int>(std::size(kFieldPasses)));

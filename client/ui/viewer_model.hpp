@@ -30,8 +30,11 @@ struct RenderChoice {
   int field_pass = 0;
   int marching_cubes = 0;
   bool wireframe = false;
+  /// Index into kRenderers.
+  int renderer = 0;
   friend bool operator==(const RenderChoice&, const RenderChoice&) = default;
 };
+inline constexpr const char* kRenderers[] = {"metaballs", "screen-space", "auto"};
 inline constexpr const char* kFieldPasses[] = {"cpu", "compute"};
 inline constexpr const char* kMarchingCubesStages[] = {"geometry", "compute", "cpu"};
 inline constexpr int kMinGrid = 8, kMaxGrid = 512;
@@ -46,6 +49,7 @@ inline constexpr std::pair<const char*, const char*> kKeys[] = {
     {"left / right", "seek a second back / forward (replays)"},
     {"+ / -", "iso level"},
     {"[ / ]", "grid resolution"},
+    {"V", "renderer: metaballs / screen-space / auto"},
     {"F", "field pass: cpu / compute"},
     {"M", "marching cubes: geometry / compute / cpu"},
     {"W", "wireframe"},

@@ -64,6 +64,32 @@ TEST(HeadlessProgram, BothFieldPassesWriteTheSameImagesAndMeshes) {
   }
 }
 
+// --renderer picks the surface per frame: auto switches to screen-space at its particle count,
+// and the stats say which one drew; screen-space has no triangles to write as meshes.
+TEST(HeadlessProgram, RendererChoiceIsHonouredAndReported) {
+  const auto dir = std::filesystem::path(FLUIDCAST_BINARY_DIR) / "test-output" / "headless-renderer";
+  std::filesystem::remove_all(dir);
+  const auto renderer_of = [&](const std::string& name, const std::string& args) {
+    EXPECT_EQ(run(args + " --frames 1 --width 160 --height 120 --grid 32 --png-dir " + (dir / name).string() +
+                  " --stats-json " + (dir / (name + ".jsonl")).string()),
+              0)
+        << args;
+    std::ifstream stats(dir / (name + ".jsonl"));
+    std::string line;
+    std::getline(stats, line);
+    const auto at = line.find("\"renderer\":\"");
+    return at == std::string::npos ? std::string("?") : line.substr(at + 12, line.find('"', at + 12) - at - 12);
+  };
+  EXPECT_EQ(renderer_of("default", "--synthetic 30"), "metaballs");
+  EXPECT_EQ(renderer_of("screen", "--synthetic 30 --renderer screen-space"), "screen-space");
+  EXPECT_EQ(renderer_of("auto-small", "--synthetic 30 --renderer auto"), "metaballs");
+  EXPECT_EQ(renderer_of("auto-large", "--synthetic 30000 --renderer auto"), "screen-space");
+  EXPECT_GT(std::filesystem::file_size(dir / "screen" / "frame_000000.png"), 1000u);
+  EXPECT_EQ(run("--synthetic 30 --renderer screen-space --mesh-out " + (dir / "mesh").string()), 2);
+  EXPECT_NE(run("--synthetic 30 --renderer raytraced"), 0);
+  EXPECT_NE(run("--synthetic 30 --renderer screen-space --depth-filter gaussian"), 0);
+}
+
 TEST(HeadlessProgram, FailsClearlyWithoutAFrameSourceOrWithBadFlags) {
   EXPECT_NE(run("--frames 1"), 0);
   EXPECT_NE(run("--synthetic 10 --grid 0"), 0);

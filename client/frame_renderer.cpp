@@ -1,0 +1,83 @@
+#include "frame_renderer.hpp"
+
+namespace fluidcast::client {
+
+bool parse_surface_renderer(const std::string& name, SurfaceRenderer& out) {
+  if (name == "metaballs") out = SurfaceRenderer::metaballs;
+  else if (name == "screen-space") out = SurfaceRenderer::screen_space;
+  else if (name == "auto") out = SurfaceRenderer::automatic;
+  else return false;
+  return true;
+}
+
+const char* surface_renderer_name(SurfaceRenderer renderer) {
+  switch (renderer) {
+    case SurfaceRenderer::metaballs: return "metaballs";
+    case SurfaceRenderer::screen_space: return "screen-space";
+    case SurfaceRenderer::automatic: return "auto";
+  }
+  return "?";
+}
+
+std::unique_ptr<FrameRenderer> FrameRenderer::create(SurfaceRenderer choice, std::string& error) {
+  std::unique_ptr<FrameRenderer> self(new FrameRenderer());
+  self->metaballs_ = render::MetaballRenderer::create(error);
+  if (!self->metaballs_) return nullptr;
+  self->screen_space_ = render::ScreenSpaceRenderer::create(error);
+  if (!self->screen_space_) return nullptr;
+  self->choice_ = choice;
+  self->in_use_ = self->resolve(0);
+  return self;
+}
+
+void FrameRenderer::set_scene(const SceneInfoData& scene) {
+  metaballs_->set_scene(scene);
+  screen_space_->set_scene(scene);
+}
+
+SurfaceRenderer FrameRenderer::resolve(std::size_t particles) const {
+  if (choice_ != SurfaceRenderer::automatic) return choice_;
+  return particles >= kAutoScreenSpaceParticles ? SurfaceRenderer::screen_space : SurfaceRenderer::metaballs;
+}
+
+void FrameRenderer::hand_over() {
+  if (frame_ == nullptr) return;
+  if (in_use_ == SurfaceRenderer::metaballs && !metaballs_current_) {
+    metaballs_->update(*frame_);
+    metaballs_current_ = true;
+  } else if (in_use_ == SurfaceRenderer::screen_space && !screen_space_current_) {
+    screen_space_->update(*frame_);
+    screen_space_current_ = true;
+  }
+}
+
+void FrameRenderer::update(const SharedBuffer& bytes, const wire::Frame& frame) {
+  bytes_ = bytes;
+  frame_ = &frame;
+  metaballs_current_ = screen_space_current_ = false;
+  in_use_ = resolve(particle_count(frame));
+  hand_over();
+}
+
+void FrameRenderer::set_choice(SurfaceRenderer choice) {
+  choice_ = choice;
+  in_use_ = resolve(frame_ != nullptr ? particle_count(*frame_) : 0);
+  hand_over();
+}
+
+void FrameRenderer::draw(const render::OrbitCamera& camera, int width, int height) {
+  if (in_use_ == SurfaceRenderer::screen_space)
+    screen_space_->draw(camera, width, height);
+  else
+    metaballs_->draw(camera, width, height);
+}
+
+std::size_t FrameRenderer::triangles() const {
+  return in_use_ == SurfaceRenderer::metaballs ? metaballs_->stats().triangles : 0;
+}
+
+double FrameRenderer::draw_ms() const {
+  return in_use_ == SurfaceRenderer::metaballs ? metaballs_->stats().draw_ms : screen_space_->stats().draw_ms;
+}
+
+}  // namespace fluidcast::client

@@ -1,0 +1,59 @@
+#pragma once
+/// The programs' renderer: the metaball pipeline or the screen-space one, chosen by the user
+/// (--renderer, the viewer's V key and widget) or per frame (`automatic`: screen-space from
+/// kAutoScreenSpaceParticles particles on, where it was measured faster; docs/rendering.md).
+/// The frame goes only to the renderer that draws it; a switch hands it the last frame again.
+
+#include <memory>
+#include <string>
+
+#include "protocol/buffer.hpp"
+#include "render/metaball_renderer.hpp"
+#include "render/screen_space_renderer.hpp"
+
+namespace fluidcast::client {
+
+/// In the order of ui::kRenderers.
+enum class SurfaceRenderer { metaballs = 0, screen_space = 1, automatic = 2 };
+/// Parses "metaballs", "screen-space" or "auto"; false when unknown.
+[[nodiscard]] bool parse_surface_renderer(const std::string& name, SurfaceRenderer& out);
+[[nodiscard]] const char* surface_renderer_name(SurfaceRenderer renderer);
+
+/// `automatic` draws with screen-space from this many particles on.
+inline constexpr std::size_t kAutoScreenSpaceParticles = 20000;
+
+class FrameRenderer {
+ public:
+  /// Builds both renderers' programs; nullptr with `error` on failure.
+  [[nodiscard]] static std::unique_ptr<FrameRenderer> create(SurfaceRenderer choice, std::string& error);
+
+  void set_scene(const SceneInfoData& scene);
+  /// Keeps the frame (its bytes) and hands it to the renderer that will draw it.
+  void update(const SharedBuffer& bytes, const wire::Frame& frame);
+  void draw(const render::OrbitCamera& camera, int width, int height);
+  void set_choice(SurfaceRenderer choice);
+  [[nodiscard]] SurfaceRenderer choice() const { return choice_; }
+  /// The renderer that draws the current frame (never automatic).
+  [[nodiscard]] SurfaceRenderer in_use() const { return in_use_; }
+  [[nodiscard]] render::MetaballRenderer& metaballs() { return *metaballs_; }
+  [[nodiscard]] render::ScreenSpaceRenderer& screen_space() { return *screen_space_; }
+  /// Triangles of the last metaball frame (0 while screen-space draws).
+  [[nodiscard]] std::size_t triangles() const;
+  [[nodiscard]] double draw_ms() const;
+
+ private:
+  FrameRenderer() = default;
+  [[nodiscard]] SurfaceRenderer resolve(std::size_t particles) const;
+  void hand_over();
+
+  std::unique_ptr<render::MetaballRenderer> metaballs_;
+  std::unique_ptr<render::ScreenSpaceRenderer> screen_space_;
+  SurfaceRenderer choice_ = SurfaceRenderer::metaballs;
+  SurfaceRenderer in_use_ = SurfaceRenderer::metaballs;
+  SharedBuffer bytes_;
+  const wire::Frame* frame_ = nullptr;
+  /// Which renderer holds frame_ (the other needs it handed over before it draws).
+  bool metaballs_current_ = false, screen_space_current_ = false;
+};
+
+}  // namespace fluidcast::client
