@@ -1,5 +1,7 @@
 #include "frame_renderer.hpp"
 
+#include <chrono>
+
 namespace fluidcast::client {
 
 bool parse_surface_renderer(const std::string& name, SurfaceRenderer& out) {
@@ -26,22 +28,25 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(SurfaceRenderer choice, std
   self->screen_space_ = render::ScreenSpaceRenderer::create(error);
   if (!self->screen_space_) return nullptr;
   self->choice_ = choice;
-  self->in_use_ = self->resolve(0);
+  self->in_use_ = self->resolve();
   return self;
 }
 
 void FrameRenderer::set_scene(const SceneInfoData& scene) {
   metaballs_->set_scene(scene);
   screen_space_->set_scene(scene);
+  chooser_.reset();
 }
 
-SurfaceRenderer FrameRenderer::resolve(std::size_t particles) const {
+SurfaceRenderer FrameRenderer::resolve() const {
   if (choice_ != SurfaceRenderer::automatic) return choice_;
-  return particles >= kAutoScreenSpaceParticles ? SurfaceRenderer::screen_space : SurfaceRenderer::metaballs;
+  return chooser_.next() == 0 ? SurfaceRenderer::metaballs : SurfaceRenderer::screen_space;
 }
 
 void FrameRenderer::hand_over() {
   if (frame_ == nullptr) return;
+  const auto start = std::chrono::steady_clock::now();
+  update_ms_ = 0;
   if (in_use_ == SurfaceRenderer::metaballs && !metaballs_current_) {
     metaballs_->update(*frame_);
     metaballs_current_ = true;
@@ -49,27 +54,35 @@ void FrameRenderer::hand_over() {
     screen_space_->update(*frame_);
     screen_space_current_ = true;
   }
+  update_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 void FrameRenderer::update(const SharedBuffer& bytes, const wire::Frame& frame) {
   bytes_ = bytes;
   frame_ = &frame;
   metaballs_current_ = screen_space_current_ = false;
-  in_use_ = resolve(particle_count(frame));
+  in_use_ = resolve();
   hand_over();
 }
 
 void FrameRenderer::set_choice(SurfaceRenderer choice) {
   choice_ = choice;
-  in_use_ = resolve(frame_ != nullptr ? particle_count(*frame_) : 0);
+  in_use_ = resolve();
   hand_over();
 }
 
 void FrameRenderer::draw(const render::OrbitCamera& camera, int width, int height) {
+  const auto start = std::chrono::steady_clock::now();
   if (in_use_ == SurfaceRenderer::screen_space)
     screen_space_->draw(camera, width, height);
   else
     metaballs_->draw(camera, width, height);
+  // Both draws end with glFinish: the wall time is the frame's cost.
+  if (choice_ == SurfaceRenderer::automatic && frame_ != nullptr) {
+    const double ms = update_ms_ + std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    chooser_.record(in_use_ == SurfaceRenderer::metaballs ? 0 : 1, ms);
+  }
+  update_ms_ = 0;  // a redraw of the same frame costs only its draw
 }
 
 std::size_t FrameRenderer::triangles() const {

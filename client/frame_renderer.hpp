@@ -1,7 +1,7 @@
 #pragma once
 /// The programs' renderer: the metaball pipeline or the screen-space one, chosen by the user
-/// (--renderer, the viewer's V key and widget) or per frame (`automatic`: screen-space from
-/// kAutoScreenSpaceParticles particles on, where it was measured faster; docs/rendering.md).
+/// (--renderer, the viewer's V key and widget) or per frame (`automatic`: the one whose frames
+/// cost less on this device for this scene and view, render::RendererChooser; docs/rendering.md).
 /// The frame goes only to the renderer that draws it; a switch hands it the last frame again.
 
 #include <memory>
@@ -9,6 +9,7 @@
 
 #include "protocol/buffer.hpp"
 #include "render/metaball_renderer.hpp"
+#include "render/renderer_chooser.hpp"
 #include "render/screen_space_renderer.hpp"
 
 namespace fluidcast::client {
@@ -19,8 +20,6 @@ enum class SurfaceRenderer { metaballs = 0, screen_space = 1, automatic = 2 };
 [[nodiscard]] bool parse_surface_renderer(const std::string& name, SurfaceRenderer& out);
 [[nodiscard]] const char* surface_renderer_name(SurfaceRenderer renderer);
 
-/// `automatic` draws with screen-space from this many particles on.
-inline constexpr std::size_t kAutoScreenSpaceParticles = 20000;
 
 class FrameRenderer {
  public:
@@ -43,13 +42,16 @@ class FrameRenderer {
 
  private:
   FrameRenderer() = default;
-  [[nodiscard]] SurfaceRenderer resolve(std::size_t particles) const;
+  [[nodiscard]] SurfaceRenderer resolve() const;
   void hand_over();
 
   std::unique_ptr<render::MetaballRenderer> metaballs_;
   std::unique_ptr<render::ScreenSpaceRenderer> screen_space_;
   SurfaceRenderer choice_ = SurfaceRenderer::metaballs;
   SurfaceRenderer in_use_ = SurfaceRenderer::metaballs;
+  render::RendererChooser chooser_;
+  /// Wall time of the current frame's update in the renderer in use (added to its draw).
+  double update_ms_ = 0;
   SharedBuffer bytes_;
   const wire::Frame* frame_ = nullptr;
   /// Which renderer holds frame_ (the other needs it handed over before it draws).

@@ -10,8 +10,8 @@ namespace fluidcast::client {
 void add_render_options(CLI::App& app, RenderOptions& options, bool with_iso) {
   app.add_option("--renderer", options.renderer,
                  "metaballs (marching cubes over a grid), screen-space (particles as spheres, depth smoothed on "
-                 "screen: no grid, for large particle counts) or auto (screen-space from " +
-                     std::to_string(kAutoScreenSpaceParticles) + " particles on)")
+                 "screen: no grid, for large particle counts) or auto (per frame the one whose frames cost less "
+                 "here, for this scene and view: each tried, the other retried every 60 frames)")
       ->check(CLI::IsMember({"metaballs", "screen-space", "auto"}))->capture_default_str();
   app.add_option("--depth-filter", options.depth_filter,
                  "The screen-space renderer's depth smoothing: narrow-range (Truong & Yuksel 2018), bilateral or none")

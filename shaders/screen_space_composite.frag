@@ -24,7 +24,7 @@ vec3 eye_point(ivec2 pixel, float z) {
 void main() {
   ivec2 here = ivec2(gl_FragCoord.xy);
   float z = texelFetch(depth_in, here, 0).r;
-  if (z <= 0.0) discard;
+  if (!is_fluid(z)) discard;
   ivec2 size = textureSize(depth_in, 0);
   vec3 p = eye_point(here, z);
   vec3 d[4];
@@ -34,6 +34,7 @@ void main() {
     ivec2 at = here + offsets[k];
     bool inside = all(greaterThanEqual(at, ivec2(0))) && all(lessThan(at, size));
     zs[k] = inside ? texelFetch(depth_in, at, 0).r : 0.0;
+    if (!is_fluid(zs[k])) zs[k] = 0.0;
     d[k] = zs[k] > 0.0 ? eye_point(at, zs[k]) - p : vec3(0.0);
   }
   // Per axis the neighbour on the same surface: the one with fluid and the smaller jump.

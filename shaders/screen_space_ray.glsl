@@ -1,5 +1,9 @@
 // Screen-space fluid: the eye-space ray through a pixel and where it meets a particle's sphere.
 uniform mat4 inverse_projection;
+
+// What the depth target holds where no sphere was drawn (cleared to it; blended with MIN).
+const float kNoFluid = 1e30;
+bool is_fluid(float eye_depth) { return eye_depth > 0.0 && eye_depth < 1e29; }
 uniform vec2 viewport_size;
 
 // Unit direction from the eye through pixel coordinate `frag` (window coordinates).

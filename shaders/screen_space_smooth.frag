@@ -6,7 +6,7 @@
 //  - narrow-range (Truong & Yuksel 2018): samples nearer than the centre by more than the range
 //    are left out, samples farther are clamped to the range, so silhouettes stay sharp without
 //    the bilateral's staircase.
-uniform sampler2D depth_in;  // eye depth, 0 where no fluid
+uniform sampler2D depth_in;  // eye depth; no fluid: 0 (smoothed) or kNoFluid (raw)
 uniform ivec2 direction;
 uniform float world_radius;  // the particle radius, metres
 uniform float pixels_per_metre_at_unit_depth;  // viewport_height * P[1][1] / 2
@@ -18,7 +18,7 @@ out float eye_depth;
 void main() {
   ivec2 here = ivec2(gl_FragCoord.xy);
   float z = texelFetch(depth_in, here, 0).r;
-  if (z <= 0.0) {
+  if (!is_fluid(z)) {
     eye_depth = 0.0;
     return;
   }
@@ -31,7 +31,7 @@ void main() {
     ivec2 at = here + k * direction;
     if (any(lessThan(at, ivec2(0))) || any(greaterThanEqual(at, size))) continue;  // off the image: no sample
     float s = texelFetch(depth_in, at, 0).r;
-    if (s <= 0.0) continue;
+    if (!is_fluid(s)) continue;
     float w = exp(-0.5 * float(k * k) / (sigma * sigma));
     if (narrow_range) {
       if (s < z - range) continue;

@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
             const auto& s = screen_space->stats();
             upload.push_back(s.upload_ms);
             total.push_back(s.upload_ms + s.draw_ms);
-            field.push_back(s.depth_ms + s.thickness_ms);  // the particle passes
+            field.push_back(s.particles_ms);  // the particle pass
             cells.push_back(s.smooth_ms);
             shading.push_back(s.composite_ms);
           }

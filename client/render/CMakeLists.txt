@@ -19,7 +19,7 @@ foreach(shader field_functions marching_cubes marching_cubes_emit marching_cubes
                surface_accelerated.vert surface_accelerated.geom surface_compute.vert
                surface_seed.vert surface_seed.geom surface.frag box.vert box.frag
                field_value.comp field_gradient.comp active_cells.comp active_cells_scan.comp
-               screen_space_sphere.vert screen_space_ray screen_space_depth.frag screen_space_thickness.frag
+               screen_space_sphere.vert screen_space_ray screen_space_particles.frag
                screen_space_quad.vert screen_space_smooth.frag screen_space_composite.frag)
   string(REPLACE "." "_" _symbol "shader_${shader}")
   if(shader MATCHES "\\.")

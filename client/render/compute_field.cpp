@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "surface/marching_cubes_table.hpp"
+#include "render/render_util.hpp"
 
 namespace fluidcast::embedded {
 extern const unsigned char shader_field_functions[];
@@ -23,8 +24,6 @@ constexpr int kGradientGroup = 8;     // field_gradient.comp's work group: 8 x 8
 constexpr int kCellRowsPerGroup = 64;  // active_cells.comp's work group: 64 rows of cells
 
 static_assert(sizeof(surface::Metaball) == 4 * sizeof(float), "a Metaball is one std430 vec4");
-
-std::string_view text(const unsigned char* bytes) { return reinterpret_cast<const char*>(bytes); }
 
 GLuint groups(int items, int per_group) { return static_cast<GLuint>((items + per_group - 1) / per_group); }
 
@@ -53,12 +52,12 @@ std::unique_ptr<ComputeField> ComputeField::create(std::string_view version_head
   };
   const std::array<Stage, 5> stages{{
       {"field_functions.glsl + field_value.comp",
-       {version_header, field_defines, text(embedded::shader_field_functions), text(embedded::shader_field_value_comp)}},
-      {"field_gradient.comp", {version_header, text(embedded::shader_field_gradient_comp)}},
-      {"active_cells.comp", {version_header, text(embedded::shader_active_cells_comp)}},
-      {"active_cells_scan.comp", {version_header, text(embedded::shader_active_cells_scan_comp)}},
+       {version_header, field_defines, shader_text(embedded::shader_field_functions), shader_text(embedded::shader_field_value_comp)}},
+      {"field_gradient.comp", {version_header, shader_text(embedded::shader_field_gradient_comp)}},
+      {"active_cells.comp", {version_header, shader_text(embedded::shader_active_cells_comp)}},
+      {"active_cells_scan.comp", {version_header, shader_text(embedded::shader_active_cells_scan_comp)}},
       {"active_cells.comp (ACTIVE_CELLS_SCATTER)",
-       {version_header, scatter_define, text(embedded::shader_active_cells_comp)}},
+       {version_header, scatter_define, shader_text(embedded::shader_active_cells_comp)}},
   }};
   std::vector<gl::Program> programs;
   for (const Stage& stage : stages) {

@@ -11,6 +11,7 @@
 
 #include "render/compute_field.hpp"
 #include "surface/marching_cubes_table.hpp"
+#include "render/render_util.hpp"
 
 namespace fluidcast::embedded {
 extern const unsigned char shader_field_functions[];
@@ -31,24 +32,10 @@ namespace fluidcast::render {
 
 namespace {
 
-std::string_view text(const unsigned char* bytes) { return reinterpret_cast<const char*>(bytes); }
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
 const std::string& version_header() {
   static const std::string header = "#version 450 core\n#define MAX_VERTICES " +
                                     std::to_string(3 * surface::kMaxTrianglesPerCube) + "\n";
   return header;
-}
-
-surface::FieldKind to_field_kind(wire::FieldFunction f) {
-  switch (f) {
-    case wire::FieldFunction::InverseSquare: return surface::FieldKind::inverse_square;
-    case wire::FieldFunction::InverseLinear: return surface::FieldKind::inverse_linear;
-    default: return surface::FieldKind::compact;
-  }
 }
 
 // Sets `out` to the value among `values` whose name (name_of) is `name`; false when none is.
@@ -116,44 +103,44 @@ std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
   const std::string_view header = version_header();
   const std::vector<const char*> varyings{"world_position", "world_normal"};
   auto accelerated = gl::Program::build(
-      {ShaderStage{GL_VERTEX_SHADER, "surface_accelerated.vert", {header, text(embedded::shader_surface_accelerated_vert)}},
+      {ShaderStage{GL_VERTEX_SHADER, "surface_accelerated.vert", {header, shader_text(embedded::shader_surface_accelerated_vert)}},
        ShaderStage{GL_GEOMETRY_SHADER, "marching_cubes.glsl + marching_cubes_emit.glsl + surface_accelerated.geom",
-                   {header, text(embedded::shader_marching_cubes), text(embedded::shader_marching_cubes_emit),
-                    text(embedded::shader_surface_accelerated_geom)}},
-       ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, text(embedded::shader_surface_frag)}}},
+                   {header, shader_text(embedded::shader_marching_cubes), shader_text(embedded::shader_marching_cubes_emit),
+                    shader_text(embedded::shader_surface_accelerated_geom)}},
+       ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, shader_text(embedded::shader_surface_frag)}}},
       varyings);
   if (!accelerated.program) {
     error = accelerated.error;
     return nullptr;
   }
   auto seed = gl::Program::build(
-      {ShaderStage{GL_VERTEX_SHADER, "surface_seed.vert", {header, text(embedded::shader_surface_seed_vert)}},
+      {ShaderStage{GL_VERTEX_SHADER, "surface_seed.vert", {header, shader_text(embedded::shader_surface_seed_vert)}},
        ShaderStage{GL_GEOMETRY_SHADER, "field_functions.glsl + marching_cubes.glsl + marching_cubes_emit.glsl + surface_seed.geom",
-                   {header, text(embedded::shader_field_functions), text(embedded::shader_marching_cubes),
-                    text(embedded::shader_marching_cubes_emit), text(embedded::shader_surface_seed_geom)}},
-       ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, text(embedded::shader_surface_frag)}}},
+                   {header, shader_text(embedded::shader_field_functions), shader_text(embedded::shader_marching_cubes),
+                    shader_text(embedded::shader_marching_cubes_emit), shader_text(embedded::shader_surface_seed_geom)}},
+       ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, shader_text(embedded::shader_surface_frag)}}},
       varyings);
   if (!seed.program) {
     error = seed.error;
     return nullptr;
   }
   auto box = gl::Program::build(
-      {ShaderStage{GL_VERTEX_SHADER, "box.vert", {header, text(embedded::shader_box_vert)}},
-       ShaderStage{GL_FRAGMENT_SHADER, "box.frag", {header, text(embedded::shader_box_frag)}}});
+      {ShaderStage{GL_VERTEX_SHADER, "box.vert", {header, shader_text(embedded::shader_box_vert)}},
+       ShaderStage{GL_FRAGMENT_SHADER, "box.frag", {header, shader_text(embedded::shader_box_frag)}}});
   if (!box.program) {
     error = box.error;
     return nullptr;
   }
   auto marching_cubes = gl::Program::build({ShaderStage{
       GL_COMPUTE_SHADER, "marching_cubes.glsl + marching_cubes.comp",
-      {header, text(embedded::shader_marching_cubes), text(embedded::shader_marching_cubes_comp)}}});
+      {header, shader_text(embedded::shader_marching_cubes), shader_text(embedded::shader_marching_cubes_comp)}}});
   if (!marching_cubes.program) {
     error = marching_cubes.error;
     return nullptr;
   }
   auto mesh = gl::Program::build(
-      {ShaderStage{GL_VERTEX_SHADER, "surface_compute.vert", {header, text(embedded::shader_surface_compute_vert)}},
-       ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, text(embedded::shader_surface_frag)}}});
+      {ShaderStage{GL_VERTEX_SHADER, "surface_compute.vert", {header, shader_text(embedded::shader_surface_compute_vert)}},
+       ShaderStage{GL_FRAGMENT_SHADER, "surface.frag", {header, shader_text(embedded::shader_surface_frag)}}});
   if (!mesh.program) {
     error = mesh.error;
     return nullptr;

@@ -3,16 +3,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string_view>
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/render_util.hpp"
+
 namespace fluidcast::embedded {
 extern const unsigned char shader_screen_space_sphere_vert[];
 extern const unsigned char shader_screen_space_ray[];
-extern const unsigned char shader_screen_space_depth_frag[];
-extern const unsigned char shader_screen_space_thickness_frag[];
+extern const unsigned char shader_screen_space_particles_frag[];
 extern const unsigned char shader_screen_space_quad_vert[];
 extern const unsigned char shader_screen_space_smooth_frag[];
 extern const unsigned char shader_screen_space_composite_frag[];
@@ -25,20 +27,7 @@ namespace fluidcast::render {
 
 namespace {
 
-std::string_view text(const unsigned char* bytes) { return reinterpret_cast<const char*>(bytes); }
 constexpr std::string_view kHeader = "#version 450 core\n";
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-surface::FieldKind field_kind(wire::FieldFunction f) {
-  switch (f) {
-    case wire::FieldFunction::InverseSquare: return surface::FieldKind::inverse_square;
-    case wire::FieldFunction::InverseLinear: return surface::FieldKind::inverse_linear;
-    default: return surface::FieldKind::compact;
-  }
-}
 
 }  // namespace
 
@@ -60,29 +49,27 @@ const char* depth_filter_name(DepthFilter filter) {
 }
 
 struct ScreenSpaceRenderer::Programs {
-  gl::Program depth, thickness, smooth, composite, box;
+  gl::Program particles, smooth, composite, box;
 };
 
 std::unique_ptr<ScreenSpaceRenderer> ScreenSpaceRenderer::create(std::string& error) {
   using gl::ShaderStage;
   const auto sphere = ShaderStage{GL_VERTEX_SHADER, "screen_space_sphere.vert",
-                                  {kHeader, text(embedded::shader_screen_space_sphere_vert)}};
+                                  {kHeader, shader_text(embedded::shader_screen_space_sphere_vert)}};
   const auto quad = ShaderStage{GL_VERTEX_SHADER, "screen_space_quad.vert",
-                                {kHeader, text(embedded::shader_screen_space_quad_vert)}};
+                                {kHeader, shader_text(embedded::shader_screen_space_quad_vert)}};
   const auto with_ray = [&](const char* name, const unsigned char* source) {
     return ShaderStage{GL_FRAGMENT_SHADER, std::string("screen_space_ray.glsl + ") + name,
-                       {kHeader, text(embedded::shader_screen_space_ray), text(source)}};
+                       {kHeader, shader_text(embedded::shader_screen_space_ray), shader_text(source)}};
   };
-  std::optional<gl::Program> built[5];
-  const std::vector<ShaderStage> stages[5] = {
-      {sphere, with_ray("screen_space_depth.frag", embedded::shader_screen_space_depth_frag)},
-      {sphere, with_ray("screen_space_thickness.frag", embedded::shader_screen_space_thickness_frag)},
-      {quad, ShaderStage{GL_FRAGMENT_SHADER, "screen_space_smooth.frag",
-                         {kHeader, text(embedded::shader_screen_space_smooth_frag)}}},
+  std::optional<gl::Program> built[4];
+  const std::vector<ShaderStage> stages[4] = {
+      {sphere, with_ray("screen_space_particles.frag", embedded::shader_screen_space_particles_frag)},
+      {quad, with_ray("screen_space_smooth.frag", embedded::shader_screen_space_smooth_frag)},
       {quad, with_ray("screen_space_composite.frag", embedded::shader_screen_space_composite_frag)},
-      {ShaderStage{GL_VERTEX_SHADER, "box.vert", {kHeader, text(embedded::shader_box_vert)}},
-       ShaderStage{GL_FRAGMENT_SHADER, "box.frag", {kHeader, text(embedded::shader_box_frag)}}}};
-  for (int i = 0; i < 5; ++i) {
+      {ShaderStage{GL_VERTEX_SHADER, "box.vert", {kHeader, shader_text(embedded::shader_box_vert)}},
+       ShaderStage{GL_FRAGMENT_SHADER, "box.frag", {kHeader, shader_text(embedded::shader_box_frag)}}}};
+  for (int i = 0; i < 4; ++i) {
     auto result = gl::Program::build(stages[i]);
     if (!result.program) {
       error = result.error;
@@ -90,18 +77,26 @@ std::unique_ptr<ScreenSpaceRenderer> ScreenSpaceRenderer::create(std::string& er
     }
     built[i] = std::move(result.program);
   }
-  auto programs = std::unique_ptr<Programs>(new Programs{std::move(*built[0]), std::move(*built[1]),
-                                                         std::move(*built[2]), std::move(*built[3]),
-                                                         std::move(*built[4])});
-  return std::unique_ptr<ScreenSpaceRenderer>(new ScreenSpaceRenderer(std::move(programs)));
+  auto programs = std::unique_ptr<Programs>(
+      new Programs{std::move(*built[0]), std::move(*built[1]), std::move(*built[2]), std::move(*built[3])});
+  const auto* renderer_name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string_view name = renderer_name != nullptr ? renderer_name : "";
+  const bool software = name.find("llvmpipe") != std::string_view::npos || name.find("softpipe") != std::string_view::npos;
+  return std::unique_ptr<ScreenSpaceRenderer>(new ScreenSpaceRenderer(std::move(programs), software));
 }
 
-ScreenSpaceRenderer::ScreenSpaceRenderer(std::unique_ptr<Programs> programs) : programs_(std::move(programs)) {}
+ScreenSpaceRenderer::ScreenSpaceRenderer(std::unique_ptr<Programs> programs, bool software_renderer)
+    : programs_(std::move(programs)), software_renderer_(software_renderer) {}
+
+ParticlePass ScreenSpaceRenderer::particle_pass() const {
+  if (settings_.particle_pass != ParticlePass::automatic) return settings_.particle_pass;
+  return software_renderer_ ? ParticlePass::cpu : ParticlePass::gl;
+}
 ScreenSpaceRenderer::~ScreenSpaceRenderer() = default;
 
 void ScreenSpaceRenderer::set_scene(const SceneInfoData& scene) {
   scene_ = scene;
-  field_.kind = field_kind(scene.field_function);
+  field_.kind = to_field_kind(scene.field_function);
   if (scene.field_radius_scale > 0) field_.radius_scale = scene.field_radius_scale;
   iso_level_ = scene.iso_level;
 }
@@ -117,6 +112,28 @@ void ScreenSpaceRenderer::update(const wire::Frame& frame) {
   stats_.sequence = frame.sequence();
   particles_.upload(frame);
   stats_.particles = particles_.count();
+  // The bounding box, for the full-screen passes' scissor.
+  bounds_min_ = glm::vec3(std::numeric_limits<float>::max());
+  bounds_max_ = glm::vec3(std::numeric_limits<float>::lowest());
+  max_radius_ = 0;
+  centres_.clear();
+  centres_.reserve(particles_.count());
+  const auto grow = [&](float x, float y, float z, float radius) {
+    centres_.emplace_back(x, y, z, radius);
+    bounds_min_ = glm::min(bounds_min_, glm::vec3(x, y, z));
+    bounds_max_ = glm::max(bounds_max_, glm::vec3(x, y, z));
+    max_radius_ = std::max(max_radius_, radius);
+  };
+  if (particles_.q16()) {
+    const Box3f& b = particles_.q16_box();
+    const glm::vec3 lo{b.min.x, b.min.y, b.min.z}, size = glm::vec3{b.max.x, b.max.y, b.max.z} - lo;
+    for (const auto* p : *frame.particles_q16()) {
+      const glm::vec3 q = lo + glm::vec3(p->x(), p->y(), p->z()) / 65535.0f * size;
+      grow(q.x, q.y, q.z, p->w() / 65535.0f * particles_.q16_radius_scale());
+    }
+  } else if (frame.particles() != nullptr) {
+    for (const auto* p : *frame.particles()) grow(p->x(), p->y(), p->z(), p->radius());
+  }
   stats_.upload_ms = ms_since(start);
   has_frame_ = true;
 }
@@ -139,11 +156,10 @@ void ScreenSpaceRenderer::ensure_targets(int width, int height) {
   make(normals_, GL_RGBA32F);
   normal_depth_ = gl::Renderbuffer();
   glNamedRenderbufferStorage(normal_depth_.name(), GL_DEPTH_COMPONENT24, width, height);
-  depth_fbo_ = gl::Framebuffer();
-  glNamedFramebufferTexture(depth_fbo_.name(), GL_COLOR_ATTACHMENT0, raw_depth_.name(), 0);
-  glNamedFramebufferTexture(depth_fbo_.name(), GL_DEPTH_ATTACHMENT, depth_buffer_.name(), 0);
-  thickness_fbo_ = gl::Framebuffer();
-  glNamedFramebufferTexture(thickness_fbo_.name(), GL_COLOR_ATTACHMENT0, thickness_.name(), 0);
+  particle_fbo_ = gl::Framebuffer();
+  glNamedFramebufferTexture(particle_fbo_.name(), GL_COLOR_ATTACHMENT0, raw_depth_.name(), 0);
+  glNamedFramebufferTexture(particle_fbo_.name(), GL_COLOR_ATTACHMENT1, thickness_.name(), 0);
+  glNamedFramebufferTexture(particle_fbo_.name(), GL_DEPTH_ATTACHMENT, depth_buffer_.name(), 0);
   for (int i = 0; i < 2; ++i) {
     smooth_fbo_[i] = gl::Framebuffer();
     glNamedFramebufferTexture(smooth_fbo_[i].name(), GL_COLOR_ATTACHMENT0, smoothed_[i].name(), 0);
@@ -164,12 +180,33 @@ void set_ray_uniforms(const gl::Program& p, const glm::mat4& projection, int wid
 
 }  // namespace
 
+std::array<int, 4> ScreenSpaceRenderer::screen_bounds(const glm::mat4& view_projection, int width, int height) const {
+  const std::array<int, 4> all{0, 0, width, height};
+  if (particles_.count() == 0) return {0, 0, 0, 0};
+  const float pad = drawn_radius(max_radius_) + 1e-4f;
+  const glm::vec3 lo = bounds_min_ - pad, hi = bounds_max_ + pad;
+  float x0 = 1, y0 = 1, x1 = -1, y1 = -1;
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec4 clip = view_projection * glm::vec4((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1);
+    if (clip.w <= 1e-6f) return all;  // reaches behind the camera
+    const float x = clip.x / clip.w, y = clip.y / clip.w;
+    x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+  }
+  // Two pixels more: the composite's differences read one pixel around each fluid pixel.
+  const int px0 = std::clamp(static_cast<int>(std::floor((x0 * 0.5f + 0.5f) * static_cast<float>(width))) - 2, 0, width);
+  const int py0 = std::clamp(static_cast<int>(std::floor((y0 * 0.5f + 0.5f) * static_cast<float>(height))) - 2, 0, height);
+  const int px1 = std::clamp(static_cast<int>(std::ceil((x1 * 0.5f + 0.5f) * static_cast<float>(width))) + 2, 0, width);
+  const int py1 = std::clamp(static_cast<int>(std::ceil((y1 * 0.5f + 0.5f) * static_cast<float>(height))) + 2, 0, height);
+  return {px0, py0, std::max(0, px1 - px0), std::max(0, py1 - py0)};
+}
+
 void ScreenSpaceRenderer::run_passes(const OrbitCamera& camera, int width, int height) {
   ensure_targets(width, height);
   const float aspect = static_cast<float>(width) / static_cast<float>(std::max(1, height));
   const glm::mat4 projection = camera.projection(aspect), view = camera.view();
   const float zero[4] = {0, 0, 0, 0};
   const auto count = static_cast<GLsizei>(particles_.count());
+  constexpr float kNoFluid = 1e30f;  // as screen_space_ray.glsl
   const float r = scene_.particle_radius > 0 ? scene_.particle_radius : 0.01f;
   const float drawn = drawn_radius(r);
   glViewport(0, 0, width, height);
@@ -200,38 +237,50 @@ void ScreenSpaceRenderer::run_passes(const OrbitCamera& camera, int width, int h
     glUniform1f(p.uniform("radius_scale"), drawn / r);
   };
 
-  // 1. depth of the nearest sphere
-  glBindFramebuffer(GL_FRAMEBUFFER, depth_fbo_.name());
-  glClearNamedFramebufferfv(depth_fbo_.name(), GL_COLOR, 0, zero);
+  // 1. the particles: the nearest sphere's depth and the thickness
+  glBindFramebuffer(GL_FRAMEBUFFER, particle_fbo_.name());
+  const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glNamedFramebufferDrawBuffers(particle_fbo_.name(), 2, both);
+  const float none[4] = {kNoFluid, 0, 0, 0};
   const float far = 1.0f;
-  glClearNamedFramebufferfv(depth_fbo_.name(), GL_DEPTH, 0, &far);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  if (has_frame_ && count > 0) {
-    sphere_uniforms(programs_->depth);
-    glDrawArrays(GL_POINTS, 0, count);
-  }
+  glClearNamedFramebufferfv(particle_fbo_.name(), GL_COLOR, 0, none);
+  glClearNamedFramebufferfv(particle_fbo_.name(), GL_COLOR, 1, zero);
+  glClearNamedFramebufferfv(particle_fbo_.name(), GL_DEPTH, 0, &far);
   glDisable(GL_DEPTH_TEST);
-  lap(stats_.depth_ms);
-
-  // 2. thickness, added up
-  glBindFramebuffer(GL_FRAMEBUFFER, thickness_fbo_.name());
-  glClearNamedFramebufferfv(thickness_fbo_.name(), GL_COLOR, 0, zero);
-  if (has_frame_ && count > 0) {
-    sphere_uniforms(programs_->thickness);
+  if (has_frame_ && count > 0 && particle_pass() == ParticlePass::cpu) {
+    splat_on_cpu(view, projection, width, height, drawn, r);
+  } else if (has_frame_ && count > 0) {
+    sphere_uniforms(programs_->particles);
     // A particle stands for a cube of the particle spacing (the scene's radius, by default).
     const double sphere_volume = 4.0 / 3.0 * std::numbers::pi * double(drawn) * drawn * drawn;
-    glUniform1f(programs_->thickness.uniform("volume_ratio"),
+    glUniform1f(programs_->particles.uniform("volume_ratio"),
                 static_cast<float>(double(r) * r * r / sphere_volume));
+    // The depth: the depth test keeps the nearest. (One pass with a MIN blend on the depth
+    // target would do both at once, but llvmpipe does not blend that target: measured, the
+    // last sphere drawn won.)
+    const GLenum depth_only[2] = {GL_COLOR_ATTACHMENT0, GL_NONE};
+    glNamedFramebufferDrawBuffers(particle_fbo_.name(), 2, depth_only);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDrawArrays(GL_POINTS, 0, count);
+    glDisable(GL_DEPTH_TEST);
+    // The thickness: every sphere, added up.
+    const GLenum thickness_only[2] = {GL_NONE, GL_COLOR_ATTACHMENT1};
+    glNamedFramebufferDrawBuffers(particle_fbo_.name(), 2, thickness_only);
     glEnable(GL_BLEND);
     glBlendFunc(GL_ONE, GL_ONE);
     glDrawArrays(GL_POINTS, 0, count);
     glDisable(GL_BLEND);
   }
   glDisable(GL_PROGRAM_POINT_SIZE);
-  lap(stats_.thickness_ms);
+  lap(stats_.particles_ms);
 
-  // 3. smoothing, x then y, ping-pong
+  // 2. smoothing, x then y, ping-pong, inside the fluid's bounds (the targets are cleared whole:
+  // the tests and the composite read them)
+  for (int i = 0; i < 2; ++i) glClearNamedFramebufferfv(smooth_fbo_[i].name(), GL_COLOR, 0, zero);
+  scissor_ = screen_bounds(projection * view, width, height);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(scissor_[0], scissor_[1], scissor_[2], scissor_[3]);
   smoothed_index_ = -1;
   if (settings_.filter != DepthFilter::none && has_frame_ && count > 0) {
     const gl::Program& p = programs_->smooth;
@@ -254,7 +303,92 @@ void ScreenSpaceRenderer::run_passes(const OrbitCamera& camera, int width, int h
       target = 1 - target;
     }
   }
+  glDisable(GL_SCISSOR_TEST);
   lap(stats_.smooth_ms);
+}
+
+void ScreenSpaceRenderer::splat_on_cpu(const glm::mat4& view, const glm::mat4& projection, int width, int height,
+                                       float drawn, float r) {
+  constexpr float kNoFluid = 1e30f;  // as screen_space_ray.glsl
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  // The rays of screen_space_ray.glsl's eye_ray, once per projection and size.
+  if (rays_width_ != width || rays_height_ != height || rays_for_ != projection) {
+    rays_.resize(pixels);
+    const glm::mat4 inverse = glm::inverse(projection);
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const glm::vec2 ndc{(static_cast<float>(x) + 0.5f) / static_cast<float>(width) * 2 - 1,
+                            (static_cast<float>(y) + 0.5f) / static_cast<float>(height) * 2 - 1};
+        const glm::vec4 e = inverse * glm::vec4(ndc, -1, 1);
+        rays_[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] =
+            glm::normalize(glm::vec3(e) / e.w);
+      }
+    rays_for_ = projection;
+    rays_width_ = width;
+    rays_height_ = height;
+  }
+  cpu_depth_.assign(pixels, kNoFluid);
+  cpu_thickness_.assign(pixels, 0.0f);
+  const float scale = drawn / r;
+  const double sphere_volume = 4.0 / 3.0 * std::numbers::pi * double(drawn) * drawn * drawn;
+  const auto volume_ratio = static_cast<float>(double(r) * r * r / sphere_volume);
+  const float half_w = 0.5f * static_cast<float>(width), half_h = 0.5f * static_cast<float>(height);
+  // Each particle projected once (in parallel), then listed in the bands of rows it covers.
+  const auto n = static_cast<std::ptrdiff_t>(centres_.size());
+  splats_.resize(centres_.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const glm::vec4& p = centres_[static_cast<std::size_t>(i)];
+    Splat& out = splats_[static_cast<std::size_t>(i)];
+    out.centre = glm::vec3(view * glm::vec4(glm::vec3(p), 1.0f));
+    const float radius = p.w * scale;
+    out.y0 = 1;
+    out.y1 = 0;  // empty unless it shows
+    if (-out.centre.z <= radius) continue;  // the camera is inside (the sprites skip it too)
+    const glm::vec4 clip = projection * glm::vec4(out.centre, 1.0f);
+    // The sprite's square: the same size as the vertex shader's.
+    const float size = 1.25f * static_cast<float>(height) * projection[1][1] * radius / -out.centre.z + 2.0f;
+    const float cx = (clip.x / clip.w + 1) * half_w, cy = (clip.y / clip.w + 1) * half_h;
+    out.x0 = std::max(0, static_cast<int>(std::floor(cx - 0.5f * size)));
+    out.x1 = std::min(width - 1, static_cast<int>(std::ceil(cx + 0.5f * size)));
+    out.y0 = std::max(0, static_cast<int>(std::floor(cy - 0.5f * size)));
+    out.y1 = std::min(height - 1, static_cast<int>(std::ceil(cy + 0.5f * size)));
+    out.cc = glm::dot(out.centre, out.centre) - radius * radius;
+  }
+  // Bands of rows, one task each: a band's particles in their order, so the sums are the same
+  // for any thread count.
+  const int bands = std::max(1, std::min(height / 4, 128));
+  band_lists_.resize(static_cast<std::size_t>(bands));
+  for (auto& list : band_lists_) list.clear();
+  for (std::size_t i = 0; i < splats_.size(); ++i) {
+    const Splat& sp = splats_[i];
+    if (sp.y0 > sp.y1 || sp.x0 > sp.x1) continue;
+    const int first = sp.y0 * bands / height, last = sp.y1 * bands / height;
+    for (int band = first; band <= last; ++band) band_lists_[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(i));
+  }
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int band = 0; band < bands; ++band) {
+    const int row0 = (band * height + bands - 1) / bands, row1 = ((band + 1) * height + bands - 1) / bands;
+    for (const std::uint32_t i : band_lists_[static_cast<std::size_t>(band)]) {
+      const Splat& sp = splats_[i];
+      const int y0 = std::max(row0, sp.y0), y1 = std::min(row1 - 1, sp.y1);
+      for (int y = y0; y <= y1; ++y) {
+        const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+        for (int x = sp.x0; x <= sp.x1; ++x) {
+          const glm::vec3& dir = rays_[row + static_cast<std::size_t>(x)];
+          const float b = glm::dot(dir, sp.centre), disc = b * b - sp.cc;
+          if (disc < 0) continue;
+          const float root = std::sqrt(disc);
+          float& nearest = cpu_depth_[row + static_cast<std::size_t>(x)];
+          nearest = std::min(nearest, -((b - root) * dir.z));
+          cpu_thickness_[row + static_cast<std::size_t>(x)] += 2 * root * volume_ratio;
+        }
+      }
+    }
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(raw_depth_.name(), 0, 0, 0, width, height, GL_RED, GL_FLOAT, cpu_depth_.data());
+  glTextureSubImage2D(thickness_.name(), 0, 0, 0, width, height, GL_RED, GL_FLOAT, cpu_thickness_.data());
 }
 
 void ScreenSpaceRenderer::composite(const OrbitCamera& camera, int width, int height, bool normals) {
@@ -281,8 +415,11 @@ void ScreenSpaceRenderer::composite(const OrbitCamera& camera, int width, int he
   glUniform1i(p.uniform("thickness_in"), 1);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_ALWAYS);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(scissor_[0], scissor_[1], scissor_[2], scissor_[3]);
   glBindVertexArray(empty_vao_.name());
   glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDisable(GL_SCISSOR_TEST);
   glDepthFunc(GL_LESS);
 }
 
@@ -331,9 +468,14 @@ std::vector<float> ScreenSpaceRenderer::read(GLuint texture, int channels) const
   return out;
 }
 
-std::vector<float> ScreenSpaceRenderer::read_raw_depth() const { return read(raw_depth_.name(), 1); }
+std::vector<float> ScreenSpaceRenderer::read_raw_depth() const {
+  auto out = read(raw_depth_.name(), 1);
+  for (float& z : out)
+    if (z >= 1e29f) z = 0;  // kNoFluid
+  return out;
+}
 std::vector<float> ScreenSpaceRenderer::read_smoothed_depth() const {
-  return read(smoothed_index_ >= 0 ? smoothed_[smoothed_index_].name() : raw_depth_.name(), 1);
+  return smoothed_index_ >= 0 ? read(smoothed_[smoothed_index_].name(), 1) : read_raw_depth();
 }
 std::vector<float> ScreenSpaceRenderer::read_thickness() const { return read(thickness_.name(), 1); }
 

@@ -3,13 +3,14 @@
 /// with curvature flow"; Truong & Yuksel 2018, "A narrow-range filter for screen-space fluid
 /// rendering"): no grid and no mesh, so its cost follows the pixels and the particle count, not
 /// a bounding box. Per frame:
-///  1. depth: every particle a point sprite whose fragments intersect their pixel's ray with the
-///     particle's sphere exactly (eye-space depth into an R32F target, and the depth buffer);
-///  2. thickness: the same spheres added up, each chord scaled so that a particle stands for its
-///     own volume (a slab of depth D gives D);
-///  3. smoothing of the depth, separable (x then y), narrow-range or bilateral, about one particle
+///  1. particles: every particle a point sprite whose fragments intersect their pixel's ray with
+///     the particle's sphere exactly, into two R32F targets: the nearest eye-space depth (depth
+///     tested) and the thickness (added up), each chord scaled so that a particle stands for its
+///     own volume (a slab of depth D gives D). On llvmpipe the CPU's threads splat them instead
+///     (ParticlePass), the same rays and spheres;
+///  2. smoothing of the depth, separable (x then y), narrow-range or bilateral, about one particle
 ///     radius wide at each pixel's depth;
-///  4. composite into the caller's framebuffer: normals from the smoothed depth's differences,
+///  3. composite into the caller's framebuffer: normals from the smoothed depth's differences,
 ///     Phong with the metaball pipeline's light and material, Beer-Lambert absorption of the
 ///     background by the thickness, and the depth buffer written so that the box outline drawn
 ///     after it is hidden behind the fluid.
@@ -17,6 +18,8 @@
 /// and iso level, so both renderers show an isolated drop at the same size.
 /// Needs a current GL 4.5 context; knows nothing of windows.
 
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,7 +41,14 @@ enum class DepthFilter { narrow_range, bilateral, none };
 [[nodiscard]] bool parse_depth_filter(const std::string& name, DepthFilter& out);
 [[nodiscard]] const char* depth_filter_name(DepthFilter filter);
 
+/// Where the particle pass (depth and thickness) runs: as point sprites on the GL, or splatted
+/// by the CPU's threads and uploaded. `automatic` takes the cpu on llvmpipe and softpipe, whose
+/// point sprites cost about 2.7 us each in their single-threaded vertex and setup stages
+/// (docs/rendering.md), the GL elsewhere. Both give the same depth and thickness.
+enum class ParticlePass { automatic, gl, cpu };
+
 struct ScreenSpaceSettings {
+  ParticlePass particle_pass = ParticlePass::automatic;
   DepthFilter filter = DepthFilter::narrow_range;
   /// Smoothing passes (each an x and a y pass) and their standard deviation in drawn particle
   /// radii. Measured on exact shapes (tests/render/test_screen_space.cpp): a plane of particles
@@ -67,7 +77,7 @@ struct ScreenSpaceStats {
   std::size_t particles = 0;
   double upload_ms = 0;
   /// The passes, when timed (ScreenSpaceSettings::timed_passes).
-  double depth_ms = 0, thickness_ms = 0, smooth_ms = 0, composite_ms = 0;
+  double particles_ms = 0, smooth_ms = 0, composite_ms = 0;
   double draw_ms = 0;
 };
 
@@ -98,31 +108,62 @@ class ScreenSpaceRenderer {
   /// The radius the spheres are drawn at for a particle of radius `r`.
   [[nodiscard]] float drawn_radius(float r) const;
   [[nodiscard]] const ScreenSpaceStats& stats() const { return stats_; }
+  /// The particle pass the settings resolve to on this renderer.
+  [[nodiscard]] ParticlePass particle_pass() const;
 
  private:
   struct Programs;
-  explicit ScreenSpaceRenderer(std::unique_ptr<Programs> programs);
+  ScreenSpaceRenderer(std::unique_ptr<Programs> programs, bool software_renderer);
+  /// The particle pass on the CPU: depth (nearest, kNoFluid where none) and thickness per pixel,
+  /// uploaded into raw_depth_ and thickness_.
+  void splat_on_cpu(const glm::mat4& view, const glm::mat4& projection, int width, int height, float drawn, float r);
   void ensure_targets(int width, int height);
   void run_passes(const OrbitCamera& camera, int width, int height);
+  /// The pixels the fluid can cover (x, y, width, height), with a margin; the whole viewport when
+  /// the box reaches behind the camera.
+  [[nodiscard]] std::array<int, 4> screen_bounds(const glm::mat4& view_projection, int width, int height) const;
   void composite(const OrbitCamera& camera, int width, int height, bool normals);
   [[nodiscard]] std::vector<float> read(GLuint texture, int channels) const;
 
   std::unique_ptr<Programs> programs_;
+  bool software_renderer_ = false;
   ScreenSpaceSettings settings_;
+  /// The frame's particles (x, y, z, radius) for the CPU pass, and its buffers.
+  std::vector<glm::vec4> centres_;
+  std::vector<float> cpu_depth_, cpu_thickness_;
+  /// A particle on screen for the CPU pass: its eye-space centre, |c|^2 - r^2 and the pixels of
+  /// its sprite (empty when y0 > y1).
+  struct Splat {
+    glm::vec3 centre;
+    float cc;
+    int x0, x1, y0, y1;
+  };
+  std::vector<Splat> splats_;
+  std::vector<std::vector<std::uint32_t>> band_lists_;
+  /// Each pixel's eye-space ray for the CPU pass, for rays_for_.
+  std::vector<glm::vec3> rays_;
+  glm::mat4 rays_for_{0};
+  int rays_width_ = 0, rays_height_ = 0;
   SceneInfoData scene_;
   surface::FieldFunction field_;
   float iso_level_ = 0.25f;
   MetaballTexture particles_;
   ScreenSpaceStats stats_;
   bool has_frame_ = false;
+  /// The frame's particle centres' bounding box and largest radius (world): the full-screen
+  /// passes run only inside its projection.
+  glm::vec3 bounds_min_{0}, bounds_max_{0};
+  float max_radius_ = 0;
   OrbitCamera last_camera_;
 
   int width_ = 0, height_ = 0;
-  gl::Framebuffer depth_fbo_, thickness_fbo_, smooth_fbo_[2], normal_fbo_;
+  gl::Framebuffer particle_fbo_, smooth_fbo_[2], normal_fbo_;
   gl::Texture raw_depth_{GL_TEXTURE_2D}, depth_buffer_{GL_TEXTURE_2D}, thickness_{GL_TEXTURE_2D};
   gl::Texture smoothed_[2]{gl::Texture{GL_TEXTURE_2D}, gl::Texture{GL_TEXTURE_2D}};
   gl::Texture normals_{GL_TEXTURE_2D};
   gl::Renderbuffer normal_depth_;
+  /// This frame's screen_bounds (x, y, width, height).
+  std::array<int, 4> scissor_{0, 0, 0, 0};
   /// Which of smoothed_ holds the final depth (or -1: raw_depth_, no smoothing).
   int smoothed_index_ = -1;
   gl::VertexArray empty_vao_;

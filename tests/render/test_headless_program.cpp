@@ -64,8 +64,8 @@ TEST(HeadlessProgram, BothFieldPassesWriteTheSameImagesAndMeshes) {
   }
 }
 
-// --renderer picks the surface per frame: auto switches to screen-space at its particle count,
-// and the stats say which one drew; screen-space has no triangles to write as meshes.
+// --renderer picks the surface; the stats say which one drew; screen-space has no triangles to
+// write as meshes.
 TEST(HeadlessProgram, RendererChoiceIsHonouredAndReported) {
   const auto dir = std::filesystem::path(FLUIDCAST_BINARY_DIR) / "test-output" / "headless-renderer";
   std::filesystem::remove_all(dir);
@@ -82,8 +82,16 @@ TEST(HeadlessProgram, RendererChoiceIsHonouredAndReported) {
   };
   EXPECT_EQ(renderer_of("default", "--synthetic 30"), "metaballs");
   EXPECT_EQ(renderer_of("screen", "--synthetic 30 --renderer screen-space"), "screen-space");
-  EXPECT_EQ(renderer_of("auto-small", "--synthetic 30 --renderer auto"), "metaballs");
-  EXPECT_EQ(renderer_of("auto-large", "--synthetic 30000 --renderer auto"), "screen-space");
+  // auto tries each renderer once (metaballs first), then keeps the cheaper.
+  EXPECT_EQ(run("--synthetic 30 --renderer auto --frames 4 --width 160 --height 120 --grid 32 --stats-json " +
+                (dir / "auto.jsonl").string()),
+            0);
+  std::ifstream stats(dir / "auto.jsonl");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(stats, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_NE(lines[0].find("\"renderer\":\"metaballs\""), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find("\"renderer\":\"screen-space\""), std::string::npos) << lines[1];
   EXPECT_GT(std::filesystem::file_size(dir / "screen" / "frame_000000.png"), 1000u);
   EXPECT_EQ(run("--synthetic 30 --renderer screen-space --mesh-out " + (dir / "mesh").string()), 2);
   EXPECT_NE(run("--synthetic 30 --renderer raytraced"), 0);

@@ -224,6 +224,54 @@ TEST_P(ScreenSpace, SlabThicknessIsItsDepth) {
   EXPECT_NEAR(sum / expected, 1.0, 0.10);
 }
 
+// The particle pass on the GL (point sprites) and on the CPU (splatted by threads, the default on
+// llvmpipe) give the same depth and thickness: the same rays, the same spheres.
+TEST_P(ScreenSpace, CpuAndGlParticlePassesAgree) {
+  const float r = 0.02f;
+  std::vector<glm::vec3> centres;
+  for (int i = 0; i < 400; ++i)
+    centres.push_back({0.2f + 0.6f * std::fmod(0.618f * static_cast<float>(i), 1.0f),
+                       0.2f + 0.6f * std::fmod(0.377f * static_cast<float>(i), 1.0f),
+                       0.2f + 0.6f * std::fmod(0.853f * static_cast<float>(i), 1.0f)});
+  const Frame frame = make_frame(centres, r);
+  std::vector<float> depth[2], thickness[2];
+  int i = 0;
+  for (const ParticlePass pass : {ParticlePass::gl, ParticlePass::cpu}) {
+    renderer_->settings().particle_pass = pass;
+    render(unit_scene(r), frame);
+    depth[i] = renderer_->read_raw_depth();
+    thickness[i] = renderer_->read_thickness();
+    ++i;
+  }
+  // Near a sphere's rim the hit is sqrt-sensitive to the rounding of the discriminant (the GL's
+  // and the CPU's float operations differ): a tenth of the drawn radius.
+  const double tolerance = 0.1 * renderer_->drawn_radius(r);
+  std::size_t covered = 0, differ = 0, big = 0;
+  double worst_depth = 0, worst_thickness = 0;
+  for (std::size_t k = 0; k < depth[0].size(); ++k) {
+    covered += depth[0][k] > 0;
+    if ((depth[0][k] > 0) != (depth[1][k] > 0)) {
+      ++differ;  // a ray grazing a sphere: either side of the rounding
+      continue;
+    }
+    if (std::abs(depth[0][k] - depth[1][k]) > tolerance) {
+      ++big;
+      continue;
+    }
+    worst_depth = std::max<double>(worst_depth, std::abs(depth[0][k] - depth[1][k]));
+    worst_thickness = std::max<double>(worst_thickness, std::abs(thickness[0][k] - thickness[1][k]));
+  }
+  std::printf("particle passes: %zu pixels covered, coverage differs on %zu, depth on %zu\n", covered, differ, big);
+  ASSERT_GT(covered, 5000u);
+  // On llvmpipe the sprites differ from the exact rays on a handful of pixels (5 of 5600 here,
+  // 2026-12-17: a nearer or farther sphere at a sprite's edge; the CPU pass matches a brute-force
+  // search over all spheres there). Everywhere else both are the same within the tolerance.
+  EXPECT_LE(differ, covered / 500);
+  EXPECT_LE(big, covered / 500);
+  // A grazing chord is sqrt-sensitive to the rounding of its discriminant.
+  EXPECT_LE(worst_thickness, 0.05 * r);
+}
+
 // The two renderers on the same dam-break frame (the shipped scene after 0.5 s, splashing on the
 // far wall): where both show fluid, the surfaces lie within half a particle radius of each other
 // on average, and their coverage differs on at most 3 % of the pixels.
