@@ -29,7 +29,12 @@ class ReplayFrameSource final : public render::FrameSource {
   explicit ReplayFrameSource(const std::filesystem::path& path, bool paced = false);
 
   [[nodiscard]] std::optional<render::FrameInput> poll() override;
-  [[nodiscard]] bool alive() const override { return paced_ || next_ < reader_.frame_count(); }
+  /// Unpaced: frames are left. Paced: not paused on the last frame (a seek, reset or resume
+  /// there brings it back).
+  [[nodiscard]] bool alive() const override {
+    if (!paced_) return next_ < reader_.frame_count();
+    return forced_.has_value() || !paused_ || next_ < reader_.frame_count();
+  }
   [[nodiscard]] std::string status() const override;
   [[nodiscard]] render::SourceReport report() const override;
   std::uint32_t control(wire::ControlAction action, double value = 0) override;

@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
   fluidcast::client::add_frame_source_options(app, source_options);
   fluidcast::client::add_render_options(app, render_options, /*with_iso=*/false);
   app.add_option("--frames", frames,
-                 "Exit after N frames received from the source and drawn, however slow it is (0: run until closed)")
+                 "Exit after N frames received from the source and drawn, however slow it is, or when a replay "
+                 "ends before that (0: run until closed)")
       ->check(CLI::Range(0, 100'000'000));
   app.add_option("--screenshot", screenshot, "PNG written with --frames at exit, and by the S key");
   app.add_option("--width", width, "Window width")->check(CLI::Range(64, 8192));
@@ -217,7 +218,11 @@ int main(int argc, char** argv) {
     ++rendered;
     // --frames counts what came from the source: a slow server must not end the run (and write
     // the screenshot) on an empty box.
-    const bool last_frame = frames > 0 && received >= frames;
+    // A replay that ended (paused on its last frame) before N frames came ends the run too.
+    const bool source_ended = frames > 0 && received > 0 && !source->alive();
+    if (source_ended && received < frames)
+      spdlog::warn("the source ended after {} of the {} frames asked for", received, frames);
+    const bool last_frame = frames > 0 && (received >= frames || source_ended);
     if (take_screenshot || last_frame) {
       std::string path = screenshot;
       if (take_screenshot && !last_frame && screenshot_count > 0) path = fmt::format("{}.{}.png", screenshot, screenshot_count);

@@ -134,6 +134,27 @@ TEST(ViewerOverlay, ViewerFirstScreenshotOfASlowSceneShowsItsFluid) {
   // The server is inside its first steps; the ChildProcess kills it.
 }
 
+// The viewer with --frames N on a local replay shorter than N frames: it ends at the replay's
+// end (paused on the last frame) with a warning and its screenshot, instead of waiting forever.
+TEST(ViewerOverlay, ViewerFramesEndsAtTheEndOfALocalReplay) {
+  const std::string dir = scratch_dir();
+  const std::string recording = record_synthetic(dir);  // 2 s, 120 frames
+  std::vector<std::string> env = headless_env();
+  env.erase(std::remove_if(env.begin(), env.end(), [](const std::string& e) { return e.rfind("EGL_PLATFORM", 0) == 0; }),
+            env.end());
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto viewer = run_program("/usr/bin/xvfb-run",
+                                  {"-a", "-s", "-screen 0 1024x768x24", FLUIDCAST_VIEWER_EXE, "--replay", recording,
+                                   "--frames", "100000", "--grid", "32", "--width", "320", "--height", "240",
+                                   "--screenshot", dir + "/end.png"},
+                                  120s, env);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(viewer.exit_code, 0) << viewer.output;
+  EXPECT_NE(viewer.output.find("the source ended after"), std::string::npos) << viewer.output;
+  EXPECT_GE(seconds, 1.9) << "a paced replay of 2 s cannot end sooner";
+  EXPECT_EQ(read_png(dir + "/end.png").width, 320);
+}
+
 // The timeline against a real replay server: a seek goes out as Control{Seek}, the shown time
 // becomes the time of the server's ControlAck (the recorded frame it landed on), and the frames
 // that follow come from there.
