@@ -2,14 +2,14 @@
 
 #include <chrono>
 
+#include "render/render_util.hpp"
+
 namespace fluidcast::client {
 
 bool parse_surface_renderer(const std::string& name, SurfaceRenderer& out) {
-  if (name == "metaballs") out = SurfaceRenderer::metaballs;
-  else if (name == "screen-space") out = SurfaceRenderer::screen_space;
-  else if (name == "auto") out = SurfaceRenderer::automatic;
-  else return false;
-  return true;
+  return render::parse_by_name(
+      name, {SurfaceRenderer::metaballs, SurfaceRenderer::screen_space, SurfaceRenderer::automatic},
+      surface_renderer_name, out);
 }
 
 const char* surface_renderer_name(SurfaceRenderer renderer) {
@@ -87,10 +87,6 @@ void FrameRenderer::draw(const render::OrbitCamera& camera, int width, int heigh
 
 std::size_t FrameRenderer::triangles() const {
   return in_use_ == SurfaceRenderer::metaballs ? metaballs_->stats().triangles : 0;
-}
-
-double FrameRenderer::draw_ms() const {
-  return in_use_ == SurfaceRenderer::metaballs ? metaballs_->stats().draw_ms : screen_space_->stats().draw_ms;
 }
 
 }  // namespace fluidcast::client

@@ -38,7 +38,6 @@ class FrameRenderer {
   [[nodiscard]] render::ScreenSpaceRenderer& screen_space() { return *screen_space_; }
   /// Triangles of the last metaball frame (0 while screen-space draws).
   [[nodiscard]] std::size_t triangles() const;
-  [[nodiscard]] double draw_ms() const;
 
  private:
   FrameRenderer() = default;

@@ -246,8 +246,8 @@ int main(int argc, char** argv) {
     if (overlay) {
       const double now = seconds_now();
       model->on_scene(scene);
-      model->on_report(source->report(), now);
-      model->on_frame(input->frame->sim_time(), input->frame->sequence(), stats.particles, now);
+      model->on_report(source->report());
+      model->on_frame(input->frame->sim_time(), input->frame->sequence(), stats.particles);
       overlay->draw(*model, width, height, now, frame_step);
       model->on_draw(stats.triangles, now);
       // Where the overlay is, so that a reader can tell its pixels from the render's.

@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
     window->poll_events();
     const double now_s = seconds_now();
     if (now_s - last_report >= 0.1) {
-      model.on_report(source->report(), now_s);
+      model.on_report(source->report());
       last_report = now_s;
     }
     // While the server is paused for everyone, frames that come (a step, a seek) are shown.
@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
         }
         renderer->update(input->bytes, *input->frame);
         ++received;
-        model.on_frame(input->frame->sim_time(), input->frame->sequence(), fluidcast::particle_count(*input->frame), now_s);
+        model.on_frame(input->frame->sim_time(), input->frame->sequence(), fluidcast::particle_count(*input->frame));
       }
     }
     if (fluidcast::ui::RenderChoice choice; model.take_render_change(choice)) {

@@ -38,17 +38,6 @@ const std::string& version_header() {
   return header;
 }
 
-// Sets `out` to the value among `values` whose name (name_of) is `name`; false when none is.
-template <typename Enum>
-bool parse_by_name(const std::string& name, std::initializer_list<Enum> values, const char* (*name_of)(Enum), Enum& out) {
-  for (const Enum value : values) {
-    if (name == name_of(value)) {
-      out = value;
-      return true;
-    }
-  }
-  return false;
-}
 
 }  // namespace
 
@@ -638,16 +627,7 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
       stats_.drawn_triangles = stats_.triangles;
     }
   }
-  if (settings_.draw_box) {
-    box_program_.use();
-    glUniformMatrix4fv(box_program_.uniform("view_projection"), 1, GL_FALSE, glm::value_ptr(view_projection));
-    const Box3f& d = scene_.domain;
-    glUniform3f(box_program_.uniform("box_min"), d.min.x, d.min.y, d.min.z);
-    glUniform3f(box_program_.uniform("box_max"), d.max.x, d.max.y, d.max.z);
-    glUniform3f(box_program_.uniform("line_colour"), 0.65f, 0.65f, 0.7f);
-    glBindVertexArray(empty_vao_.name());
-    glDrawArrays(GL_LINES, 0, 24);
-  }
+  if (settings_.draw_box) draw_box_outline(box_program_, view_projection, scene_.domain, empty_vao_.name());
   glBindVertexArray(0);
   glFinish();
   stats_.draw_ms = ms_since(start);

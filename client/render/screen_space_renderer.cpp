@@ -32,11 +32,8 @@ constexpr std::string_view kHeader = "#version 450 core\n";
 }  // namespace
 
 bool parse_depth_filter(const std::string& name, DepthFilter& out) {
-  if (name == "narrow-range") out = DepthFilter::narrow_range;
-  else if (name == "bilateral") out = DepthFilter::bilateral;
-  else if (name == "none") out = DepthFilter::none;
-  else return false;
-  return true;
+  return parse_by_name(name, {DepthFilter::narrow_range, DepthFilter::bilateral, DepthFilter::none}, depth_filter_name,
+                       out);
 }
 
 const char* depth_filter_name(DepthFilter filter) {
@@ -206,7 +203,6 @@ void ScreenSpaceRenderer::run_passes(const OrbitCamera& camera, int width, int h
   const glm::mat4 projection = camera.projection(aspect), view = camera.view();
   const float zero[4] = {0, 0, 0, 0};
   const auto count = static_cast<GLsizei>(particles_.count());
-  constexpr float kNoFluid = 1e30f;  // as screen_space_ray.glsl
   const float r = scene_.particle_radius > 0 ? scene_.particle_radius : 0.01f;
   const float drawn = drawn_radius(r);
   glViewport(0, 0, width, height);
@@ -239,22 +235,13 @@ void ScreenSpaceRenderer::run_passes(const OrbitCamera& camera, int width, int h
 
   // 1. the particles: the nearest sphere's depth and the thickness
   glBindFramebuffer(GL_FRAMEBUFFER, particle_fbo_.name());
-  const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glNamedFramebufferDrawBuffers(particle_fbo_.name(), 2, both);
-  const float none[4] = {kNoFluid, 0, 0, 0};
-  const float far = 1.0f;
-  glClearNamedFramebufferfv(particle_fbo_.name(), GL_COLOR, 0, none);
-  glClearNamedFramebufferfv(particle_fbo_.name(), GL_COLOR, 1, zero);
-  glClearNamedFramebufferfv(particle_fbo_.name(), GL_DEPTH, 0, &far);
   glDisable(GL_DEPTH_TEST);
   if (has_frame_ && count > 0 && particle_pass() == ParticlePass::cpu) {
-    splat_on_cpu(view, projection, width, height, drawn, r);
+    splat_on_cpu(view, projection, width, height, drawn, r);  // writes both targets whole
   } else if (has_frame_ && count > 0) {
+    clear_particle_targets();
     sphere_uniforms(programs_->particles);
-    // A particle stands for a cube of the particle spacing (the scene's radius, by default).
-    const double sphere_volume = 4.0 / 3.0 * std::numbers::pi * double(drawn) * drawn * drawn;
-    glUniform1f(programs_->particles.uniform("volume_ratio"),
-                static_cast<float>(double(r) * r * r / sphere_volume));
+    glUniform1f(programs_->particles.uniform("volume_ratio"), volume_ratio(drawn, r));
     // The depth: the depth test keeps the nearest. (One pass with a MIN blend on the depth
     // target would do both at once, but llvmpipe does not blend that target: measured, the
     // last sphere drawn won.)
@@ -271,6 +258,8 @@ void ScreenSpaceRenderer::run_passes(const OrbitCamera& camera, int width, int h
     glBlendFunc(GL_ONE, GL_ONE);
     glDrawArrays(GL_POINTS, 0, count);
     glDisable(GL_BLEND);
+  } else {
+    clear_particle_targets();  // no fluid: what read_raw_depth() and read_thickness() show
   }
   glDisable(GL_PROGRAM_POINT_SIZE);
   lap(stats_.particles_ms);
@@ -307,9 +296,24 @@ void ScreenSpaceRenderer::run_passes(const OrbitCamera& camera, int width, int h
   lap(stats_.smooth_ms);
 }
 
+void ScreenSpaceRenderer::clear_particle_targets() {
+  const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glNamedFramebufferDrawBuffers(particle_fbo_.name(), 2, both);
+  const float none[4] = {kNoFluid, 0, 0, 0}, zero[4] = {0, 0, 0, 0};
+  const float far = 1.0f;
+  glClearNamedFramebufferfv(particle_fbo_.name(), GL_COLOR, 0, none);
+  glClearNamedFramebufferfv(particle_fbo_.name(), GL_COLOR, 1, zero);
+  glClearNamedFramebufferfv(particle_fbo_.name(), GL_DEPTH, 0, &far);
+}
+
+float ScreenSpaceRenderer::volume_ratio(float drawn, float r) {
+  // A particle stands for a cube of the particle spacing (the scene's radius, by default).
+  const double sphere_volume = 4.0 / 3.0 * std::numbers::pi * double(drawn) * drawn * drawn;
+  return static_cast<float>(double(r) * r * r / sphere_volume);
+}
+
 void ScreenSpaceRenderer::splat_on_cpu(const glm::mat4& view, const glm::mat4& projection, int width, int height,
                                        float drawn, float r) {
-  constexpr float kNoFluid = 1e30f;  // as screen_space_ray.glsl
   const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   // The rays of screen_space_ray.glsl's eye_ray, once per projection and size.
   if (rays_width_ != width || rays_height_ != height || rays_for_ != projection) {
@@ -330,8 +334,7 @@ void ScreenSpaceRenderer::splat_on_cpu(const glm::mat4& view, const glm::mat4& p
   cpu_depth_.assign(pixels, kNoFluid);
   cpu_thickness_.assign(pixels, 0.0f);
   const float scale = drawn / r;
-  const double sphere_volume = 4.0 / 3.0 * std::numbers::pi * double(drawn) * drawn * drawn;
-  const auto volume_ratio = static_cast<float>(double(r) * r * r / sphere_volume);
+  const float ratio = volume_ratio(drawn, r);
   const float half_w = 0.5f * static_cast<float>(width), half_h = 0.5f * static_cast<float>(height);
   // Each particle projected once (in parallel), then listed in the bands of rows it covers.
   const auto n = static_cast<std::ptrdiff_t>(centres_.size());
@@ -381,7 +384,7 @@ void ScreenSpaceRenderer::splat_on_cpu(const glm::mat4& view, const glm::mat4& p
           const float root = std::sqrt(disc);
           float& nearest = cpu_depth_[row + static_cast<std::size_t>(x)];
           nearest = std::min(nearest, -((b - root) * dir.z));
-          cpu_thickness_[row + static_cast<std::size_t>(x)] += 2 * root * volume_ratio;
+          cpu_thickness_[row + static_cast<std::size_t>(x)] += 2 * root * ratio;
         }
       }
     }
@@ -441,17 +444,8 @@ void ScreenSpaceRenderer::draw(const OrbitCamera& camera, int width, int height)
   }
   if (settings_.draw_box) {
     const float aspect = static_cast<float>(width) / static_cast<float>(std::max(1, height));
-    const glm::mat4 view_projection = camera.projection(aspect) * camera.view();
-    const gl::Program& box = programs_->box;
-    box.use();
-    glUniformMatrix4fv(box.uniform("view_projection"), 1, GL_FALSE, glm::value_ptr(view_projection));
-    const Box3f& d = scene_.domain;
-    glUniform3f(box.uniform("box_min"), d.min.x, d.min.y, d.min.z);
-    glUniform3f(box.uniform("box_max"), d.max.x, d.max.y, d.max.z);
-    glUniform3f(box.uniform("line_colour"), 0.65f, 0.65f, 0.7f);
     glEnable(GL_DEPTH_TEST);
-    glBindVertexArray(empty_vao_.name());
-    glDrawArrays(GL_LINES, 0, 24);
+    draw_box_outline(programs_->box, camera.projection(aspect) * camera.view(), scene_.domain, empty_vao_.name());
   }
   glDisable(GL_DEPTH_TEST);
   glBindVertexArray(0);
@@ -471,7 +465,7 @@ std::vector<float> ScreenSpaceRenderer::read(GLuint texture, int channels) const
 std::vector<float> ScreenSpaceRenderer::read_raw_depth() const {
   auto out = read(raw_depth_.name(), 1);
   for (float& z : out)
-    if (z >= 1e29f) z = 0;  // kNoFluid
+    if (z >= kNoFluid) z = 0;
   return out;
 }
 std::vector<float> ScreenSpaceRenderer::read_smoothed_depth() const {

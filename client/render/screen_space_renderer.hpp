@@ -119,6 +119,12 @@ class ScreenSpaceRenderer {
   void splat_on_cpu(const glm::mat4& view, const glm::mat4& projection, int width, int height, float drawn, float r);
   void ensure_targets(int width, int height);
   void run_passes(const OrbitCamera& camera, int width, int height);
+  /// Raw depth to kNoFluid, thickness to 0 (the GL particle pass, or no fluid).
+  void clear_particle_targets();
+  /// A particle's volume (its radius cubed: the spacing) over its drawn sphere's.
+  [[nodiscard]] static float volume_ratio(float drawn, float r);
+  /// The raw depth where no sphere was drawn (as screen_space_ray.glsl).
+  static constexpr float kNoFluid = 1e30f;
   /// The pixels the fluid can cover (x, y, width, height), with a margin; the whole viewport when
   /// the box reaches behind the camera.
   [[nodiscard]] std::array<int, 4> screen_bounds(const glm::mat4& view_projection, int width, int height) const;

@@ -30,8 +30,7 @@ void ViewerModel::on_scene(const SceneInfoData& scene) {
   window_jumped_ = true;
 }
 
-void ViewerModel::on_frame(double sim_time, std::uint64_t sequence, std::size_t particles, double now) {
-  (void)now;
+void ViewerModel::on_frame(double sim_time, std::uint64_t sequence, std::size_t particles) {
   got_frame_ = true;
   figures_.sim_time = sim_time;
   figures_.sequence = sequence;
@@ -61,8 +60,7 @@ void ViewerModel::on_draw(std::size_t triangles, double now) {
   window_jumped_ = false;
 }
 
-void ViewerModel::on_report(const render::SourceReport& report, double now) {
-  (void)now;
+void ViewerModel::on_report(const render::SourceReport& report) {
   figures_.source_status = report.status;
   figures_.address = report.address;
   figures_.connected = report.connected;

@@ -96,9 +96,9 @@ class ViewerModel {
   /// The scene of the frames now coming; a different one (a new connection or scene) clears the
   /// refusals and the pending requests.
   void on_scene(const SceneInfoData& scene);
-  void on_frame(double sim_time, std::uint64_t sequence, std::size_t particles, double now);
+  void on_frame(double sim_time, std::uint64_t sequence, std::size_t particles);
   void on_draw(std::size_t triangles, double now);
-  void on_report(const render::SourceReport& report, double now);
+  void on_report(const render::SourceReport& report);
   void set_renderer_name(std::string name) { figures_.renderer = std::move(name); }
   /// A display without input (the headless client's --overlay): no buttons, no hints.
   void set_interactive(bool interactive) { interactive_ = interactive; }

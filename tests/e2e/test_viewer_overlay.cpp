@@ -173,10 +173,10 @@ TEST(ViewerOverlay, TimelineSeekThroughAReplayServerShowsWhereTheServerWent) {
   const auto pump = [&](std::chrono::milliseconds how_long, const std::function<bool()>& done) {
     const auto deadline = std::chrono::steady_clock::now() + how_long;
     while (std::chrono::steady_clock::now() < deadline) {
-      model.on_report(source.report(), 0);
+      model.on_report(source.report());
       if (auto input = source.poll(); input && input->frame != nullptr) {
         model.on_scene(input->scene);
-        model.on_frame(input->frame->sim_time(), input->frame->sequence(), 60, 0);
+        model.on_frame(input->frame->sim_time(), input->frame->sequence(), 60);
       }
       if (done()) return true;
       std::this_thread::sleep_for(2ms);
@@ -219,10 +219,10 @@ TEST(ViewerOverlay, LocalReplayPlaysAtItsPaceAndAnswersTheTimeline) {
     while (std::chrono::steady_clock::now() < deadline) {
       if (auto input = source.poll(); input && input->frame != nullptr) {
         model.on_scene(input->scene);
-        model.on_frame(input->frame->sim_time(), input->frame->sequence(), 60, 0);
+        model.on_frame(input->frame->sim_time(), input->frame->sequence(), 60);
         ++frames;
       }
-      model.on_report(source.report(), 0);
+      model.on_report(source.report());
       std::this_thread::sleep_for(1ms);
     }
   };

@@ -247,7 +247,7 @@ TEST_P(ScreenSpace, CpuAndGlParticlePassesAgree) {
   // and the CPU's float operations differ): a tenth of the drawn radius.
   const double tolerance = 0.1 * renderer_->drawn_radius(r);
   std::size_t covered = 0, differ = 0, big = 0;
-  double worst_depth = 0, worst_thickness = 0;
+  double worst_thickness = 0;
   for (std::size_t k = 0; k < depth[0].size(); ++k) {
     covered += depth[0][k] > 0;
     if ((depth[0][k] > 0) != (depth[1][k] > 0)) {
@@ -258,12 +258,11 @@ TEST_P(ScreenSpace, CpuAndGlParticlePassesAgree) {
       ++big;
       continue;
     }
-    worst_depth = std::max<double>(worst_depth, std::abs(depth[0][k] - depth[1][k]));
     worst_thickness = std::max<double>(worst_thickness, std::abs(thickness[0][k] - thickness[1][k]));
   }
   std::printf("particle passes: %zu pixels covered, coverage differs on %zu, depth on %zu\n", covered, differ, big);
   ASSERT_GT(covered, 5000u);
-  // On llvmpipe the sprites differ from the exact rays on a handful of pixels (5 of 5600 here,
+  // On llvmpipe the sprites differ from the exact rays on a handful of pixels (3 of 5600 here,
   // 2026-12-17: a nearer or farther sphere at a sprite's edge; the CPU pass matches a brute-force
   // search over all spheres there). Everywhere else both are the same within the tolerance.
   EXPECT_LE(differ, covered / 500);

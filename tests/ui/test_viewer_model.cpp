@@ -63,8 +63,8 @@ TEST(ViewerModel, SeekingSendsSeekAndTheShownTimeFollowsTheAck) {
   FakeServer server;
   ViewerModel model(server.sender());
   model.on_scene(replay_scene(true));
-  model.on_report(server.report, 0);
-  model.on_frame(2.0, 120, 1000, 0.1);
+  model.on_report(server.report);
+  model.on_frame(2.0, 120, 1000);
   ASSERT_TRUE(model.timeline_enabled());
   EXPECT_DOUBLE_EQ(model.timeline_fraction(), 0.2);
 
@@ -74,17 +74,17 @@ TEST(ViewerModel, SeekingSendsSeekAndTheShownTimeFollowsTheAck) {
   EXPECT_DOUBLE_EQ(server.sent[0].value, 7.5);
   EXPECT_TRUE(model.seek_pending());
   // Until the server answers, the timeline shows where the replay is, not where it was asked to go.
-  model.on_report(server.report, 0.2);
+  model.on_report(server.report);
   EXPECT_DOUBLE_EQ(model.shown_time(), 2.0);
 
   // The server lands on its nearest frame, 7.48 s: that is what is shown.
   server.ack(0, 7.48, false);
-  model.on_report(server.report, 0.3);
+  model.on_report(server.report);
   EXPECT_FALSE(model.seek_pending());
   EXPECT_DOUBLE_EQ(model.shown_time(), 7.48);
   EXPECT_DOUBLE_EQ(model.timeline_fraction(), 0.748);
   // Then the frames after it.
-  model.on_frame(7.5, 451, 1000, 0.35);
+  model.on_frame(7.5, 451, 1000);
   EXPECT_DOUBLE_EQ(model.shown_time(), 7.5);
 }
 
@@ -92,13 +92,13 @@ TEST(ViewerModel, SeeksAreClampedToTheRecordingAndAPausedServerAlsoSteps) {
   FakeServer server;
   ViewerModel model(server.sender());
   model.on_scene(replay_scene(true));
-  model.on_report(server.report, 0);
+  model.on_report(server.report);
   model.toggle_pause();
   ASSERT_EQ(server.sent.size(), 1u);
   EXPECT_EQ(server.sent[0].action, wire::ControlAction::Pause);
   EXPECT_FALSE(model.paused()) << "paused before the server said so";
   server.ack(0, 1.0, true);
-  model.on_report(server.report, 0.1);
+  model.on_report(server.report);
   EXPECT_TRUE(model.server_paused());
   EXPECT_TRUE(model.takes_frames()) << "a paused server's step and seek frames must still be shown";
 
@@ -119,14 +119,14 @@ TEST(ViewerModel, SpeedFollowsTheAck) {
   FakeServer server;
   ViewerModel model(server.sender());
   model.on_scene(replay_scene(true));
-  model.on_report(server.report, 0);
+  model.on_report(server.report);
   model.set_speed(2);
   ASSERT_EQ(server.sent.size(), 1u);
   EXPECT_EQ(server.sent[0].action, wire::ControlAction::SetSpeed);
   EXPECT_DOUBLE_EQ(server.sent[0].value, 2);
   EXPECT_DOUBLE_EQ(model.speed(), 1);
   server.ack(0, 3.0, false, 2);
-  model.on_report(server.report, 0.1);
+  model.on_report(server.report);
   EXPECT_DOUBLE_EQ(model.speed(), 2);
 }
 
@@ -134,7 +134,7 @@ TEST(ViewerModel, ControlsAreDisabledWhenTheServerDoesNotAllowControl) {
   FakeServer server;
   ViewerModel model(server.sender());
   model.on_scene(replay_scene(false));
-  model.on_report(server.report, 0);
+  model.on_report(server.report);
   EXPECT_TRUE(model.is_replay());
   EXPECT_FALSE(model.control_enabled());
   EXPECT_FALSE(model.timeline_enabled());
@@ -156,12 +156,12 @@ TEST(ViewerModel, ARefusalDisablesPauseAndStepUntilTheNextConnection) {
   SceneInfoData live = replay_scene(true);
   live.source = wire::Source::Live;
   model.on_scene(live);
-  model.on_report(server.report, 0);
+  model.on_report(server.report);
   ASSERT_TRUE(model.control_enabled());
   model.step();
   ASSERT_EQ(server.sent.size(), 1u);
   server.refuse("control is not allowed on this server (start it with --allow-control)");
-  model.on_report(server.report, 0.1);
+  model.on_report(server.report);
   EXPECT_FALSE(model.control_enabled());
   EXPECT_EQ(model.refusal(), "control is not allowed on this server (start it with --allow-control)");
   model.step();
@@ -180,10 +180,10 @@ TEST(ViewerModel, ARefusedSeekDisablesOnlyTheTimeline) {
   FakeServer server;
   ViewerModel model(server.sender());
   model.on_scene(replay_scene(true));
-  model.on_report(server.report, 0);
+  model.on_report(server.report);
   model.seek(4);
   server.refuse("this frame source cannot seek");
-  model.on_report(server.report, 0.1);
+  model.on_report(server.report);
   EXPECT_FALSE(model.timeline_enabled());
   EXPECT_TRUE(model.control_enabled());
   model.step();
@@ -196,7 +196,7 @@ TEST(ViewerModel, NoControlWhileDisconnected) {
   model.on_scene(replay_scene(true));
   server.report.connected = false;
   server.report.status = "waiting for server 127.0.0.1:7878";
-  model.on_report(server.report, 0);
+  model.on_report(server.report);
   EXPECT_FALSE(model.control_enabled());
   EXPECT_EQ(model.figures().source_status, "waiting for server 127.0.0.1:7878");
 }
@@ -212,7 +212,7 @@ TEST(ViewerModel, CountersFollowFramesDrawsAndReports) {
   // One second: 30 frames received 1/30 s of simulation apart, 60 draws.
   for (int i = 0; i < 60; ++i) {
     const double now = (i + 1) / 60.0;
-    if (i % 2 == 0) model.on_frame(0.5 * (i / 2 + 1) / 30.0, static_cast<std::uint64_t>(i / 2 + 1), 25925, now);
+    if (i % 2 == 0) model.on_frame(0.5 * (i / 2 + 1) / 30.0, static_cast<std::uint64_t>(i / 2 + 1), 25925);
     model.on_draw(40000, now);
   }
   EXPECT_FALSE(model.waiting());
@@ -229,7 +229,7 @@ TEST(ViewerModel, CountersFollowFramesDrawsAndReports) {
   server.report.frames_dropped = 3;
   server.report.frames_with_repairs = 2;
   server.report.latency_ms = 4.5;
-  model.on_report(server.report, 1.0);
+  model.on_report(server.report);
   EXPECT_EQ(f.frames_received, 41u);
   EXPECT_EQ(f.frames_dropped, 3u);
   EXPECT_EQ(f.frames_with_repairs, 2u);
@@ -241,18 +241,18 @@ TEST(ViewerModel, ASeekDoesNotCountAsSimulationSpeed) {
   FakeServer server;
   ViewerModel model(server.sender(), 0);
   model.on_scene(replay_scene(true));
-  model.on_report(server.report, 0);
+  model.on_report(server.report);
   for (int i = 0; i < 40; ++i) {
-    model.on_frame(i / 30.0, static_cast<std::uint64_t>(i), 10, i / 30.0);
+    model.on_frame(i / 30.0, static_cast<std::uint64_t>(i), 10);
     model.on_draw(10, i / 30.0);
   }
   const double before = model.figures().real_time_factor;
   EXPECT_NEAR(before, 1.0, 0.05);
   model.seek(9);
   server.ack(0, 9.0, false);
-  model.on_report(server.report, 40 / 30.0);
+  model.on_report(server.report);
   for (int i = 40; i < 60; ++i) {
-    model.on_frame(9.0 + (i - 40) / 30.0, static_cast<std::uint64_t>(i), 10, i / 30.0);
+    model.on_frame(9.0 + (i - 40) / 30.0, static_cast<std::uint64_t>(i), 10);
     model.on_draw(10, i / 30.0);
   }
   EXPECT_NEAR(model.figures().real_time_factor, before, 0.05) << "the 7 s jump is not simulation";
