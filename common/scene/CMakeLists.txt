@@ -4,7 +4,7 @@ add_library(fluidcast_scene STATIC scene.cpp)
 add_library(fluidcast::scene ALIAS fluidcast_scene)
 target_include_directories(fluidcast_scene PUBLIC "${PROJECT_SOURCE_DIR}/common")
 target_link_libraries(fluidcast_scene
-  PUBLIC fluidcast::protocol
+  PUBLIC fluidcast::protocol fluidcast::mesh
   PRIVATE fluidcast::warnings nlohmann_json::nlohmann_json)
 foreach(builtin dam_break hydrostatic drop seed_box large_dam_break)
   fluidcast_embed(fluidcast_scene scene_${builtin} "${PROJECT_SOURCE_DIR}/scenes/${builtin}.json")

@@ -1,5 +1,5 @@
 fluidcast_test(test_protocol SOURCES test_messages.cpp test_message_parser.cpp LIBS fluidcast::protocol)
-foreach(part scene surface mcap)
+foreach(part mesh scene surface mcap)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()
