@@ -468,4 +468,60 @@ bool contains(const TriangleMesh& mesh, const Vec3f& p) {
   return winding_number(mesh, p) > 0.5;
 }
 
+InsideTest::InsideTest(const TriangleMesh& mesh) : mesh_(&mesh), bounds_(mesh.bounds()) {
+  // About one triangle per bin: sqrt(T) bins a side over the shadow.
+  const double side = std::max(1.0, std::sqrt(static_cast<double>(mesh.triangles.size())));
+  nx_ = nz_ = static_cast<int>(side);
+  cell_x_ = std::max((bounds_.max.x - bounds_.min.x) / static_cast<float>(nx_), 1e-12f);
+  cell_z_ = std::max((bounds_.max.z - bounds_.min.z) / static_cast<float>(nz_), 1e-12f);
+  const auto bin = [&](float v, float lo, float cell, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - lo) / cell)), 0, n - 1);
+  };
+  std::vector<std::vector<std::uint32_t>> bins(static_cast<std::size_t>(nx_ * nz_));
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    float x0 = 1e30f, x1 = -1e30f, z0 = 1e30f, z1 = -1e30f;
+    for (const auto v : tri) {
+      x0 = std::min(x0, mesh.vertices[v].x);
+      x1 = std::max(x1, mesh.vertices[v].x);
+      z0 = std::min(z0, mesh.vertices[v].z);
+      z1 = std::max(z1, mesh.vertices[v].z);
+    }
+    for (int k = bin(z0, bounds_.min.z, cell_z_, nz_); k <= bin(z1, bounds_.min.z, cell_z_, nz_); ++k)
+      for (int i = bin(x0, bounds_.min.x, cell_x_, nx_); i <= bin(x1, bounds_.min.x, cell_x_, nx_); ++i)
+        bins[static_cast<std::size_t>(k * nx_ + i)].push_back(static_cast<std::uint32_t>(t));
+  }
+  start_.push_back(0);
+  for (const auto& b : bins) {
+    triangles_.insert(triangles_.end(), b.begin(), b.end());
+    start_.push_back(static_cast<std::uint32_t>(triangles_.size()));
+  }
+}
+
+bool InsideTest::contains(const Vec3f& p) const {
+  if (p.x < bounds_.min.x || p.y < bounds_.min.y || p.z < bounds_.min.z || p.x > bounds_.max.x ||
+      p.y > bounds_.max.y || p.z > bounds_.max.z)
+    return false;
+  const int i = std::clamp(static_cast<int>(std::floor((p.x - bounds_.min.x) / cell_x_)), 0, nx_ - 1);
+  const int k = std::clamp(static_cast<int>(std::floor((p.z - bounds_.min.z) / cell_z_)), 0, nz_ - 1);
+  const auto b = static_cast<std::size_t>(k * nx_ + i);
+  int crossings = 0;
+  for (std::uint32_t s = start_[b]; s < start_[b + 1]; ++s) {
+    const auto& tri = mesh_->triangles[triangles_[s]];
+    const V3 a = d3(mesh_->vertices[tri[0]]), c1 = d3(mesh_->vertices[tri[1]]), c2 = d3(mesh_->vertices[tri[2]]);
+    // Barycentric coordinates of (p.x, p.z) in the triangle's shadow.
+    const double det = (c1.x - a.x) * (c2.z - a.z) - (c2.x - a.x) * (c1.z - a.z);
+    if (std::abs(det) < 1e-30) continue;  // seen edge-on: the neighbours' faces count the crossing
+    const double u = ((p.x - a.x) * (c2.z - a.z) - (c2.x - a.x) * (p.z - a.z)) / det;
+    const double v = ((c1.x - a.x) * (p.z - a.z) - (p.x - a.x) * (c1.z - a.z)) / det;
+    const double w = 1.0 - u - v;
+    constexpr double kGraze = 1e-7;
+    if (u < -kGraze || v < -kGraze || w < -kGraze) continue;
+    if (u < kGraze || v < kGraze || w < kGraze) return winding_number(*mesh_, p) > 0.5;
+    const double y = w * a.y + u * c1.y + v * c2.y;
+    if (y > p.y) ++crossings;
+  }
+  return crossings % 2 == 1;
+}
+
 }  // namespace fluidcast::mesh

@@ -75,4 +75,22 @@ double winding_number(const TriangleMesh& mesh, const Vec3f& p);
 /// Whether `p` lies inside the closed mesh (winding number above one half).
 bool contains(const TriangleMesh& mesh, const Vec3f& p);
 
+/// The same answer as contains() for many points: a vertical ray from the point crosses a
+/// closed surface an odd number of times above it exactly when the point is inside; the
+/// triangles are binned by their shadow on the x-z plane so that a query looks at a handful.
+/// A ray that grazes an edge or a vertex (within 1e-7 of it) falls back to the winding number.
+class InsideTest {
+ public:
+  /// `mesh` must be closed (require_closed) and outlive this object.
+  explicit InsideTest(const TriangleMesh& mesh);
+  [[nodiscard]] bool contains(const Vec3f& p) const;
+
+ private:
+  const TriangleMesh* mesh_;
+  Box3f bounds_;
+  int nx_ = 1, nz_ = 1;
+  float cell_x_ = 1, cell_z_ = 1;
+  std::vector<std::uint32_t> start_, triangles_;
+};
+
 }  // namespace fluidcast::mesh

@@ -1,6 +1,8 @@
 #include "scene/scene.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -21,6 +23,8 @@ extern const unsigned char scene_seed_box[];
 extern const std::size_t scene_seed_box_size;
 extern const unsigned char scene_large_dam_break[];
 extern const std::size_t scene_large_dam_break_size;
+extern const unsigned char scene_bunny_pour[];
+extern const std::size_t scene_bunny_pour_size;
 }  // namespace fluidcast::embedded
 
 namespace fluidcast::scene {
@@ -42,6 +46,7 @@ const std::vector<BuiltinScene>& builtin_scenes() {
       {"drop", embedded::scene_drop, embedded::scene_drop_size},
       {"seed_box", embedded::scene_seed_box, embedded::scene_seed_box_size},
       {"large_dam_break", embedded::scene_large_dam_break, embedded::scene_large_dam_break_size},
+      {"bunny_pour", embedded::scene_bunny_pour, embedded::scene_bunny_pour_size},
   };
   return scenes;
 }
@@ -328,6 +333,52 @@ void read_render(ObjectReader& root, RenderHints& render, std::string_view sourc
   r.finish();
 }
 
+std::string point_text(const Vec3f& p) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f)", static_cast<double>(p.x), static_cast<double>(p.y),
+                static_cast<double>(p.z));
+  return text;
+}
+
+void read_obstacles(ObjectReader& root, Scene& scene, std::string_view source, std::string_view base_directory) {
+  read_array<Obstacle>(root, "obstacles", scene.obstacles, source, [&](ObjectReader& r) {
+    Obstacle o;
+    r.required("mesh");
+    r.string("mesh", o.mesh);
+    if (const json* scale = r.find("scale"); scale != nullptr && scale->is_number()) {
+      float uniform = 1.0f;
+      r.number("scale", uniform, [](double v) { return v != 0 ? "" : "must not be 0"; });
+      o.placement.scale = {uniform, uniform, uniform};
+    } else {
+      r.vec3("scale", o.placement.scale);
+      if (o.placement.scale.x == 0 || o.placement.scale.y == 0 || o.placement.scale.z == 0)
+        r.fail("scale", "must not be 0 in any component");
+    }
+    r.vec3("rotation", o.placement.rotation_degrees);
+    r.vec3("translation", o.placement.translation);
+    mesh::TriangleMesh triangles;
+    try {
+      if (const auto* builtin = mesh::builtin_mesh(o.mesh)) {
+        triangles = *builtin;
+      } else {
+        std::filesystem::path path(o.mesh);
+        if (path.is_relative() && !base_directory.empty()) path = std::filesystem::path(base_directory) / path;
+        triangles = mesh::load_mesh_file(path.string());
+        mesh::require_closed(triangles, path.string());
+      }
+    } catch (const mesh::MeshError& e) {
+      std::string names;
+      for (const auto& n : mesh::builtin_mesh_names()) names += (names.empty() ? "" : ", ") + n;
+      r.fail("mesh", std::string(e.what()) + " (built-in meshes: " + names + ")");
+    }
+    o.triangles = mesh::placed(triangles, o.placement);
+    const Box3f b = o.triangles.bounds();
+    if (!inside(scene.domain, b.min) || !inside(scene.domain, b.max))
+      r.fail("", "the placed mesh (from " + point_text(b.min) + " to " + point_text(b.max) + ") leaves the domain");
+    return o;
+  });
+}
+
 /// Lattice points of a block: min + (i + 1/2) dx while inside, so the block's extent is exact
 /// when it is a multiple of the spacing.
 void fill_block(const FluidBlock& block, float spacing, InitialParticles& out,
@@ -382,7 +433,7 @@ namespace {
 InitialParticles generate_particles_from(const Scene& scene, std::string_view name);
 }  // namespace
 
-Scene parse_scene(std::string_view json_text, std::string_view source_name) {
+Scene parse_scene(std::string_view json_text, std::string_view source_name, std::string_view base_directory) {
   json document;
   try {
     document = json::parse(json_text.begin(), json_text.end());
@@ -403,6 +454,11 @@ Scene parse_scene(std::string_view json_text, std::string_view source_name) {
   read_fluid(root, scene, source_name);
   read_physics(root, scene.physics, source_name);
   read_boundary(root, scene.boundary, source_name);
+  read_obstacles(root, scene, source_name, base_directory);
+  if (!scene.obstacles.empty() && scene.boundary.model != BoundaryModel::BoundaryParticles)
+    throw SceneError(source_name, "/obstacles",
+                     "obstacles are sampled into boundary particles: they need \"boundary\": {\"model\": "
+                     "\"boundary_particles\"}");
   root.choice("solver", scene.solver, {{"wcsph", SolverKind::Wcsph}, {"dfsph", SolverKind::Dfsph}});
   read_time_stepping(root, scene.time_stepping, source_name);
   read_dfsph(root, scene.dfsph, source_name);
@@ -440,7 +496,8 @@ Scene load_scene(const std::string& file_or_builtin_name) {
   }
   std::ostringstream text;
   text << file.rdbuf();
-  return parse_scene(text.str(), file_or_builtin_name);
+  return parse_scene(text.str(), file_or_builtin_name,
+                     std::filesystem::path(file_or_builtin_name).parent_path().string());
 }
 
 std::vector<std::string> builtin_scene_names() {
@@ -468,7 +525,20 @@ InitialParticles generate_particles_from(const Scene& scene, std::string_view na
     out.positions.push_back(p.position);
     out.velocities.push_back(p.velocity);
   }
-  return out;
+  if (scene.obstacles.empty()) return out;
+  // Fluid inside an obstacle is left out (explicit particles too: a particle inside a solid would
+  // be pushed through its surface).
+  std::vector<mesh::InsideTest> tests;
+  for (const auto& o : scene.obstacles) tests.emplace_back(o.triangles);
+  InitialParticles kept;
+  for (std::size_t i = 0; i < out.positions.size(); ++i) {
+    bool inside_obstacle = false;
+    for (const auto& t : tests) inside_obstacle = inside_obstacle || t.contains(out.positions[i]);
+    if (inside_obstacle) continue;
+    kept.positions.push_back(out.positions[i]);
+    kept.velocities.push_back(out.velocities[i]);
+  }
+  return kept;
 }
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "mesh/triangle_mesh.hpp"
 #include "protocol/messages.hpp"
 
 namespace fluidcast::scene {
@@ -138,6 +139,18 @@ struct RenderHints {
   friend bool operator==(const RenderHints&, const RenderHints&) = default;
 };
 
+/// A static obstacle: a closed triangle mesh placed in the domain, sampled by the solver into
+/// boundary particles on its surface. Fluid the scene's blocks and spheres would put inside it is
+/// left out.
+struct Obstacle {
+  /// The mesh as the scene names it: a built-in mesh ("bunny") or an .obj / .ply file.
+  std::string mesh;
+  mesh::Placement placement;
+  /// The mesh in the domain's coordinates, read, checked and placed when the scene loads.
+  mesh::TriangleMesh triangles;
+  friend bool operator==(const Obstacle&, const Obstacle&) = default;
+};
+
 /// Everything the solver and the viewers need to know about one simulation.
 struct Scene {
   std::string name;
@@ -149,6 +162,7 @@ struct Scene {
   std::vector<FluidBlock> blocks;
   std::vector<FluidSphere> spheres;
   std::vector<ExplicitParticle> particles;
+  std::vector<Obstacle> obstacles;
   Physics physics;
   Boundary boundary;
   SolverKind solver = SolverKind::Wcsph;
@@ -174,8 +188,9 @@ class SceneError : public std::runtime_error {
   SceneError(std::string_view source, std::string_view json_path, std::string_view problem);
 };
 
-/// Parses a scene from JSON text; `source_name` is used in error messages. Throws SceneError.
-Scene parse_scene(std::string_view json_text, std::string_view source_name);
+/// Parses a scene from JSON text; `source_name` is used in error messages, and an obstacle's
+/// relative mesh path is read from `base_directory` (the scene file's folder). Throws SceneError.
+Scene parse_scene(std::string_view json_text, std::string_view source_name, std::string_view base_directory = "");
 
 /// Loads a scene from a file path, or a built-in scene by name ("dam_break"). Throws SceneError.
 Scene load_scene(const std::string& file_or_builtin_name);

@@ -13,8 +13,14 @@
 /// count the wall twice, so psi_b = rho0 V_b with V_b the lattice volume (psi_b = fluid mass).
 /// Measured at h = 2 dx with poly6: a single Akinci sheet overestimates the density of the first
 /// fluid layer by 12 %, the layered lattice reproduces rho0 exactly.
+///
+/// Obstacles (meshes, server/sph/mesh_sampling.hpp) join the same set as one sheet of samples on
+/// their surface, where no lattice continues the fluid's: each sheet particle gets Akinci's own
+/// psi_b = rho0 / sum_k W_bk over every boundary particle k near it (the walls' included), with the
+/// solver's density kernel. The walls keep the lattice volume.
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "protocol/messages.hpp"
@@ -25,17 +31,27 @@ namespace fluidcast::sph {
 /// Boundary particles outside the six walls of a box, sorted by cell in their own grid.
 class BoundaryParticles {
  public:
-  /// Samples `layers` lattice layers of `spacing` outside `domain`; `psi` is each particle's
-  /// boundary mass rho0 V_b; the grid cells have `cell_size` (the support radius).
-  BoundaryParticles(const Box3f& domain, float spacing, int layers, float psi, float cell_size);
+  /// Samples `layers` lattice layers of `spacing` outside `domain`; `psi` is each lattice
+  /// particle's boundary mass rho0 V_b; the grid cells have `cell_size` (the support radius).
+  /// `sheet` adds obstacle surface samples, whose psi is rho0 / sum_k kernel(r_bk^2), `kernel`
+  /// being the solver's normalised density kernel of r^2 (required when `sheet` is not empty).
+  BoundaryParticles(const Box3f& domain, float spacing, int layers, float psi, float cell_size,
+                    const std::vector<Vec3f>& sheet = {}, float rest_density = 0.0f,
+                    const std::function<float(float)>& kernel = {});
 
   /// Number of boundary particles.
   [[nodiscard]] std::size_t size() const { return x_.size(); }
   [[nodiscard]] const std::vector<float>& x() const { return x_; }
   [[nodiscard]] const std::vector<float>& y() const { return y_; }
   [[nodiscard]] const std::vector<float>& z() const { return z_; }
-  /// rho0 V_b of every boundary particle.
+  /// rho0 V_b of the lattice (wall) particles.
   [[nodiscard]] float psi() const { return psi_; }
+  /// rho0 V_b of each particle (sorted order): the lattice's psi() for walls, Akinci's for sheets.
+  [[nodiscard]] const std::vector<float>& psis() const { return psis_; }
+  /// Whether each particle (sorted order) belongs to an obstacle's sheet rather than a wall.
+  [[nodiscard]] const std::vector<unsigned char>& sheet() const { return sheet_; }
+  /// Number of sheet particles (0: every particle has psi()).
+  [[nodiscard]] std::size_t sheet_size() const { return sheet_size_; }
   /// The grid the boundary particles are sorted in.
   [[nodiscard]] const NeighbourGrid& grid() const { return grid_; }
   /// Bytes held.
@@ -44,6 +60,9 @@ class BoundaryParticles {
  private:
   std::vector<float> x_, y_, z_;
   float psi_;
+  std::vector<float> psis_;
+  std::vector<unsigned char> sheet_;
+  std::size_t sheet_size_ = 0;
   NeighbourGrid grid_;
 };
 

@@ -65,13 +65,19 @@ DfsphStep::DfsphStep(const FluidParameters& parameters, const BoundaryParticles*
   const float* by = boundary_->y().data();
   const float* bz = boundary_->z().data();
   const float h2 = kernels_.support_radius_squared();
+  // Each particle's volume over the fluid's: 1 on the wall lattice, Akinci's for obstacle sheets.
+  wall_scale_.resize(m);
+  for (std::size_t b = 0; b < m; ++b) wall_scale_[b] = boundary_->psis()[b] / parameters_.particle_mass;
   for (std::size_t b = 0; b < m; ++b) {
     float rho = 0.0f;
     boundary_->grid().for_each_candidate_range(bx[b], by[b], bz[b], [&](std::uint32_t begin, std::uint32_t end) {
       for (std::uint32_t c = begin; c < end; ++c) {
         const float dx = bx[b] - bx[c], dy = by[b] - by[c], dz = bz[b] - bz[c];
         const float r2 = dx * dx + dy * dy + dz * dz;
-        if (r2 < h2) rho += volume_ * kernels_.cubic(std::sqrt(r2));
+        // The walls' own lattice only: a sheet lying on a wall (an obstacle standing on the floor)
+        // would otherwise fill the wall particle's neighbourhood beyond rho0 with solid, leaving a
+        // constraint no fluid pressure can meet.
+        if (r2 < h2 && !boundary_->sheet()[c]) rho += volume_ * kernels_.cubic(std::sqrt(r2));
       }
     });
     wall_self_density_[b] = rho;
@@ -92,6 +98,19 @@ DfsphStep::DfsphStep(const FluidParameters& parameters, const BoundaryParticles*
         s2 += f * f * r * r;
       }
   wall_alpha_floor_ = static_cast<float>(s2);
+  // A sheet particle stands for the solid behind the obstacle's surface: its own density is that of
+  // a wall lattice particle under a flat wall (the lattice half-space it would head, itself
+  // included), so that fluid resting against it meets the same constraint as at a wall. Its sheet
+  // neighbours' Akinci volumes would sum to rho0 on their own and leave the fluid no room.
+  double half_space = 0.0;
+  for (int k = -reach; k <= reach; ++k)
+    for (int j = -reach; j <= 0; ++j)
+      for (int i = -reach; i <= reach; ++i) {
+        const float r = dx * std::sqrt(static_cast<float>(i * i + j * j + k * k));
+        half_space += volume_ * kernels_.cubic(r);
+      }
+  for (std::size_t b = 0; b < m; ++b)
+    if (boundary_->sheet()[b]) wall_self_density_[b] = static_cast<float>(half_space);
   wall_kappa_density_.assign(m, 0.0f);
   wall_kappa_divergence_.assign(m, 0.0f);
   wall_k_.assign(m, 0.0f);
@@ -228,6 +247,7 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
       float bw = 0.0f;
       std::uint32_t near = 0;
       if (boundary_ != nullptr) {
+        const float* scale = wall_scale_.data();
         const float* qx = boundary_->x().data();
         const float* qy = boundary_->y().data();
         const float* qz = boundary_->z().data();
@@ -241,14 +261,17 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
         grow(wall_length + near, lists.wall, lists.wall_gx, lists.wall_gy, lists.wall_gz, lists.wall_w);
         for (std::size_t c = 0; c < near; ++c) {
           const std::uint32_t b = lists.candidate[c];
-          const float f = lists.f[c];
+          // psi_b / m: the boundary particle's share of density and pressure force, as seen by i.
+          const float volume = scale[b];
+          const float f = volume * lists.f[c];
           const float gx = f * (xi - qx[b]), gy = f * (yi - qy[b]), gz = f * (zi - qz[b]);
-          bw += lists.w[c];
+          const float w = volume * lists.w[c];
+          bw += w;
           lists.wall[wall_length + c] = b;
           lists.wall_gx[wall_length + c] = gx;
           lists.wall_gy[wall_length + c] = gy;
           lists.wall_gz[wall_length + c] = gz;
-          lists.wall_w[wall_length + c] = lists.w[c];
+          lists.wall_w[wall_length + c] = w;
           sx += gx;
           sy += gy;
           sz += gz;
@@ -314,12 +337,14 @@ void DfsphStep::update_walls(std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) {
       const std::uint32_t b = wall_neighbour_[p];
-      wall_density_[b] += wall_w_[p];
+      // The wall particle sees the fluid particle's own volume: the pair's values without psi_b / m.
+      const float unscale = 1.0f / wall_scale_[b];
+      wall_density_[b] += unscale * wall_w_[p];
       const std::uint32_t slot = wall_cursor_[b]++;
       wall_fluid_[slot] = static_cast<std::uint32_t>(i);
-      wall_fluid_gx_[slot] = wall_grad_x_[p];
-      wall_fluid_gy_[slot] = wall_grad_y_[p];
-      wall_fluid_gz_[slot] = wall_grad_z_[p];
+      wall_fluid_gx_[slot] = unscale * wall_grad_x_[p];
+      wall_fluid_gy_[slot] = unscale * wall_grad_y_[p];
+      wall_fluid_gz_[slot] = unscale * wall_grad_z_[p];
     }
   }
   for (std::size_t b = 0; b < m; ++b) {
@@ -338,7 +363,8 @@ void DfsphStep::update_walls(std::size_t n) {
     // A wall particle that the fluid barely reaches has a tiny diagonal, and a full Jacobi step on
     // it would throw the few fluid particles it touches: its step is limited to that of a wall
     // particle under a full fluid half-space.
-    wall_alpha_[b] = 1.0f / std::max(s2, wall_alpha_floor_);
+    // Its pressure moves the fluid by psi_b / m times what the fluid's motion changes its density.
+    wall_alpha_[b] = 1.0f / (wall_scale_[b] * std::max(s2, wall_alpha_floor_));
     wall_active_.push_back(static_cast<std::uint32_t>(b));
   }
 }
@@ -648,7 +674,7 @@ std::size_t DfsphStep::bytes() const {
     bytes += a->capacity() * sizeof(std::uint32_t);
   for (const auto* a : {&grad_x_, &grad_y_, &grad_z_, &density_, &alpha_, &k_, &wall_grad_x_, &wall_grad_y_,
                         &wall_grad_z_, &wall_w_, &wall_fluid_gx_, &wall_fluid_gy_, &wall_fluid_gz_,
-                        &wall_self_density_, &wall_density_, &wall_alpha_, &wall_kappa_density_,
+                        &wall_self_density_, &wall_scale_, &wall_density_, &wall_alpha_, &wall_kappa_density_,
                         &wall_kappa_divergence_, &wall_k_})
     bytes += a->capacity() * sizeof(float);
   return bytes;

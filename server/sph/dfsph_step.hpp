@@ -115,6 +115,8 @@ class DfsphStep {
   /// Per wall particle (all of them, in the wall's own fixed order): rho_b / rho0 from the other
   /// wall particles (constant), this step's rho_b / rho0, alpha_b, and the pressures of both solves.
   std::vector<float> wall_self_density_, wall_density_, wall_alpha_;
+  /// psi_b / m per wall particle: 1 on the wall lattice, Akinci's volume over the fluid's on sheets.
+  std::vector<float> wall_scale_;
   /// The smallest diagonal a wall particle's step uses (see update_walls).
   float wall_alpha_floor_ = 0.0f;
   std::vector<float> wall_kappa_density_, wall_kappa_divergence_;

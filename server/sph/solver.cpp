@@ -1,5 +1,7 @@
 #include "sph/solver.hpp"
 
+#include "sph/kernels.hpp"
+#include "sph/mesh_sampling.hpp"
 #include "sph/parallel_thresholds.hpp"
 
 #include <omp.h>
@@ -15,11 +17,20 @@ FluidParameters parameters_for(const scene::Scene& scene, const scene::InitialPa
   return FluidParameters::from_scene(scene, initial.positions, initial.velocities);
 }
 
-std::unique_ptr<BoundaryParticles> boundary_for(const FluidParameters& p) {
+std::unique_ptr<BoundaryParticles> boundary_for(const FluidParameters& p, const scene::Scene& scene) {
   if (p.boundary_model != scene::BoundaryModel::BoundaryParticles) return nullptr;
   const int layers = static_cast<int>(std::ceil(p.support_radius / p.particle_spacing - 1e-4f));
-  return std::make_unique<BoundaryParticles>(p.domain, p.particle_spacing, layers, p.particle_mass,
-                                             p.support_radius);
+  std::vector<Vec3f> sheet;
+  for (const auto& obstacle : scene.obstacles) {
+    const auto samples = sample_surface(obstacle.triangles, p.particle_spacing);
+    sheet.insert(sheet.end(), samples.begin(), samples.end());
+  }
+  // Akinci's sheet volumes with the kernel the solver sums its density with.
+  const Kernels kernels(p.support_radius);
+  const bool cubic = p.solver == scene::SolverKind::Dfsph;
+  return std::make_unique<BoundaryParticles>(
+      p.domain, p.particle_spacing, layers, p.particle_mass, p.support_radius, sheet, p.rest_density,
+      [kernels, cubic](float r2) { return cubic ? kernels.cubic(std::sqrt(r2)) : kernels.poly6(r2); });
 }
 
 Box3f grid_bounds(const FluidParameters& p) {
@@ -45,7 +56,7 @@ void with_threads(int threads, Body&& body) {
 
 Solver::Solver(const scene::Scene& scene, int threads)
     : initial_(scene::generate_particles(scene)),
-      boundary_(boundary_for(parameters_for(scene, initial_))),
+      boundary_(boundary_for(parameters_for(scene, initial_), scene)),
       step_(parameters_for(scene, initial_), boundary_.get()),
       dfsph_(step_.parameters().solver == scene::SolverKind::Dfsph
                  ? std::make_unique<DfsphStep>(step_.parameters(), boundary_.get())

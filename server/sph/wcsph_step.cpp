@@ -200,10 +200,25 @@ void WcsphStep::compute_density(ParticleSet& particles, const NeighbourGrid& gri
       std::fill(scratch.r2.begin() + static_cast<std::ptrdiff_t>(count),
                 scratch.r2.begin() + static_cast<std::ptrdiff_t>(masked), h2);
       neighbour_mask(scratch.r2.data(), count, h2, words + offsets[i]);
-      if (boundary_ != nullptr) {
+      if (boundary_ != nullptr && boundary_->sheet_size() == 0) {
         count = candidate_distances(boundary_->grid(), boundary_->x().data(), boundary_->y().data(),
                                     boundary_->z().data(), xi, yi, zi, h2, scratch);
         density += boundary_factor * poly6_sum(scratch.r2.data(), count, h2);
+      } else if (boundary_ != nullptr) {
+        // Obstacle sheets carry their own psi_b: the weighted sum, candidate by candidate.
+        const float* bx = boundary_->x().data();
+        const float* by = boundary_->y().data();
+        const float* bz = boundary_->z().data();
+        const float* psi = boundary_->psis().data();
+        float sum = 0.0f;
+        boundary_->grid().for_each_candidate_range(xi, yi, zi, [&](std::uint32_t begin, std::uint32_t end) {
+          for (std::uint32_t b = begin; b < end; ++b) {
+            const float dx = xi - bx[b], dy = yi - by[b], dz = zi - bz[b];
+            const float d = h2 - (dx * dx + dy * dy + dz * dz);
+            if (d > 0.0f) sum += psi[b] * d * d * d;
+          }
+        });
+        density += kernels_.poly6_norm() * sum;
       }
       particles.density[i] = density;
       float pressure;
@@ -297,7 +312,6 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
   const float h2 = kernels_.support_radius_squared();
   const float gradient_norm = kernels_.spiky_gradient_norm() * parameters_.pressure_gradient_correction;
   const float mass = parameters_.particle_mass;
-  const float psi = boundary_ != nullptr ? boundary_->psi() : 0.0f;
   const float smoothing = parameters_.smoothing_length;
   const float eta2 = 0.01f * smoothing * smoothing;
   const float viscosity_coefficient = parameters_.viscosity_alpha * parameters_.speed_of_sound * smoothing;
@@ -333,6 +347,7 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
         const float* bx = boundary_->x().data();
         const float* by = boundary_->y().data();
         const float* bz = boundary_->z().data();
+        const float* psi = boundary_->psis().data();
         const float vxi = in.vx[i], vyi = in.vy[i], vzi = in.vz[i];
         const float rhoi = in.rho[i];
         const float s_pressure = 2.0f * in.pressure_term[i];
@@ -356,7 +371,7 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
                   if (v_dot_x < 0.0f) s -= viscosity_coefficient * v_dot_x / ((r2 + eta2) * rhoi);
                 }
                 const float q = h - r;
-                const float f = psi * s * gradient_norm * q * q / r;
+                const float f = psi[j] * s * gradient_norm * q * q / r;
                 ax -= f * dx;
                 ay -= f * dy;
                 az -= f * dz;

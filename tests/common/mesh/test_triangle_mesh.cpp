@@ -190,6 +190,33 @@ TEST(TriangleMesh, WindingNumberIsOneInsideAndZeroOutside) {
   EXPECT_EQ(wrong, 0);
 }
 
+TEST(TriangleMesh, TheBinnedRayTestAgreesWithTheWindingNumber) {
+  const TriangleMesh& bunny = *builtin_mesh("bunny");
+  const InsideTest test(bunny);
+  const Box3f b = bunny.bounds();
+  std::uint64_t state = 7;
+  const auto uniform = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<float>(static_cast<double>(state >> 11) * 0x1.0p-53);
+  };
+  int inside = 0, disagree = 0;
+  for (int k = 0; k < 3000; ++k) {
+    // The bounds grown by 10 %, and every tenth point on a vertex's x and z (a grazing ray).
+    Vec3f p{b.min.x + (1.2f * uniform() - 0.1f) * (b.max.x - b.min.x), b.min.y + (1.2f * uniform() - 0.1f) * (b.max.y - b.min.y),
+            b.min.z + (1.2f * uniform() - 0.1f) * (b.max.z - b.min.z)};
+    if (k % 10 == 0) {
+      const auto& v = bunny.vertices[static_cast<std::size_t>(k) % bunny.vertices.size()];
+      p.x = v.x;
+      p.z = v.z;
+    }
+    const bool expected = contains(bunny, p);
+    inside += expected;
+    disagree += test.contains(p) != expected;
+  }
+  EXPECT_EQ(disagree, 0);
+  EXPECT_GT(inside, 300);  // the test saw both answers
+}
+
 TEST(TriangleMesh, TheShippedBunnyIsClosedAndHoldsItsOwnBody) {
   const TriangleMesh* bunny = builtin_mesh("bunny");
   ASSERT_NE(bunny, nullptr);

@@ -173,3 +173,87 @@ TEST(Scene, SceneInfoCarriesTheRenderHints) {
 
 }  // namespace
 }  // namespace fluidcast::scene
+
+namespace fluidcast::scene {
+namespace {
+
+const char* kObstacleScene = R"({
+  "domain": { "min": [0, 0, 0], "max": [1, 1, 1] },
+  "particle_spacing": 0.05,
+  "fluid": { "blocks": [ { "min": [0, 0, 0], "max": [1, 0.5, 1] } ] },
+  "boundary": { "model": "boundary_particles" },
+  "obstacles": [ { "mesh": "bunny", "scale": 0.04, "rotation": [0, 90, 0], "translation": [0.5, 0.001, 0.5] } ]
+})";
+
+TEST(Scene, ObstaclesArePlacedAndTheFluidInsideThemLeftOut) {
+  const Scene s = parse_scene(kObstacleScene, "bunny.json");
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  const auto& o = s.obstacles[0];
+  EXPECT_EQ(o.mesh, "bunny");
+  EXPECT_EQ(o.placement.scale, (Vec3f{0.04f, 0.04f, 0.04f}));
+  EXPECT_EQ(o.placement.rotation_degrees, (Vec3f{0, 90, 0}));
+  EXPECT_EQ(o.triangles, mesh::placed(*mesh::builtin_mesh("bunny"), o.placement));
+  // 20 x 10 x 20 lattice points, less those inside the bunny (0.39 m tall: its lower part is in
+  // the block).
+  const auto particles = generate_particles(s);
+  const mesh::InsideTest inside(o.triangles);
+  std::size_t removed = 20 * 10 * 20 - particles.positions.size();
+  EXPECT_GT(removed, 50u);
+  for (const auto& p : particles.positions) ASSERT_FALSE(inside.contains(p));
+  // The same block without the obstacle keeps every point.
+  std::size_t inside_before = 0;
+  Scene without = s;
+  without.obstacles.clear();
+  for (const auto& p : generate_particles(without).positions) inside_before += inside.contains(p) ? 1 : 0;
+  EXPECT_EQ(inside_before, removed);
+}
+
+TEST(Scene, ObstacleMeshFilesAreReadBesideTheSceneFile) {
+  const auto dir = std::filesystem::temp_directory_path() / ("fluidcast_obstacle_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "meshes");
+  std::ofstream(dir / "meshes" / "box.obj") << "v 0.2 0 0.2\nv 0.4 0 0.2\nv 0.4 0.2 0.2\nv 0.2 0.2 0.2\n"
+                                               "v 0.2 0 0.4\nv 0.4 0 0.4\nv 0.4 0.2 0.4\nv 0.2 0.2 0.4\n"
+                                               "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n";
+  std::ofstream(dir / "open.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const auto write = [&](const std::string& mesh_key) {
+    std::ofstream(dir / "s.json") << R"({ "domain": { "min": [0, 0, 0], "max": [1, 1, 1] },
+      "boundary": { "model": "boundary_particles" }, "obstacles": [ { "mesh": ")" << mesh_key << R"(" } ] })";
+    return (dir / "s.json").string();
+  };
+  const Scene s = load_scene(write("meshes/box.obj"));
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_NEAR(s.obstacles[0].triangles.area(), 6 * 0.04, 1e-6);
+  const auto error = [&](const std::string& key) {
+    try {
+      (void)load_scene(write(key));
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error("meshes/missing.obj"), HasSubstr("/obstacles/0/mesh: "));
+  EXPECT_THAT(error("meshes/missing.obj"), HasSubstr("missing.obj: cannot open the file (built-in meshes: bunny)"));
+  EXPECT_THAT(error("open.obj"), HasSubstr("open.obj: is not a closed surface"));
+  EXPECT_THAT(error("teapot"), HasSubstr("teapot: not a mesh file this program reads"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Scene, BadObstaclesAreRefusedWithTheirPath) {
+  const auto with = [](const std::string& obstacle, const std::string& boundary = "boundary_particles") {
+    return R"({ "domain": { "min": [0, 0, 0], "max": [1, 1, 1] }, "boundary": { "model": ")" + boundary +
+           R"(" }, "obstacles": [ )" + obstacle + " ] }";
+  };
+  EXPECT_THAT(error_of(with(R"({ "scale": 0.03 })")), HasSubstr("/obstacles/0/mesh: is required"));
+  EXPECT_THAT(error_of(with(R"({ "mesh": "bunny", "scale": 0 })")), HasSubstr("/obstacles/0/scale: must not be 0"));
+  EXPECT_THAT(error_of(with(R"({ "mesh": "bunny", "scale": [1, 0, 1] })")), HasSubstr("/obstacles/0/scale"));
+  EXPECT_THAT(error_of(with(R"({ "mesh": "bunny", "scale": 0.03, "translation": [0.5, 0.01, 0.5], "sclae": 1 })")), HasSubstr("/obstacles/0/sclae: unknown key"));
+  // The bunny as scanned is ten units across: far outside a 1 m domain.
+  EXPECT_THAT(error_of(with(R"({ "mesh": "bunny" })")), HasSubstr("/obstacles/0: the placed mesh (from (-4.958, -0.003, -3.730) to (4.949, 9.655, 3.811)) leaves the domain"));
+  EXPECT_THAT(error_of(with(R"({ "mesh": "bunny", "scale": 0.03, "translation": [0.5, 0.01, 0.5] })", "bouncing_box")),
+              HasSubstr("/obstacles: obstacles are sampled into boundary particles"));
+  EXPECT_THAT(error_of(R"({ "domain": { "min": [0, 0, 0], "max": [1, 1, 1] }, "obstacles": {} })"),
+              HasSubstr("/obstacles: must be an array"));
+}
+
+}  // namespace
+}  // namespace fluidcast::scene
