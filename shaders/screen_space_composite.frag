@@ -1,7 +1,7 @@
 // Screen-space fluid, shading: the eye-space surface point from the smoothed depth, its normal
 // from the depth's differences (the smaller one on each axis, so silhouettes do not bend it),
-// Phong with the metaball pipeline's light and material, Beer-Lambert absorption of the
-// background by the thickness.
+// Phong with the metaball pipeline's light and material, Beer-Lambert absorption of what lies
+// behind by the thickness (blended: the renderer's blend function does the mix).
 uniform sampler2D depth_in;
 uniform sampler2D thickness_in;
 uniform mat4 projection;
@@ -11,7 +11,6 @@ uniform vec3 material_colour;
 uniform float material_ambient;
 uniform float material_specular;
 uniform float material_shininess;
-uniform vec3 background;
 uniform float absorption;  // per metre of fluid
 uniform bool output_normals;  // write the eye-space normal instead (tests)
 out vec4 frag_colour;
@@ -55,7 +54,9 @@ void main() {
     vec3 lit = material_colour * (material_ambient + (1.0 - material_ambient) * diffuse);
     float thickness = texelFetch(thickness_in, here, 0).r;
     float opacity = 1.0 - exp(-absorption * thickness);
-    frag_colour = vec4(mix(background, lit, opacity) + vec3(material_specular * specular), 1.0);
+    // Premultiplied by the opacity, blended over what lies behind (the background, or an
+    // obstacle): mix(behind, lit, opacity) plus the highlight.
+    frag_colour = vec4(lit * opacity + vec3(material_specular * specular), opacity);
   }
   vec4 clip = projection * vec4(p, 1.0);
   gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;

@@ -8,7 +8,7 @@ target_link_libraries(fluidcast_mesher PUBLIC fluidcast::surface PRIVATE fluidca
 # fluidcast::render — metaball texture, field lattice (CPU or compute shaders), active cells, marching-cubes geometry
 # shader, Phong shading, camera, box outline; offscreen target and PNG output. No GLFW/EGL here.
 add_library(fluidcast_render STATIC
-  camera.cpp compute_field.cpp metaball_texture.cpp metaball_renderer.cpp offscreen_target.cpp png_writer.cpp
+  camera.cpp compute_field.cpp metaball_texture.cpp metaball_renderer.cpp obstacle_meshes.cpp offscreen_target.cpp png_writer.cpp
   screen_space_renderer.cpp synthetic_frame_source.cpp)
 add_library(fluidcast::render ALIAS fluidcast_render)
 target_include_directories(fluidcast_render PUBLIC "${PROJECT_SOURCE_DIR}/client")

@@ -139,9 +139,13 @@ std::unique_ptr<MetaballRenderer> MetaballRenderer::create(std::string& error) {
   const auto* renderer_name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const std::string_view name = renderer_name != nullptr ? renderer_name : "";
   const bool software = name.find("llvmpipe") != std::string_view::npos || name.find("softpipe") != std::string_view::npos;
-  return std::unique_ptr<MetaballRenderer>(new MetaballRenderer(
+  auto obstacles = ObstacleMeshes::create(error);
+  if (!obstacles) return nullptr;
+  std::unique_ptr<MetaballRenderer> self(new MetaballRenderer(
       std::move(*accelerated.program), std::move(*seed.program), std::move(*box.program),
       std::move(*marching_cubes.program), std::move(*mesh.program), software, std::move(compute)));
+  self->obstacles_ = std::move(obstacles);
+  return self;
 }
 
 MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl::Program box,
@@ -178,6 +182,7 @@ MetaballRenderer::~MetaballRenderer() = default;
 
 void MetaballRenderer::set_scene(const SceneInfoData& scene) {
   scene_ = scene;
+  obstacles_->set_scene(scene);
   settings_.iso_level = scene.iso_level;
   settings_.field.kind = to_field_kind(scene.field_function);
   if (scene.field_radius_scale > 0) settings_.field.radius_scale = scene.field_radius_scale;
@@ -589,6 +594,8 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
   glClearColor(settings_.background.r, settings_.background.g, settings_.background.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
+  const glm::vec3 scene_light = glm::normalize(glm::vec3(0.4f, 1.0f, 0.6f));
+  obstacles_->draw(view_projection, camera.position(), scene_light);
   if (has_frame_) {
     const gl::Program& program = uses_mesh_buffer()                       ? mesh_program_
                                  : settings_.pipeline == Pipeline::accelerated ? accelerated_program_

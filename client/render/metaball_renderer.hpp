@@ -24,6 +24,7 @@
 #include "gl/gl_object.hpp"
 #include "gl/program.hpp"
 #include "protocol/messages.hpp"
+#include "render/obstacle_meshes.hpp"
 #include "render/camera.hpp"
 #include "render/metaball_texture.hpp"
 #include "surface/active_cells.hpp"
@@ -243,6 +244,7 @@ class MetaballRenderer {
 
   RenderSettings settings_;
   SceneInfoData scene_;
+  std::unique_ptr<ObstacleMeshes> obstacles_;
   std::vector<wire::Particle> particles_;
   std::vector<surface::Metaball> metaballs_;
   surface::FieldLattice lattice_;

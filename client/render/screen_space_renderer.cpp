@@ -79,7 +79,11 @@ std::unique_ptr<ScreenSpaceRenderer> ScreenSpaceRenderer::create(std::string& er
   const auto* renderer_name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const std::string_view name = renderer_name != nullptr ? renderer_name : "";
   const bool software = name.find("llvmpipe") != std::string_view::npos || name.find("softpipe") != std::string_view::npos;
-  return std::unique_ptr<ScreenSpaceRenderer>(new ScreenSpaceRenderer(std::move(programs), software));
+  auto obstacles = ObstacleMeshes::create(error);
+  if (!obstacles) return nullptr;
+  std::unique_ptr<ScreenSpaceRenderer> self(new ScreenSpaceRenderer(std::move(programs), software));
+  self->obstacles_ = std::move(obstacles);
+  return self;
 }
 
 ScreenSpaceRenderer::ScreenSpaceRenderer(std::unique_ptr<Programs> programs, bool software_renderer)
@@ -93,6 +97,7 @@ ScreenSpaceRenderer::~ScreenSpaceRenderer() = default;
 
 void ScreenSpaceRenderer::set_scene(const SceneInfoData& scene) {
   scene_ = scene;
+  obstacles_->set_scene(scene);
   field_.kind = to_field_kind(scene.field_function);
   if (scene.field_radius_scale > 0) field_.radius_scale = scene.field_radius_scale;
   iso_level_ = scene.iso_level;
@@ -409,7 +414,6 @@ void ScreenSpaceRenderer::composite(const OrbitCamera& camera, int width, int he
   glUniform1f(p.uniform("material_ambient"), m.ambient);
   glUniform1f(p.uniform("material_specular"), m.specular);
   glUniform1f(p.uniform("material_shininess"), m.shininess);
-  glUniform3f(p.uniform("background"), settings_.background.r, settings_.background.g, settings_.background.b);
   glUniform1f(p.uniform("absorption"), settings_.absorption);
   glUniform1i(p.uniform("output_normals"), normals ? 1 : 0);
   glBindTextureUnit(0, smoothed_index_ >= 0 ? smoothed_[smoothed_index_].name() : raw_depth_.name());
@@ -417,12 +421,20 @@ void ScreenSpaceRenderer::composite(const OrbitCamera& camera, int width, int he
   glUniform1i(p.uniform("depth_in"), 0);
   glUniform1i(p.uniform("thickness_in"), 1);
   glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_ALWAYS);
+  // Behind an obstacle the fluid is hidden; in front of one, the obstacle shows through where the
+  // fluid is thin: the shader's colour is premultiplied by its opacity (the same picture as
+  // mixing with the background where nothing lies behind).
+  glDepthFunc(obstacles_->empty() || normals ? GL_ALWAYS : GL_LESS);
+  if (!normals) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  }
   glEnable(GL_SCISSOR_TEST);
   glScissor(scissor_[0], scissor_[1], scissor_[2], scissor_[3]);
   glBindVertexArray(empty_vao_.name());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_BLEND);
   glDepthFunc(GL_LESS);
 }
 
@@ -437,6 +449,11 @@ void ScreenSpaceRenderer::draw(const OrbitCamera& camera, int width, int height)
   glClearColor(settings_.background.r, settings_.background.g, settings_.background.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const auto composite_start = std::chrono::steady_clock::now();
+  {
+    const float aspect = static_cast<float>(width) / static_cast<float>(std::max(1, height));
+    obstacles_->draw(camera.projection(aspect) * camera.view(), camera.position(),
+                     glm::normalize(glm::vec3(0.4f, 1.0f, 0.6f)));
+  }
   if (has_frame_ && particles_.count() > 0) composite(camera, width, height, false);
   if (settings_.timed_passes) {
     glFinish();

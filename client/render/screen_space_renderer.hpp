@@ -29,6 +29,7 @@
 #include "gl/gl_object.hpp"
 #include "gl/program.hpp"
 #include "protocol/messages.hpp"
+#include "render/obstacle_meshes.hpp"
 #include "render/camera.hpp"
 #include "render/metaball_renderer.hpp"
 #include "render/metaball_texture.hpp"
@@ -151,6 +152,7 @@ class ScreenSpaceRenderer {
   glm::mat4 rays_for_{0};
   int rays_width_ = 0, rays_height_ = 0;
   SceneInfoData scene_;
+  std::unique_ptr<ObstacleMeshes> obstacles_;
   surface::FieldFunction field_;
   float iso_level_ = 0.25f;
   MetaballTexture particles_;

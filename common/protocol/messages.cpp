@@ -26,6 +26,10 @@ wire::Box to_wire(const Box3f& b) {
 flatbuffers::Offset<wire::SceneInfo> build_scene_info(FlatBufferBuilder& fbb,
                                                       const SceneInfoData& s) {
   const auto name = fbb.CreateString(s.scene_name);
+  std::vector<flatbuffers::Offset<wire::ObstacleMesh>> meshes;
+  for (const auto& m : s.obstacles)
+    meshes.push_back(wire::CreateObstacleMesh(fbb, fbb.CreateVector(m.positions), fbb.CreateVector(m.indices)));
+  const auto obstacles = meshes.empty() ? 0 : fbb.CreateVector(meshes);
   const wire::Box domain = to_wire(s.domain);
   wire::SceneInfoBuilder b(fbb);
   b.add_domain(&domain);
@@ -41,6 +45,7 @@ flatbuffers::Offset<wire::SceneInfo> build_scene_info(FlatBufferBuilder& fbb,
   b.add_start_time(s.start_time);
   b.add_end_time(s.end_time);
   b.add_control_allowed(s.control_allowed);
+  if (!meshes.empty()) b.add_obstacles(obstacles);
   return b.Finish();
 }
 
@@ -220,6 +225,20 @@ SceneInfoData to_scene_info_data(const wire::SceneInfo& s) {
   out.start_time = s.start_time();
   out.end_time = s.end_time();
   out.control_allowed = s.control_allowed();
+  if (s.obstacles() != nullptr) {
+    for (const auto* m : *s.obstacles()) {
+      if (m == nullptr || m->positions() == nullptr || m->indices() == nullptr) continue;
+      ObstacleMeshData mesh;
+      mesh.positions.assign(m->positions()->begin(), m->positions()->end());
+      mesh.indices.assign(m->indices()->begin(), m->indices()->end());
+      const std::size_t vertices = mesh.positions.size() / 3;
+      const bool sizes = mesh.positions.size() % 3 == 0 && mesh.indices.size() % 3 == 0 && !mesh.indices.empty();
+      const bool finite = std::all_of(mesh.positions.begin(), mesh.positions.end(), [](float v) { return std::isfinite(v); });
+      const bool in_range =
+          std::all_of(mesh.indices.begin(), mesh.indices.end(), [&](std::uint32_t i) { return i < vertices; });
+      if (sizes && finite && in_range) out.obstacles.push_back(std::move(mesh));
+    }
+  }
   return out;
 }
 

@@ -39,6 +39,14 @@ struct HelloData {
   friend bool operator==(const HelloData&, const HelloData&) = default;
 };
 
+/// A static obstacle's surface (wire::ObstacleMesh): x, y, z per vertex, three indices per
+/// triangle.
+struct ObstacleMeshData {
+  std::vector<float> positions;
+  std::vector<std::uint32_t> indices;
+  friend bool operator==(const ObstacleMeshData&, const ObstacleMeshData&) = default;
+};
+
 /// Everything a client needs to render a stream (wire::SceneInfo as a plain struct).
 struct SceneInfoData {
   Box3f domain;
@@ -54,6 +62,9 @@ struct SceneInfoData {
   double start_time = 0;
   double end_time = 0;
   bool control_allowed = false;
+  /// Obstacles to draw. A mesh whose sizes or indices do not fit together, or whose positions
+  /// are not finite, is left out when decoding (a peer's mistake must not reach the GPU).
+  std::vector<ObstacleMeshData> obstacles;
   friend bool operator==(const SceneInfoData&, const SceneInfoData&) = default;
 };
 

@@ -553,6 +553,12 @@ SceneInfoData scene_info(const Scene& scene, std::size_t particle_count) {
   info.frame_rate = scene.frame_rate;
   info.scene_name = scene.name;
   info.field_radius_scale = scene.render.field_radius_scale;
+  for (const auto& o : scene.obstacles) {
+    ObstacleMeshData mesh;
+    for (const auto& v : o.triangles.vertices) mesh.positions.insert(mesh.positions.end(), {v.x, v.y, v.z});
+    for (const auto& t : o.triangles.triangles) mesh.indices.insert(mesh.indices.end(), t.begin(), t.end());
+    info.obstacles.push_back(std::move(mesh));
+  }
   return info;
 }
 

@@ -52,6 +52,8 @@ SceneInfoData sample_scene() {
   s.start_time = 0.5;
   s.end_time = 10.25;
   s.control_allowed = true;
+  // A tetrahedron obstacle.
+  s.obstacles.push_back({{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}});
   return s;
 }
 
@@ -70,6 +72,21 @@ TEST(Messages, SceneInfoRoundTrip) {
   const auto* m = parse_one(encode_scene_info(sample_scene()));
   ASSERT_EQ(m->payload_type(), wire::Payload::SceneInfo);
   EXPECT_EQ(to_scene_info_data(*m->payload_as_SceneInfo()), sample_scene());
+}
+
+TEST(Messages, ObstacleMeshesThatDoNotFitTogetherAreLeftOut) {
+  SceneInfoData scene = sample_scene();
+  const ObstacleMeshData good = scene.obstacles[0];
+  ObstacleMeshData index_out_of_range = good, ragged = good, not_finite = good, no_triangles = good;
+  index_out_of_range.indices[4] = 4;
+  ragged.positions.pop_back();
+  not_finite.positions[5] = std::nanf("");
+  no_triangles.indices.clear();
+  scene.obstacles = {index_out_of_range, good, ragged, not_finite, no_triangles};
+  const auto* m = parse_one(encode_scene_info(scene));
+  const SceneInfoData decoded = to_scene_info_data(*m->payload_as_SceneInfo());
+  ASSERT_EQ(decoded.obstacles.size(), 1u);
+  EXPECT_EQ(decoded.obstacles[0], good);
 }
 
 TEST(Messages, FrameF32FromStructureOfArrays) {

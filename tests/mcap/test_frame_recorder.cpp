@@ -31,6 +31,8 @@ TEST(FrameRecorder, RecordsEveryFrameInOrderByteIdentical) {
   const auto path = scratch("recorder.mcap");
   SceneInfoData scene;
   scene.scene_name = "recorder_test";
+  // An obstacle (a tetrahedron): replays draw what the live scene drew.
+  scene.obstacles.push_back({{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}});
   std::vector<SharedBuffer> sent;
   {
     RecorderOptions options;
@@ -51,6 +53,7 @@ TEST(FrameRecorder, RecordsEveryFrameInOrderByteIdentical) {
   }
   mcap::RecordingReader reader(path);
   EXPECT_EQ(reader.scene_info().scene_name, "recorder_test");
+  EXPECT_EQ(reader.scene_info().obstacles, scene.obstacles);
   ASSERT_EQ(reader.frame_count(), sent.size());
   for (std::size_t i = 0; i < sent.size(); ++i) {
     const auto f = reader.read_frame(i);

@@ -6,7 +6,7 @@ fluidcast_test(test_mesher
 
 # GL tests: a real EGL context on whatever the machine has (Mesa llvmpipe in CI).
 fluidcast_test(test_render_gl
-  SOURCES test_renderer_gl.cpp test_headless_program.cpp test_screen_space.cpp
+  SOURCES test_renderer_gl.cpp test_headless_program.cpp test_screen_space.cpp test_obstacles_gl.cpp
   LIBS fluidcast::render fluidcast::platform fluidcast::surface fluidcast::sph fluidcast::scene PNG::PNG
   LABELS gl)
 add_dependencies(test_render_gl fluidcast-headless)

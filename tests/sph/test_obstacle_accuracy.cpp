@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "mesh/triangle_mesh.hpp"
 #include "sph/solver.hpp"
@@ -21,6 +22,15 @@ std::size_t inside_obstacles(const Solver& solver, const std::vector<mesh::Insid
   return count;
 }
 
+/// Particles over the bunny's footprint and above 0.1 m: fluid the bunny holds up.
+std::size_t draped(const Solver& solver, const Box3f& bunny) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < solver.size(); ++i)
+    count += solver.x()[i] > bunny.min.x && solver.x()[i] < bunny.max.x && solver.z()[i] > bunny.min.z &&
+             solver.z()[i] < bunny.max.z && solver.y()[i] > 0.1f;
+  return count;
+}
+
 TEST(Obstacles, TheShippedBunnyPourNeverPutsFluidInsideTheBunny) {
   const auto scene = scene::load_scene("bunny_pour");
   ASSERT_EQ(scene.obstacles.size(), 1u);
@@ -28,25 +38,30 @@ TEST(Obstacles, TheShippedBunnyPourNeverPutsFluidInsideTheBunny) {
   for (const auto& o : scene.obstacles) tests.emplace_back(o.triangles);
   Solver solver(scene);
   EXPECT_GT(solver.boundary_size(), 0u);
-  std::size_t worst = 0, touching_frames = 0;
-  double lowest = 1e9;
+  const Box3f bunny = scene.obstacles[0].triangles.bounds();
+  std::size_t worst = 0, on_bunny = 0;
   for (int frame = 0; frame < 120; ++frame) {
     solver.advance_frame();
     const std::size_t inside = inside_obstacles(solver, tests);
     worst = std::max(worst, inside);
     EXPECT_EQ(inside, 0u) << "frame " << frame;
     EXPECT_EQ(solver.last_frame_stats().unconverged_solves, 0) << "frame " << frame;
-    const float y_min = *std::min_element(solver.y().begin(), solver.y().end());
-    lowest = std::min<double>(lowest, y_min);
-    // The fluid reached the bunny: some particle is within two spacings of the bunny's top half.
-    touching_frames += y_min < scene.obstacles[0].triangles.bounds().max.y ? 1 : 0;
+    if (frame == 20) on_bunny = draped(solver, bunny);
   }
-  std::printf("bunny_pour: %zu particles, %zu boundary particles, at most %zu inside the bunny, lowest particle "
-              "%.3f m, %llu steps, %llu wall clamps\n",
-              solver.size(), solver.boundary_size(), worst, lowest,
+  // The same block with no bunny, at the same time.
+  scene::Scene without = scene;
+  without.obstacles.clear();
+  Solver free_fall(without);
+  for (int frame = 0; frame <= 20; ++frame) free_fall.advance_frame();
+  const std::size_t on_nothing = draped(free_fall, bunny);
+  std::printf("bunny_pour: %zu particles, %zu boundary particles, at most %zu inside the bunny, %zu draped over it "
+              "at 0.35 s (%zu there without it), %llu steps, %llu wall clamps\n",
+              solver.size(), solver.boundary_size(), worst, on_bunny, on_nothing,
               static_cast<unsigned long long>(solver.totals().substeps),
               static_cast<unsigned long long>(solver.totals().repairs.positions_clamped));
-  EXPECT_GT(touching_frames, 60u);  // the pour met the bunny and went on for a second
+  // The bunny holds fluid up: far more of it over its footprint and above 0.1 m than when the
+  // block falls onto the bare floor.
+  EXPECT_GT(on_bunny, 3 * on_nothing + 50);
 }
 
 }  // namespace

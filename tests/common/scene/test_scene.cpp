@@ -206,6 +206,12 @@ TEST(Scene, ObstaclesArePlacedAndTheFluidInsideThemLeftOut) {
   without.obstacles.clear();
   for (const auto& p : generate_particles(without).positions) inside_before += inside.contains(p) ? 1 : 0;
   EXPECT_EQ(inside_before, removed);
+  // Viewers get the placed mesh to draw.
+  const auto info = scene_info(s, particles.positions.size());
+  ASSERT_EQ(info.obstacles.size(), 1u);
+  EXPECT_EQ(info.obstacles[0].positions.size(), 3 * o.triangles.vertices.size());
+  EXPECT_EQ(info.obstacles[0].indices.size(), 3 * o.triangles.triangles.size());
+  EXPECT_EQ(info.obstacles[0].positions[3], o.triangles.vertices[1].x);
 }
 
 TEST(Scene, ObstacleMeshFilesAreReadBesideTheSceneFile) {
