@@ -265,6 +265,9 @@ void read_physics(ObjectReader& root, Physics& physics, std::string_view source)
   r.unit_interval("xsph", physics.xsph);
   r.number("kinematic_viscosity", physics.kinematic_viscosity,
            [](double v) { return v >= 0 && v <= 1 ? "" : "must be in [0, 1] m^2/s"; });
+  r.number("surface_tension", physics.surface_tension,
+           [](double v) { return v >= 0 && v <= 100 ? "" : "must be in [0, 100]"; });
+  r.number("adhesion", physics.adhesion, [](double v) { return v >= 0 && v <= 1000 ? "" : "must be in [0, 1000]"; });
   r.finish();
 }
 
@@ -455,15 +458,22 @@ Scene parse_scene(std::string_view json_text, std::string_view source_name, std:
   read_physics(root, scene.physics, source_name);
   read_boundary(root, scene.boundary, source_name);
   read_obstacles(root, scene, source_name, base_directory);
-  if (!scene.obstacles.empty() && scene.boundary.model != BoundaryModel::BoundaryParticles)
-    throw SceneError(source_name, "/obstacles",
-                     "obstacles are sampled into boundary particles: they need \"boundary\": {\"model\": "
-                     "\"boundary_particles\"}");
   root.choice("solver", scene.solver, {{"wcsph", SolverKind::Wcsph}, {"dfsph", SolverKind::Dfsph}});
   read_time_stepping(root, scene.time_stepping, source_name);
   read_dfsph(root, scene.dfsph, source_name);
   read_render(root, scene.render, source_name);
   root.finish();
+  if ((scene.physics.surface_tension > 0 || scene.physics.adhesion > 0) && scene.solver != SolverKind::Dfsph)
+    throw SceneError(source_name, scene.physics.surface_tension > 0 ? "/physics/surface_tension" : "/physics/adhesion",
+                     "surface tension and adhesion are forces of the DFSPH solver: they need \"solver\": \"dfsph\"");
+  if (scene.physics.adhesion > 0 && scene.boundary.model != BoundaryModel::BoundaryParticles)
+    throw SceneError(source_name, "/physics/adhesion",
+                     "adhesion pulls fluid towards boundary particles: it needs \"boundary\": {\"model\": "
+                     "\"boundary_particles\"}");
+  if (!scene.obstacles.empty() && scene.boundary.model != BoundaryModel::BoundaryParticles)
+    throw SceneError(source_name, "/obstacles",
+                     "obstacles are sampled into boundary particles: they need \"boundary\": {\"model\": "
+                     "\"boundary_particles\"}");
 
   // The neighbour grid covers the domain with cells of one support radius: keep it bounded.
   const double h = scene.support_radius();

@@ -73,6 +73,11 @@ struct Physics {
   /// Kinematic viscosity nu, m^2/s, of the DFSPH solver's explicit viscosity (the WCSPH solver
   /// uses the artificial `viscosity` alpha instead); 0 switches it off.
   float kinematic_viscosity = 0.0f;
+  /// Surface tension gamma of Akinci, Akinci & Teschner 2013 (cohesion plus curvature, m^4/(kg s^2)),
+  /// DFSPH only; 0 switches it off.
+  float surface_tension = 0.0f;
+  /// Their adhesion beta to boundary particles (walls and obstacles), DFSPH only; 0 switches it off.
+  float adhesion = 0.0f;
   friend bool operator==(const Physics&, const Physics&) = default;
 };
 

@@ -393,14 +393,57 @@ double DfsphStep::time_step(const ParticleSet& particles, double remaining) cons
   return dt;
 }
 
+namespace {
+/// Akinci, Akinci & Teschner 2013's cohesion kernel C(r), support h.
+float cohesion_kernel(float r, float h) {
+  if (!(r < h) || !(r > 0.0f)) return 0.0f;
+  const float norm = 32.0f / (std::numbers::pi_v<float> * std::pow(h, 9.0f));
+  const float a = (h - r) * (h - r) * (h - r) * r * r * r;
+  return 2.0f * r > h ? norm * a : norm * (2.0f * a - std::pow(h, 6.0f) / 64.0f);
+}
+/// Their adhesion kernel A(r): nonzero on h / 2 < r < h.
+float adhesion_kernel(float r, float h) {
+  if (!(r < h) || !(2.0f * r > h)) return 0.0f;
+  return 0.007f / std::pow(h, 3.25f) * std::pow(-4.0f * r * r / h + 6.0f * r - 2.0f * h, 0.25f);
+}
+}  // namespace
+
+void DfsphStep::compute_surface_normals(const ParticleSet& particles) {
+  // n_i = h sum_j m_j / rho_j grad W_ij (Akinci et al. 2013): large and outward at the surface,
+  // zero inside. The stored gradients are V grad W_ij with V = m / rho0, density_ is rho / rho0.
+  const float h = kernels_.support_radius();
+  const Index n = static_cast<Index>(particles.size());
+  normal_x_.resize(particles.size());
+  normal_y_.resize(particles.size());
+  normal_z_.resize(particles.size());
+#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
+  for (Index ii = 0; ii < n; ++ii) {
+    const std::size_t i = at(ii);
+    float nx = 0.0f, ny = 0.0f, nz = 0.0f;
+    for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
+      const float inv = 1.0f / density_[neighbour_[p]];
+      nx += inv * grad_x_[p];
+      ny += inv * grad_y_[p];
+      nz += inv * grad_z_[p];
+    }
+    normal_x_[i] = h * nx;
+    normal_y_[i] = h * ny;
+    normal_z_[i] = h * nz;
+  }
+}
+
 void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
   const Vec3f g = parameters_.gravity;
   const float nu = parameters_.kinematic_viscosity;
   const float xsph = parameters_.xsph_epsilon;
+  const float gamma = parameters_.surface_tension;
+  const float beta = boundary_ != nullptr ? parameters_.adhesion : 0.0f;
   const Index n = static_cast<Index>(particles.size());
-  if (nu > 0.0f || xsph > 0.0f) {
+  if (gamma > 0.0f) compute_surface_normals(particles);
+  if (nu > 0.0f || xsph > 0.0f || gamma > 0.0f || beta > 0.0f) {
     const float h = kernels_.support_radius();
     const float eta2 = 0.01f * h * h;
+    const float mass = parameters_.particle_mass;
     // Viscosity after Monaghan 2005 / Morris et al. 1997 (SPlisHSPlasH's "standard" one):
     // a_i = 2 (d + 2) nu sum_j V / rho^_ij (v_ij . x_ij) / (r^2 + 0.01 h^2) grad W_ij; XSPH as a
     // velocity correction eps sum_j V / rho^_ij (v_j - v_i) W_ij, rho^_ij the pair's mean.
@@ -433,6 +476,34 @@ void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
           cx -= w * dvx;
           cy -= w * dvy;
           cz -= w * dvz;
+        }
+        if (gamma > 0.0f) {
+          // Cohesion -gamma m C(r) x_ij / r and curvature -gamma (n_i - n_j), both scaled by
+          // K_ij = 2 rho0 / (rho_i + rho_j), which strengthens them where the surface lacks
+          // neighbours (Akinci et al. 2013, eq. 7); antisymmetric, so momentum is kept.
+          const float r = std::sqrt(r2);
+          const float cohesion = r > 0.0f ? mass * cohesion_kernel(r, h) / r : 0.0f;
+          const float k = -gamma * inv_rho;
+          ax += k * (cohesion * dx + normal_x_[i] - normal_x_[j]);
+          ay += k * (cohesion * dy + normal_y_[i] - normal_y_[j]);
+          az += k * (cohesion * dz + normal_z_[i] - normal_z_[j]);
+        }
+      }
+      if (beta > 0.0f) {
+        // Adhesion to boundary particles: -beta psi_b A(r) x_ib / r (Akinci et al. 2013, eq. 8).
+        const float* bx = boundary_->x().data();
+        const float* by = boundary_->y().data();
+        const float* bz = boundary_->z().data();
+        const float* psi = boundary_->psis().data();
+        for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) {
+          const std::uint32_t b = wall_neighbour_[p];
+          const float dx = px[i] - bx[b], dy = py[i] - by[b], dz = pz[i] - bz[b];
+          const float r = std::sqrt(dx * dx + dy * dy + dz * dz);
+          if (!(r > 0.0f)) continue;
+          const float s = -beta * psi[b] * adhesion_kernel(r, h) / r;
+          ax += s * dx;
+          ay += s * dy;
+          az += s * dz;
         }
       }
       particles.ax[i] = ax;

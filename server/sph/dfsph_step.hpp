@@ -62,7 +62,8 @@ class DfsphStep {
   /// The CFL step dfsph_cfl dx / max |v| within [min, max] step, at most `remaining` and cut so
   /// that no sliver of a step is left before the output time.
   [[nodiscard]] double time_step(const ParticleSet& particles, double remaining) const;
-  /// v += dt (gravity + viscosity), then the XSPH correction, at the current neighbours.
+  /// v += dt (gravity + viscosity + surface tension + adhesion), then the XSPH correction, at the
+  /// current neighbours.
   void apply_non_pressure_forces(ParticleSet& particles, float dt);
   /// Corrects the velocities so that the positions after dt have density rho0.
   SolveResult solve_density(ParticleSet& particles, float dt);
@@ -78,6 +79,8 @@ class DfsphStep {
   [[nodiscard]] std::size_t bytes() const;
 
  private:
+  /// Akinci et al. 2013's surface normals n_i from the step's stored gradients (surface tension).
+  void compute_surface_normals(const ParticleSet& particles);
   /// Predicted compression (rho* - 1), or the compression rate, of every fluid and active wall
   /// particle from the current velocities; returns the mean violation per fluid particle. Also leaves in `k_` and `wall_k_` the projected pressure change max(kappa + w e alpha /
   /// dt^n, 0) - kappa of every fluid and active wall particle.
@@ -117,6 +120,8 @@ class DfsphStep {
   std::vector<float> wall_self_density_, wall_density_, wall_alpha_;
   /// psi_b / m per wall particle: 1 on the wall lattice, Akinci's volume over the fluid's on sheets.
   std::vector<float> wall_scale_;
+  /// Surface normals n_i of the current step (surface tension only).
+  std::vector<float> normal_x_, normal_y_, normal_z_;
   /// The smallest diagonal a wall particle's step uses (see update_walls).
   float wall_alpha_floor_ = 0.0f;
   std::vector<float> wall_kappa_density_, wall_kappa_divergence_;

@@ -132,6 +132,8 @@ FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
   p.divergence_solve = d.divergence_solve;
   p.warm_start = d.warm_start;
   p.kinematic_viscosity = scene.physics.kinematic_viscosity;
+  p.surface_tension = scene.physics.surface_tension;
+  p.adhesion = scene.physics.adhesion;
   return p;
 }
 

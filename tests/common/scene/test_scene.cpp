@@ -261,5 +261,22 @@ TEST(Scene, BadObstaclesAreRefusedWithTheirPath) {
               HasSubstr("/obstacles: must be an array"));
 }
 
+TEST(Scene, SurfaceTensionAndAdhesionNeedTheSolverAndWallsThatHaveThem) {
+  const auto with = [](const std::string& physics, const std::string& rest) {
+    return R"({ "domain": { "min": [0, 0, 0], "max": [1, 1, 1] }, "physics": )" + physics + rest + " }";
+  };
+  EXPECT_THAT(error_of(with(R"({ "surface_tension": 1 })", "")),
+              HasSubstr("/physics/surface_tension: surface tension and adhesion are forces of the DFSPH solver"));
+  EXPECT_THAT(error_of(with(R"({ "adhesion": 5 })", R"(, "solver": "dfsph")")),
+              HasSubstr("/physics/adhesion: adhesion pulls fluid towards boundary particles"));
+  EXPECT_THAT(error_of(with(R"({ "surface_tension": -1 })", R"(, "solver": "dfsph")")),
+              HasSubstr("/physics/surface_tension: must be in [0, 100]"));
+  const Scene s = parse_scene(with(R"({ "surface_tension": 0.5, "adhesion": 20 })",
+                                   R"(, "solver": "dfsph", "boundary": { "model": "boundary_particles" })"),
+                              "x.json");
+  EXPECT_FLOAT_EQ(s.physics.surface_tension, 0.5f);
+  EXPECT_FLOAT_EQ(s.physics.adhesion, 20.0f);
+}
+
 }  // namespace
 }  // namespace fluidcast::scene

@@ -1,0 +1,117 @@
+// Surface tension and adhesion (Akinci, Akinci & Teschner 2013) in DFSPH: a cube of fluid without
+// gravity pulls itself into a sphere; adhesion holds fluid under a lid that it falls from without.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include "sph/solver.hpp"
+#include "surface/field_lattice.hpp"
+#include "surface/marching_cubes.hpp"
+
+namespace fluidcast::sph {
+namespace {
+
+/// Wadell's sphericity pi^(1/3) (6 V)^(2/3) / A of the fluid's surface: the metaball iso-surface
+/// of the particles (radius one spacing, compact field, iso 0.25, as the shipped scenes draw),
+/// extracted by the CPU reference marching cubes on a lattice of spacing / 4.
+double sphericity(const Solver& solver, float spacing) {
+  std::vector<surface::Metaball> balls;
+  for (std::size_t i = 0; i < solver.size(); ++i) balls.push_back({solver.x()[i], solver.y()[i], solver.z()[i], spacing});
+  const surface::FieldFunction field;
+  const surface::Aabb domain{{0, 0, 0}, {1, 1, 1}};
+  auto lattice = surface::FieldLattice::covering(balls, field, domain, static_cast<int>(4.0f / spacing));
+  lattice.sample(balls, field);
+  const auto mesh = surface::extract_isosurface(lattice, 0.25f);
+  const double area = mesh.area(), volume = mesh.enclosed_volume();
+  return std::cbrt(std::numbers::pi) * std::pow(6 * volume, 2.0 / 3.0) / area;
+}
+
+scene::Scene floating_cube(float gamma) {
+  scene::Scene s;
+  s.name = "floating_cube";
+  s.domain = {{0, 0, 0}, {1, 1, 1}};
+  s.particle_spacing = 0.02f;
+  s.blocks.push_back({{{0.4f, 0.4f, 0.4f}, {0.6f, 0.6f, 0.6f}}, {}});
+  s.physics.gravity = {0, 0, 0};
+  s.physics.surface_tension = gamma;
+  s.physics.kinematic_viscosity = 1e-4f;
+  s.solver = scene::SolverKind::Dfsph;
+  return s;
+}
+
+TEST(SurfaceTension, ACubeWithoutGravityPullsItselfIntoASphere) {
+  const auto scene = floating_cube(1.0f);
+  Solver solver(scene);
+  const double start = sphericity(solver, scene.particle_spacing);
+  double end = start;
+  for (int frame = 1; frame <= 120; ++frame) {
+    solver.advance_frame();
+    ASSERT_EQ(solver.last_frame_stats().unconverged_solves, 0) << frame;
+    if (frame % 10 == 0) {
+      end = sphericity(solver, scene.particle_spacing);
+      std::printf("t %.2f s: sphericity %.4f, max speed %.3f m/s, %d steps\n", solver.time(), end,
+                  solver.last_frame_stats().max_speed, solver.last_frame_stats().substeps);
+    }
+  }
+  std::printf("sphericity %.4f at the start, %.4f after %.1f s\n", start, end, solver.time());
+  // Cohesion and curvature forces are pairwise antisymmetric: the drop does not drift.
+  double px = 0, py = 0, pz = 0, speed = 0;
+  for (std::size_t i = 0; i < solver.size(); ++i) {
+    px += solver.vx()[i];
+    py += solver.vy()[i];
+    pz += solver.vz()[i];
+    speed += std::sqrt(double(solver.vx()[i]) * solver.vx()[i] + double(solver.vy()[i]) * solver.vy()[i] +
+                       double(solver.vz()[i]) * solver.vz()[i]);
+  }
+  EXPECT_LT(std::sqrt(px * px + py * py + pz * pz), 1e-4 * speed);
+  EXPECT_LT(start, 0.9);  // a cube: 0.806 for sharp edges, its metaball surface rounds them
+  EXPECT_GE(end, 0.95);
+  // Without surface tension the cube keeps its shape.
+  Solver still(floating_cube(0.0f));
+  for (int frame = 0; frame < 120; ++frame) still.advance_frame();
+  EXPECT_LT(sphericity(still, scene.particle_spacing), 0.9);
+}
+
+/// A thin block of fluid under the lid of a box, with gravity pulling it down.
+scene::Scene hanging_drop(float beta) {
+  scene::Scene s;
+  s.name = "hanging_drop";
+  s.domain = {{0, 0, 0}, {0.3f, 0.3f, 0.3f}};
+  s.particle_spacing = 0.02f;
+  s.blocks.push_back({{{0.09f, 0.24f, 0.09f}, {0.21f, 0.3f, 0.21f}}, {}});
+  s.boundary.model = scene::BoundaryModel::BoundaryParticles;
+  s.physics.surface_tension = 1.0f;
+  s.physics.adhesion = beta;
+  s.physics.kinematic_viscosity = 1e-4f;
+  s.solver = scene::SolverKind::Dfsph;
+  return s;
+}
+
+/// Particles within two spacings of the lid after one second.
+std::size_t still_hanging(float beta) {
+  const auto scene = hanging_drop(beta);
+  Solver solver(scene);
+  for (int frame = 0; frame < 60; ++frame) {
+    solver.advance_frame();
+    EXPECT_EQ(solver.last_frame_stats().unconverged_solves, 0) << frame;
+  }
+  std::size_t count = 0;
+  for (const float y : solver.y()) count += y > scene.domain.max.y - 2 * scene.particle_spacing;
+  std::printf("adhesion %.1f: %zu of %zu particles still under the lid after 1 s\n", beta, count, solver.size());
+  return count;
+}
+
+TEST(Adhesion, HoldsFluidUnderALidThatItFallsFromWithout) {
+  // Measured: 0 of 108 particles still there at beta 10, 28 at 20, 44 at 30, 52 at 50 (where one
+  // density solve in the second hits its iteration limit: the pull presses fluid into the lid's
+  // particles) and 40 at 100 (the pull tears the layer).
+  const std::size_t without = still_hanging(0.0f), with = still_hanging(30.0f);
+  EXPECT_EQ(without, 0u);
+  EXPECT_GT(with, 36u);  // more than the block's top layer (6 x 6)
+}
+
+}  // namespace
+}  // namespace fluidcast::sph
