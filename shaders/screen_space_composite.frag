@@ -12,8 +12,18 @@ uniform float material_ambient;
 uniform float material_specular;
 uniform float material_shininess;
 uniform float absorption;  // per metre of fluid
+uniform float reflectivity;  // Schlick's R0; 0: no reflection
 uniform bool output_normals;  // write the eye-space normal instead (tests)
 out vec4 frag_colour;
+
+// The environment a reflective fluid mirrors: a sky gradient over a dim ground (world y up).
+vec3 sky_colour(vec3 d) {
+  float up = clamp(d.y, -1.0, 1.0);
+  vec3 ground = vec3(0.22, 0.21, 0.20);
+  vec3 horizon = vec3(0.78, 0.84, 0.92);
+  vec3 zenith = vec3(0.30, 0.50, 0.85);
+  return up < 0.0 ? mix(horizon, ground, min(1.0, -up * 4.0)) : mix(horizon, zenith, sqrt(up));
+}
 
 vec3 eye_point(ivec2 pixel, float z) {
   vec3 dir = eye_ray(vec2(pixel) + 0.5);
@@ -54,6 +64,12 @@ void main() {
     vec3 lit = material_colour * (material_ambient + (1.0 - material_ambient) * diffuse);
     float thickness = texelFetch(thickness_in, here, 0).r;
     float opacity = 1.0 - exp(-absorption * thickness);
+    if (reflectivity > 0.0) {
+      // Schlick's Fresnel; the reflected sky is seen whatever lies behind (it is in front).
+      float fresnel = reflectivity + (1.0 - reflectivity) * pow(1.0 - max(dot(world_n, world_v), 0.0), 5.0);
+      lit = mix(lit, sky_colour(reflect(-world_v, world_n)), fresnel);
+      opacity = max(opacity, fresnel);
+    }
     // Premultiplied by the opacity, blended over what lies behind (the background, or an
     // obstacle): mix(behind, lit, opacity) plus the highlight.
     frag_colour = vec4(lit * opacity + vec3(material_specular * specular), opacity);

@@ -180,9 +180,18 @@ MetaballRenderer::MetaballRenderer(gl::Program accelerated, gl::Program seed, gl
 
 MetaballRenderer::~MetaballRenderer() = default;
 
+Material material_of(const std::optional<FluidLookData>& look) {
+  Material m;
+  if (!look) return m;
+  m.colour = {look->colour.x, look->colour.y, look->colour.z};
+  m.reflectivity = look->reflectivity;
+  return m;
+}
+
 void MetaballRenderer::set_scene(const SceneInfoData& scene) {
   scene_ = scene;
   obstacles_->set_scene(scene);
+  settings_.material = material_of(scene.material);
   settings_.iso_level = scene.iso_level;
   settings_.field.kind = to_field_kind(scene.field_function);
   if (scene.field_radius_scale > 0) settings_.field.radius_scale = scene.field_radius_scale;
@@ -610,6 +619,7 @@ void MetaballRenderer::draw(const OrbitCamera& camera, int width, int height) {
     glUniform1f(program.uniform("material_ambient"), m.ambient);
     glUniform1f(program.uniform("material_specular"), m.specular);
     glUniform1f(program.uniform("material_shininess"), m.shininess);
+    glUniform1f(program.uniform("reflectivity"), m.reflectivity);
     glUniform1i(program.uniform("wireframe"), settings_.wireframe ? 1 : 0);
     glPolygonMode(GL_FRONT_AND_BACK, settings_.wireframe ? GL_LINE : GL_FILL);
     if (settings_.rasterizer_discard) glEnable(GL_RASTERIZER_DISCARD);

@@ -86,7 +86,14 @@ struct Material {
   float ambient = 0.18f;
   float specular = 0.55f;
   float shininess = 48.0f;
+  /// Schlick's R0: the share of a sky gradient reflected at normal incidence, rising to all of it
+  /// at grazing angles (Fresnel); 0 reflects nothing.
+  float reflectivity = 0.0f;
 };
+
+/// The material a scene's look asks for (colour and reflectivity; the rest as the defaults), or
+/// the default water when it has none.
+Material material_of(const std::optional<FluidLookData>& look);
 
 /// What the user may change while running.
 struct RenderSettings {

@@ -85,6 +85,7 @@ void ObstacleMeshes::draw(const glm::mat4& view_projection, const glm::vec3& eye
   glUniform1f(program_.uniform("material_ambient"), 0.3f);
   glUniform1f(program_.uniform("material_specular"), 0.08f);
   glUniform1f(program_.uniform("material_shininess"), 16.0f);
+  glUniform1f(program_.uniform("reflectivity"), 0.0f);
   glUniform1i(program_.uniform("wireframe"), 0);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);

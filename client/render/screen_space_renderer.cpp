@@ -98,6 +98,8 @@ ScreenSpaceRenderer::~ScreenSpaceRenderer() = default;
 void ScreenSpaceRenderer::set_scene(const SceneInfoData& scene) {
   scene_ = scene;
   obstacles_->set_scene(scene);
+  settings_.material = material_of(scene.material);
+  settings_.absorption = scene.material ? scene.material->absorption : ScreenSpaceSettings{}.absorption;
   field_.kind = to_field_kind(scene.field_function);
   if (scene.field_radius_scale > 0) field_.radius_scale = scene.field_radius_scale;
   iso_level_ = scene.iso_level;
@@ -414,6 +416,7 @@ void ScreenSpaceRenderer::composite(const OrbitCamera& camera, int width, int he
   glUniform1f(p.uniform("material_ambient"), m.ambient);
   glUniform1f(p.uniform("material_specular"), m.specular);
   glUniform1f(p.uniform("material_shininess"), m.shininess);
+  glUniform1f(p.uniform("reflectivity"), m.reflectivity);
   glUniform1f(p.uniform("absorption"), settings_.absorption);
   glUniform1i(p.uniform("output_normals"), normals ? 1 : 0);
   glBindTextureUnit(0, smoothed_index_ >= 0 ? smoothed_[smoothed_index_].name() : raw_depth_.name());

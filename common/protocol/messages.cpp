@@ -30,6 +30,12 @@ flatbuffers::Offset<wire::SceneInfo> build_scene_info(FlatBufferBuilder& fbb,
   for (const auto& m : s.obstacles)
     meshes.push_back(wire::CreateObstacleMesh(fbb, fbb.CreateVector(m.positions), fbb.CreateVector(m.indices)));
   const auto obstacles = meshes.empty() ? 0 : fbb.CreateVector(meshes);
+  flatbuffers::Offset<wire::FluidLook> material = 0;
+  if (s.material) {
+    const wire::Vec3 colour(s.material->colour.x, s.material->colour.y, s.material->colour.z);
+    material = wire::CreateFluidLook(fbb, fbb.CreateString(s.material->name), &colour, s.material->reflectivity,
+                                     s.material->absorption);
+  }
   const wire::Box domain = to_wire(s.domain);
   wire::SceneInfoBuilder b(fbb);
   b.add_domain(&domain);
@@ -46,6 +52,7 @@ flatbuffers::Offset<wire::SceneInfo> build_scene_info(FlatBufferBuilder& fbb,
   b.add_end_time(s.end_time);
   b.add_control_allowed(s.control_allowed);
   if (!meshes.empty()) b.add_obstacles(obstacles);
+  if (s.material) b.add_material(material);
   return b.Finish();
 }
 
@@ -238,6 +245,19 @@ SceneInfoData to_scene_info_data(const wire::SceneInfo& s) {
           std::all_of(mesh.indices.begin(), mesh.indices.end(), [&](std::uint32_t i) { return i < vertices; });
       if (sizes && finite && in_range) out.obstacles.push_back(std::move(mesh));
     }
+  }
+  if (const auto* m = s.material(); m != nullptr) {
+    FluidLookData look;
+    const auto clamped = [](float v, float lo, float hi, float fallback) {
+      return std::isnan(v) ? fallback : std::clamp(v, lo, hi);
+    };
+    if (m->name() != nullptr) look.name = m->name()->str();
+    if (const auto* c = m->colour(); c != nullptr)
+      look.colour = {clamped(c->x(), 0, 1, look.colour.x), clamped(c->y(), 0, 1, look.colour.y),
+                     clamped(c->z(), 0, 1, look.colour.z)};
+    look.reflectivity = clamped(m->reflectivity(), 0, 1, 0);
+    look.absorption = clamped(m->absorption(), 0, 1e6f, look.absorption);
+    out.material = look;
   }
   return out;
 }

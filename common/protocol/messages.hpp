@@ -47,6 +47,17 @@ struct ObstacleMeshData {
   friend bool operator==(const ObstacleMeshData&, const ObstacleMeshData&) = default;
 };
 
+/// The fluid's look (wire::FluidLook).
+struct FluidLookData {
+  std::string name;
+  Vec3f colour{0.16f, 0.46f, 0.86f};
+  /// Schlick's R0 in [0, 1].
+  float reflectivity = 0.0f;
+  /// Beer-Lambert absorption, 1/m.
+  float absorption = 50.0f;
+  friend bool operator==(const FluidLookData&, const FluidLookData&) = default;
+};
+
 /// Everything a client needs to render a stream (wire::SceneInfo as a plain struct).
 struct SceneInfoData {
   Box3f domain;
@@ -65,6 +76,9 @@ struct SceneInfoData {
   /// Obstacles to draw. A mesh whose sizes or indices do not fit together, or whose positions
   /// are not finite, is left out when decoding (a peer's mistake must not reach the GPU).
   std::vector<ObstacleMeshData> obstacles;
+  /// The fluid's look; absent: the viewer's defaults. Decoding clamps a peer's values into range
+  /// (colour and reflectivity to [0, 1], absorption to [0, 1e6] 1/m; NaN to the defaults).
+  std::optional<FluidLookData> material;
   friend bool operator==(const SceneInfoData&, const SceneInfoData&) = default;
 };
 

@@ -25,6 +25,12 @@ extern const unsigned char scene_large_dam_break[];
 extern const std::size_t scene_large_dam_break_size;
 extern const unsigned char scene_bunny_pour[];
 extern const std::size_t scene_bunny_pour_size;
+extern const unsigned char scene_milk_bunny[];
+extern const std::size_t scene_milk_bunny_size;
+extern const unsigned char scene_mucus_bunny[];
+extern const std::size_t scene_mucus_bunny_size;
+extern const unsigned char scene_slime_bunny[];
+extern const std::size_t scene_slime_bunny_size;
 }  // namespace fluidcast::embedded
 
 namespace fluidcast::scene {
@@ -47,6 +53,9 @@ const std::vector<BuiltinScene>& builtin_scenes() {
       {"seed_box", embedded::scene_seed_box, embedded::scene_seed_box_size},
       {"large_dam_break", embedded::scene_large_dam_break, embedded::scene_large_dam_break_size},
       {"bunny_pour", embedded::scene_bunny_pour, embedded::scene_bunny_pour_size},
+      {"milk_bunny", embedded::scene_milk_bunny, embedded::scene_milk_bunny_size},
+      {"mucus_bunny", embedded::scene_mucus_bunny, embedded::scene_mucus_bunny_size},
+      {"slime_bunny", embedded::scene_slime_bunny, embedded::scene_slime_bunny_size},
   };
   return scenes;
 }
@@ -382,6 +391,22 @@ void read_obstacles(ObjectReader& root, Scene& scene, std::string_view source, s
   });
 }
 
+void read_material(ObjectReader& root, Scene& scene, std::string_view source) {
+  const json* value = root.find("material");
+  if (value == nullptr) return;
+  ObjectReader r(*value, source, root.child_path("material"));
+  FluidLookData look;
+  r.string("name", look.name);
+  r.vec3("colour", look.colour);
+  for (const float c : {look.colour.x, look.colour.y, look.colour.z})
+    if (c < 0 || c > 1) r.fail("colour", "must have every component in [0, 1] (linear RGB)");
+  r.unit_interval("reflectivity", look.reflectivity);
+  r.number("absorption", look.absorption,
+           [](double v) { return v >= 0 && v <= 1e6 ? "" : "must be in [0, 1e6] per metre"; });
+  r.finish();
+  scene.material = look;
+}
+
 /// Lattice points of a block: min + (i + 1/2) dx while inside, so the block's extent is exact
 /// when it is a multiple of the spacing.
 void fill_block(const FluidBlock& block, float spacing, InitialParticles& out,
@@ -462,6 +487,7 @@ Scene parse_scene(std::string_view json_text, std::string_view source_name, std:
   read_time_stepping(root, scene.time_stepping, source_name);
   read_dfsph(root, scene.dfsph, source_name);
   read_render(root, scene.render, source_name);
+  read_material(root, scene, source_name);
   root.finish();
   if ((scene.physics.surface_tension > 0 || scene.physics.adhesion > 0) && scene.solver != SolverKind::Dfsph)
     throw SceneError(source_name, scene.physics.surface_tension > 0 ? "/physics/surface_tension" : "/physics/adhesion",
@@ -563,6 +589,7 @@ SceneInfoData scene_info(const Scene& scene, std::size_t particle_count) {
   info.frame_rate = scene.frame_rate;
   info.scene_name = scene.name;
   info.field_radius_scale = scene.render.field_radius_scale;
+  info.material = scene.material;
   for (const auto& o : scene.obstacles) {
     ObstacleMeshData mesh;
     for (const auto& v : o.triangles.vertices) mesh.positions.insert(mesh.positions.end(), {v.x, v.y, v.z});

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -178,6 +179,8 @@ struct Scene {
   /// Output frames per simulated second, Hz.
   float frame_rate = 60.0f;
   RenderHints render;
+  /// The fluid's look for the viewers (`"material"`); absent: their default water.
+  std::optional<FluidLookData> material;
   /// Largest fluid particle count the scene may create.
   std::size_t max_particles = 2'000'000;
   friend bool operator==(const Scene&, const Scene&) = default;

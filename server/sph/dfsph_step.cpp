@@ -490,13 +490,18 @@ void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
         }
       }
       if (beta > 0.0f) {
-        // Adhesion to boundary particles: -beta psi_b A(r) x_ib / r (Akinci et al. 2013, eq. 8).
+        // Adhesion to obstacles: -beta psi_b A(r) x_ib / r (Akinci et al. 2013, eq. 8) over the
+        // sheet particles. Not to the walls: their two lattice layers of full mass pull about
+        // twice as hard as an Akinci sheet and press the fluid through the domain's faces
+        // (measured on mucus_bunny at beta 30: 128,552 bouncing-box clamps in 2 s, 8 without).
         const float* bx = boundary_->x().data();
         const float* by = boundary_->y().data();
         const float* bz = boundary_->z().data();
         const float* psi = boundary_->psis().data();
+        const unsigned char* sheet = boundary_->sheet().data();
         for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) {
           const std::uint32_t b = wall_neighbour_[p];
+          if (!sheet[b]) continue;
           const float dx = px[i] - bx[b], dy = py[i] - by[b], dz = pz[i] - bz[b];
           const float r = std::sqrt(dx * dx + dy * dy + dz * dz);
           if (!(r > 0.0f)) continue;

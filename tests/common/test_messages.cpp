@@ -54,6 +54,7 @@ SceneInfoData sample_scene() {
   s.control_allowed = true;
   // A tetrahedron obstacle.
   s.obstacles.push_back({{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}});
+  s.material = FluidLookData{"milk", {0.95f, 0.94f, 0.9f}, 0.05f, 800.0f};
   return s;
 }
 
@@ -87,6 +88,19 @@ TEST(Messages, ObstacleMeshesThatDoNotFitTogetherAreLeftOut) {
   const SceneInfoData decoded = to_scene_info_data(*m->payload_as_SceneInfo());
   ASSERT_EQ(decoded.obstacles.size(), 1u);
   EXPECT_EQ(decoded.obstacles[0], good);
+}
+
+TEST(Messages, AFluidLookOutOfRangeIsClampedAndAnAbsentOneStaysAbsent) {
+  SceneInfoData scene = sample_scene();
+  scene.material = FluidLookData{"odd", {2.0f, -1.0f, std::nanf("")}, 7.0f, -3.0f};
+  const auto* m = parse_one(encode_scene_info(scene));
+  const auto look = to_scene_info_data(*m->payload_as_SceneInfo()).material;
+  ASSERT_TRUE(look.has_value());
+  EXPECT_EQ(look->colour, (Vec3f{1.0f, 0.0f, FluidLookData{}.colour.z}));
+  EXPECT_EQ(look->reflectivity, 1.0f);
+  EXPECT_EQ(look->absorption, 0.0f);
+  scene.material.reset();
+  EXPECT_FALSE(to_scene_info_data(*parse_one(encode_scene_info(scene))->payload_as_SceneInfo()).material.has_value());
 }
 
 TEST(Messages, FrameF32FromStructureOfArrays) {

@@ -2,7 +2,10 @@
 // and are absent when the scene has none. Pixels are read back from a real EGL context.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -14,6 +17,7 @@
 #include "render/obstacle_meshes.hpp"
 #include "render/offscreen_target.hpp"
 #include "render/screen_space_renderer.hpp"
+#include "scene/scene.hpp"
 
 namespace fluidcast::render {
 namespace {
@@ -128,6 +132,119 @@ TEST_F(ObstaclesGl, ABoxInFrontHidesTheFluidInBothRenderers) {
     EXPECT_GT(pixel(without).b, pixel(without).r + 30) << pixel(without).r << " " << pixel(without).b;
     EXPECT_GT(pixel(with).r, pixel(with).b + 30) << pixel(with).r << " " << pixel(with).b;
   }
+}
+
+}  // namespace
+}  // namespace fluidcast::render
+
+namespace fluidcast::render {
+namespace {
+
+/// The shipped material scenes' looks drawn over the same thin sheet of fluid above a slab
+/// obstacle, by the screen-space renderer (the one with thickness, hence translucency).
+class MaterialLooksGl : public ObstaclesGl {
+ protected:
+  struct Picture {
+    std::vector<std::uint8_t> rgba;
+    glm::dvec3 mean_fluid{0};  // mean change of colour over the pixels the fluid changed
+    glm::ivec3 centre{0};
+  };
+
+  static SceneInfoData scene_with(const std::optional<FluidLookData>& look, bool slab) {
+    SceneInfoData scene;
+    scene.domain = {{0, 0, 0}, {1, 1, 1}};
+    scene.particle_radius = 0.02f;
+    if (slab) scene.obstacles.push_back(box_mesh({0.15f, 0.3f, 0.15f}, {0.85f, 0.4f, 0.85f}));
+    scene.material = look;
+    return scene;
+  }
+
+  static OrbitCamera camera() {
+    OrbitCamera c;
+    c.orbiting = false;
+    c.frame_box({0, 0, 0}, {1, 1, 1});
+    c.azimuth = 0.3f;
+    c.elevation = 0.9f;
+    return c;
+  }
+
+  /// A sheet one particle thick at y = 0.45 over the slab, or none.
+  static Picture draw(const std::optional<FluidLookData>& look, bool fluid, bool slab,
+                      const std::vector<std::uint8_t>* bare) {
+    std::vector<wire::Particle> particles;
+    if (fluid)
+      for (int k = 0; k < 21; ++k)
+        for (int i = 0; i < 21; ++i)
+          particles.emplace_back(0.3f + 0.02f * static_cast<float>(i), 0.45f, 0.3f + 0.02f * static_cast<float>(k), 0.02f);
+    else
+      particles.emplace_back(0.5f, 0.95f, 0.5f, 0.001f);  // a speck out of the way
+    const auto bytes = encode_frame(FrameHeader{1, 0.0, 0}, particles);
+    screen_space_->set_scene(scene_with(look, slab));
+    screen_space_->update(*message_root(bytes->bytes())->payload_as_Frame());
+    target_->bind();
+    screen_space_->draw(camera(), kWidth, kHeight);
+    Picture p;
+    p.rgba = target_->read_rgba();
+    const auto c = camera();
+    const glm::vec4 clip = c.projection(static_cast<float>(kWidth) / kHeight) * c.view() * glm::vec4(0.5f, 0.45f, 0.5f, 1.0f);
+    const int px = static_cast<int>((clip.x / clip.w * 0.5f + 0.5f) * kWidth);
+    const int py = kHeight - 1 - static_cast<int>((clip.y / clip.w * 0.5f + 0.5f) * kHeight);
+    const std::size_t at = 4 * (static_cast<std::size_t>(py) * kWidth + px);
+    p.centre = {p.rgba[at], p.rgba[at + 1], p.rgba[at + 2]};
+    if (bare != nullptr) {
+      int count = 0;
+      for (std::size_t k = 0; k < p.rgba.size(); k += 4) {
+        const int d = std::abs(p.rgba[k] - (*bare)[k]) + std::abs(p.rgba[k + 1] - (*bare)[k + 1]) +
+                      std::abs(p.rgba[k + 2] - (*bare)[k + 2]);
+        if (d < 12) continue;
+        // What the fluid adds over what lies behind it (a translucent fluid's own colour is
+        // mixed with the background's).
+        p.mean_fluid += glm::dvec3(p.rgba[k], p.rgba[k + 1], p.rgba[k + 2]) -
+                        glm::dvec3((*bare)[k], (*bare)[k + 1], (*bare)[k + 2]);
+        ++count;
+      }
+      if (count > 0) p.mean_fluid /= count;
+    }
+    return p;
+  }
+};
+
+glm::dvec3 chromaticity(glm::dvec3 c) { return c / std::max(1e-9, c.r + c.g + c.b); }
+
+TEST_F(MaterialLooksGl, EachMaterialsColourAndTranslucencyShowAsItsSceneSays) {
+  const char* names[] = {"milk_bunny", "mucus_bunny", "slime_bunny"};
+  std::vector<FluidLookData> looks;
+  for (const char* name : names) {
+    const auto scene = scene::load_scene(name);
+    ASSERT_TRUE(scene.material.has_value()) << name;
+    looks.push_back(*scene.material);
+  }
+  // Over the background: the fluid's mean colour.
+  const auto empty = draw(std::nullopt, false, false, nullptr);
+  std::vector<Picture> pictures, over_slab;
+  for (const auto& look : looks) pictures.push_back(draw(look, true, false, &empty.rgba));
+  // Over the slab: what shows at the sheet's centre.
+  const auto bare = draw(std::nullopt, false, true, nullptr);
+  for (const auto& look : looks) over_slab.push_back(draw(look, true, true, nullptr));
+  // What each fluid adds to the picture is nearest in chromaticity to its own material's colour.
+  for (std::size_t m = 0; m < looks.size(); ++m) {
+    const glm::dvec3 seen = chromaticity(pictures[m].mean_fluid);
+    std::printf("%s: mean colour added %.0f %.0f %.0f; over the slab %d %d %d (bare slab %d %d %d)\n", names[m],
+                pictures[m].mean_fluid.r, pictures[m].mean_fluid.g, pictures[m].mean_fluid.b, over_slab[m].centre.r,
+                over_slab[m].centre.g, over_slab[m].centre.b, bare.centre.r, bare.centre.g, bare.centre.b);
+    std::size_t nearest = 0;
+    double best = 1e30;
+    for (std::size_t k = 0; k < looks.size(); ++k) {
+      const auto& c = looks[k].colour;
+      const double d = glm::length(seen - chromaticity(glm::dvec3(c.x, c.y, c.z)));
+      if (d < best) best = d, nearest = k;
+    }
+    EXPECT_EQ(nearest, m) << names[m];
+  }
+  // Mucus (12 / m) lets the slab show through one particle of fluid; milk (3000 / m) does not.
+  const auto distance = [&](glm::ivec3 a) { return glm::length(glm::dvec3(a - bare.centre)); };
+  EXPECT_LT(distance(over_slab[1].centre), 0.5 * distance(over_slab[0].centre));
+  EXPECT_GT(distance(over_slab[0].centre), 40.0);
 }
 
 }  // namespace

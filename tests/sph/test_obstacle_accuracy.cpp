@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mesh/triangle_mesh.hpp"
+#include "sph/mesh_sampling.hpp"
 #include "sph/solver.hpp"
 
 namespace fluidcast::sph {
@@ -62,6 +63,56 @@ TEST(Obstacles, TheShippedBunnyPourNeverPutsFluidInsideTheBunny) {
   // The bunny holds fluid up: far more of it over its footprint and above 0.1 m than when the
   // block falls onto the bare floor.
   EXPECT_GT(on_bunny, 3 * on_nothing + 50);
+}
+
+/// Share of the fluid on the bunny: within 1.5 spacings of its surface samples and over 3 spacings
+/// above the floor (the pool around its feet touches it too).
+double share_on(const Solver& solver, const std::vector<Vec3f>& samples, float spacing) {
+  std::size_t on = 0;
+  const float reach2 = 2.25f * spacing * spacing;
+  for (std::size_t i = 0; i < solver.size(); ++i) {
+    if (solver.y()[i] < 3 * spacing) continue;
+    for (const auto& s : samples) {
+      const float dx = solver.x()[i] - s.x, dy = solver.y()[i] - s.y, dz = solver.z()[i] - s.z;
+      if (dx * dx + dy * dy + dz * dz < reach2) {
+        ++on;
+        break;
+      }
+    }
+  }
+  return static_cast<double>(on) / static_cast<double>(solver.size());
+}
+
+// The three material scenes (the seed report's slime, mucus and milk): two seconds after the pour,
+// the share of fluid left on the bunny follows the materials' adhesion and viscosity.
+TEST(Materials, WhatStaysOnTheBunnyFollowsTheMaterial) {
+  double share[3] = {};
+  const char* names[3] = {"slime_bunny", "mucus_bunny", "milk_bunny"};
+  for (int m = 0; m < 3; ++m) {
+    const auto scene = scene::load_scene(names[m]);
+    ASSERT_EQ(scene.obstacles.size(), 1u);
+    const auto samples = sample_surface(scene.obstacles[0].triangles, scene.particle_spacing);
+    const mesh::InsideTest inside(scene.obstacles[0].triangles);
+    Solver solver(scene);
+    std::size_t unconverged = 0, entered = 0;
+    for (int frame = 0; frame < 120; ++frame) {
+      solver.advance_frame();
+      unconverged += static_cast<std::size_t>(solver.last_frame_stats().unconverged_solves);
+      for (std::size_t i = 0; i < solver.size(); ++i)
+        entered += inside.contains({solver.x()[i], solver.y()[i], solver.z()[i]});
+    }
+    share[m] = share_on(solver, samples, scene.particle_spacing);
+    std::printf("%s: %.1f %% of the fluid on the bunny after 2 s; %zu particle-frames inside it, %zu unconverged "
+                "solves, %llu wall clamps, %llu steps\n",
+                names[m], 100 * share[m], entered, unconverged,
+                static_cast<unsigned long long>(solver.totals().repairs.positions_clamped),
+                static_cast<unsigned long long>(solver.totals().substeps));
+    EXPECT_EQ(entered, 0u) << names[m];
+    EXPECT_EQ(unconverged, 0u) << names[m];
+  }
+  EXPECT_GT(share[0], share[1]);  // slime holds more than mucus (both adhere; slime is viscous)
+  EXPECT_GT(share[1], share[2]);  // mucus more than milk (which does not adhere)
+  EXPECT_LT(share[2], 0.01);      // milk leaves almost nothing
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // Surface tension and adhesion (Akinci, Akinci & Teschner 2013) in DFSPH: a cube of fluid without
-// gravity pulls itself into a sphere; adhesion holds fluid under a lid that it falls from without.
+// gravity pulls itself into a sphere; adhesion holds fluid under an obstacle that it falls from without.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +7,7 @@
 #include <numbers>
 #include <vector>
 
+#include "mesh/triangle_mesh.hpp"
 #include "sph/solver.hpp"
 #include "surface/field_lattice.hpp"
 #include "surface/marching_cubes.hpp"
@@ -75,22 +76,32 @@ TEST(SurfaceTension, ACubeWithoutGravityPullsItselfIntoASphere) {
   EXPECT_LT(sphericity(still, scene.particle_spacing), 0.9);
 }
 
-/// A thin block of fluid under the lid of a box, with gravity pulling it down.
+/// A thin block of fluid under a slab obstacle near the top of a box, gravity pulling it down.
 scene::Scene hanging_drop(float beta) {
   scene::Scene s;
   s.name = "hanging_drop";
   s.domain = {{0, 0, 0}, {0.3f, 0.3f, 0.3f}};
   s.particle_spacing = 0.02f;
-  s.blocks.push_back({{{0.09f, 0.24f, 0.09f}, {0.21f, 0.3f, 0.21f}}, {}});
+  s.blocks.push_back({{{0.09f, 0.2f, 0.09f}, {0.21f, 0.26f, 0.21f}}, {}});
   s.boundary.model = scene::BoundaryModel::BoundaryParticles;
   s.physics.surface_tension = 1.0f;
   s.physics.adhesion = beta;
   s.physics.kinematic_viscosity = 1e-4f;
   s.solver = scene::SolverKind::Dfsph;
+  scene::Obstacle slab;
+  slab.mesh = "slab";
+  mesh::TriangleMesh box;
+  const Vec3f lo{0.04f, 0.27f, 0.04f}, hi{0.26f, 0.295f, 0.26f};
+  for (int c = 0; c < 8; ++c) box.vertices.push_back({c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z});
+  box.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                   {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  mesh::require_closed(box, "slab");
+  slab.triangles = box;
+  s.obstacles.push_back(slab);
   return s;
 }
 
-/// Particles within two spacings of the lid after one second.
+/// Particles within two spacings of the slab's underside after one second.
 std::size_t still_hanging(float beta) {
   const auto scene = hanging_drop(beta);
   Solver solver(scene);
@@ -99,15 +110,14 @@ std::size_t still_hanging(float beta) {
     EXPECT_EQ(solver.last_frame_stats().unconverged_solves, 0) << frame;
   }
   std::size_t count = 0;
-  for (const float y : solver.y()) count += y > scene.domain.max.y - 2 * scene.particle_spacing;
-  std::printf("adhesion %.1f: %zu of %zu particles still under the lid after 1 s\n", beta, count, solver.size());
+  for (const float y : solver.y()) count += y > 0.27f - 2 * scene.particle_spacing;
+  std::printf("adhesion %.1f: %zu of %zu particles still under the slab after 1 s\n", beta, count, solver.size());
   return count;
 }
 
-TEST(Adhesion, HoldsFluidUnderALidThatItFallsFromWithout) {
-  // Measured: 0 of 108 particles still there at beta 10, 28 at 20, 44 at 30, 52 at 50 (where one
-  // density solve in the second hits its iteration limit: the pull presses fluid into the lid's
-  // particles) and 40 at 100 (the pull tears the layer).
+TEST(Adhesion, HoldsFluidUnderAnObstacleThatItFallsFromWithout) {
+  // Measured: 2 of 108 particles still there after 1 s at beta 10, 47 at 30, 48 at 50, 35 at 100
+  // (the pull starts to tear the layer).
   const std::size_t without = still_hanging(0.0f), with = still_hanging(30.0f);
   EXPECT_EQ(without, 0u);
   EXPECT_GT(with, 36u);  // more than the block's top layer (6 x 6)

@@ -278,5 +278,20 @@ TEST(Scene, SurfaceTensionAndAdhesionNeedTheSolverAndWallsThatHaveThem) {
   EXPECT_FLOAT_EQ(s.physics.adhesion, 20.0f);
 }
 
+TEST(Scene, AMaterialsLookReachesTheSceneInfo) {
+  const std::string base = R"({ "domain": { "min": [0, 0, 0], "max": [1, 1, 1] }, "material": )";
+  const Scene s = parse_scene(base + R"({ "name": "milk", "colour": [0.95, 0.94, 0.9], "reflectivity": 0.05,
+                                            "absorption": 800 } })", "milk.json");
+  ASSERT_TRUE(s.material.has_value());
+  EXPECT_EQ(s.material->name, "milk");
+  EXPECT_EQ(scene_info(s, 0).material, s.material);
+  EXPECT_FALSE(parse_scene(kMinimal, "x.json").material.has_value());
+  EXPECT_FALSE(scene_info(parse_scene(kMinimal, "x.json"), 0).material.has_value());
+  EXPECT_THAT(error_of(base + R"({ "colour": [1.5, 0, 0] } })"), HasSubstr("/material/colour: must have every component"));
+  EXPECT_THAT(error_of(base + R"({ "reflectivity": 2 } })"), HasSubstr("/material/reflectivity: must be in [0, 1]"));
+  EXPECT_THAT(error_of(base + R"({ "absorption": -1 } })"), HasSubstr("/material/absorption: must be in [0, 1e6]"));
+  EXPECT_THAT(error_of(base + R"({ "color": [1, 1, 1] } })"), HasSubstr("/material/color: unknown key"));
+}
+
 }  // namespace
 }  // namespace fluidcast::scene
