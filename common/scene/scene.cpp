@@ -274,6 +274,7 @@ void read_physics(ObjectReader& root, Physics& physics, std::string_view source)
   r.unit_interval("xsph", physics.xsph);
   r.number("kinematic_viscosity", physics.kinematic_viscosity,
            [](double v) { return v >= 0 && v <= 1 ? "" : "must be in [0, 1] m^2/s"; });
+  r.choice("viscosity_solver", physics.implicit_viscosity, {{"explicit", false}, {"implicit", true}});
   r.number("surface_tension", physics.surface_tension,
            [](double v) { return v >= 0 && v <= 100 ? "" : "must be in [0, 100]"; });
   r.number("adhesion", physics.adhesion, [](double v) { return v >= 0 && v <= 1000 ? "" : "must be in [0, 1000]"; });

@@ -74,6 +74,9 @@ struct Physics {
   /// Kinematic viscosity nu, m^2/s, of the DFSPH solver's explicit viscosity (the WCSPH solver
   /// uses the artificial `viscosity` alpha instead); 0 switches it off.
   float kinematic_viscosity = 0.0f;
+  /// DFSPH: integrate that viscosity implicitly (Weiler et al. 2018: a linear solve per step, no
+  /// step limit from it) instead of explicitly (dt <= 0.125 h^2 / nu).
+  bool implicit_viscosity = false;
   /// Surface tension gamma of Akinci, Akinci & Teschner 2013 (cohesion plus curvature, m^4/(kg s^2)),
   /// DFSPH only; 0 switches it off.
   float surface_tension = 0.0f;

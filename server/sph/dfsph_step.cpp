@@ -57,6 +57,26 @@ DfsphStep::DfsphStep(const FluidParameters& parameters, const BoundaryParticles*
       surface_neighbours_(static_cast<std::uint32_t>(
           kSurfaceNeighbourShare *
           lattice_neighbours(parameters.particle_spacing, parameters.support_radius))) {
+  // The viscosity's lattice correction: 2 (d + 2) sum_j V ((v_i - v_j) . x_ij) / (r^2 + eta^2)
+  // grad W_ij gives nu d2v_x/dy2 exactly only for a continuum of neighbours. Measured on the
+  // lattice at h = 2 dx, a shear v_x = a y^2 gains 0.65 of its exact 2 nu a: the operator is
+  // scaled so that the lattice sum of that mode is exact (as WCSPH's pressure gradient is).
+  {
+    const float dx = parameters_.particle_spacing, h = kernels_.support_radius(), eta2 = 0.01f * h * h;
+    const int reach = static_cast<int>(std::ceil(h / dx));
+    double response = 0.0;
+    for (int k = -reach; k <= reach; ++k)
+      for (int j = -reach; j <= reach; ++j)
+        for (int i = -reach; i <= reach; ++i) {
+          const float ox = dx * static_cast<float>(i), oy = dx * static_cast<float>(j), oz = dx * static_cast<float>(k);
+          const float r2 = ox * ox + oy * oy + oz * oz;
+          if (!(r2 > 0.0f) || !(r2 < h * h)) continue;
+          // Particle i at the origin, v_x = y^2: (v_i - v_j) . x_ij = y_j^2 x_j, grad_x = -V f x_j.
+          const double f = kernels_.cubic_gradient_factor(std::sqrt(r2));
+          response += 10.0 * (static_cast<double>(oy) * oy * ox) * (-volume_ * f * ox) / (r2 + eta2);
+        }
+    viscosity_correction_ = response > 0.0 ? static_cast<float>(2.0 / response) : 1.0f;
+  }
   if (boundary_ == nullptr) return;
   // Each wall particle's density from the other wall particles: constant, computed once.
   const std::size_t m = boundary_->size();
@@ -383,12 +403,14 @@ double DfsphStep::time_step(const ParticleSet& particles, double remaining) cons
   if (v > 0 && std::isfinite(v)) dt = std::min(dt, parameters_.dfsph_cfl * parameters_.particle_spacing / v);
   // The explicit viscosity's own limit, dt <= 0.125 h^2 / nu (Morris et al. 1997, h the
   // smoothing length): beyond it a viscous fluid gains energy from its viscosity and blows up.
-  if (parameters_.kinematic_viscosity > 0.0f) {
+  if (parameters_.kinematic_viscosity > 0.0f && !parameters_.implicit_viscosity) {
     const double h = parameters_.smoothing_length;
-    dt = std::min(dt, 0.125 * h * h / parameters_.kinematic_viscosity);
+    dt = std::min(dt, 0.125 * h * h / (viscosity_correction_ * parameters_.kinematic_viscosity));
   }
   dt = std::max(dt, static_cast<double>(parameters_.dfsph_min_time_step));
-  if (dt >= remaining) return remaining;
+  // A step limit stored as a float (the frame interval) falls a rounding short of the double
+  // remainder: within that, it is the whole remainder, not two halves.
+  if (dt >= remaining * (1.0 - 1e-6)) return remaining;
   if (2.0 * dt > remaining) return 0.5 * remaining;
   return dt;
 }
@@ -447,7 +469,8 @@ void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
     // Viscosity after Monaghan 2005 / Morris et al. 1997 (SPlisHSPlasH's "standard" one):
     // a_i = 2 (d + 2) nu sum_j V / rho^_ij (v_ij . x_ij) / (r^2 + 0.01 h^2) grad W_ij; XSPH as a
     // velocity correction eps sum_j V / rho^_ij (v_j - v_i) W_ij, rho^_ij the pair's mean.
-    const float viscosity = 10.0f * nu;
+    // Implicit: solved after the explicit forces (solve_viscosity), not added here.
+    const float viscosity = parameters_.implicit_viscosity ? 0.0f : 10.0f * viscosity_correction_ * nu;
     const float xsph_factor = xsph * volume_;
     const float* px = particles.x.data();
     const float* py = particles.y.data();
@@ -535,6 +558,109 @@ void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
     particles.vy[i] += dt * particles.ay[i] + (xsph > 0.0f ? particles.xsph_y[i] : 0.0f);
     particles.vz[i] += dt * particles.az[i] + (xsph > 0.0f ? particles.xsph_z[i] : 0.0f);
   }
+  viscosity_result_ = {};
+  if (nu > 0.0f && parameters_.implicit_viscosity) viscosity_result_ = solve_viscosity(particles, dt);
+}
+
+SolveResult DfsphStep::solve_viscosity(ParticleSet& particles, float dt) {
+  // Weiler, Koschier, Brand & Bender 2018: (I - dt L) v = v*, L the explicit form's operator
+  // (L v)_i = 2 (d + 2) nu sum_j V / rho^_ij ((v_i - v_j) . x_ij) / (r^2 + 0.01 h^2) grad W_ij.
+  // Symmetric positive definite (L is a negative semi-definite pair sum): conjugate gradients,
+  // matrix-free over the step's stored gradients, from v* itself, until |r| <= 1e-4 |v*|.
+  const std::size_t n = particles.size();
+  const Index count = static_cast<Index>(n);
+  const float h = kernels_.support_radius();
+  const float eta2 = 0.01f * h * h;
+  const float k = dt * 10.0f * viscosity_correction_ * parameters_.kinematic_viscosity;
+  const float* px = particles.x.data();
+  const float* py = particles.y.data();
+  const float* pz = particles.z.data();
+  // The pair weights dt 2 (d + 2) nu / rho^_ij / (r^2 + eta^2), once per solve.
+  viscosity_weight_.resize(offset_[n]);
+#pragma omp parallel for schedule(static) if (count > kParallelNeighbourLoop)
+  for (Index ii = 0; ii < count; ++ii) {
+    const std::size_t i = at(ii);
+    for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
+      const std::uint32_t j = neighbour_[p];
+      const float dx = px[i] - px[j], dy = py[i] - py[j], dz = pz[i] - pz[j];
+      viscosity_weight_[p] = k * 2.0f / (density_[i] + density_[j]) / (dx * dx + dy * dy + dz * dz + eta2);
+    }
+  }
+  auto& x = cg_x_;
+  auto& r = cg_r_;
+  auto& d = cg_d_;
+  auto& q = cg_q_;
+  for (auto* v : {&x, &r, &d, &q}) v->resize(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[3 * i] = particles.vx[i];
+    x[3 * i + 1] = particles.vy[i];
+    x[3 * i + 2] = particles.vz[i];
+  }
+  // out = A in.
+  const auto apply = [&](const std::vector<float>& in, std::vector<float>& out) {
+#pragma omp parallel for schedule(static) if (count > kParallelNeighbourLoop)
+    for (Index ii = 0; ii < count; ++ii) {
+      const std::size_t i = at(ii);
+      float sx = 0.0f, sy = 0.0f, sz = 0.0f;
+      for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
+        const std::uint32_t j = neighbour_[p];
+        const float dx = px[i] - px[j], dy = py[i] - py[j], dz = pz[i] - pz[j];
+        const float s = viscosity_weight_[p] * ((in[3 * i] - in[3 * j]) * dx + (in[3 * i + 1] - in[3 * j + 1]) * dy +
+                                                (in[3 * i + 2] - in[3 * j + 2]) * dz);
+        sx += s * grad_x_[p];
+        sy += s * grad_y_[p];
+        sz += s * grad_z_[p];
+      }
+      out[3 * i] = in[3 * i] - sx;
+      out[3 * i + 1] = in[3 * i + 1] - sy;
+      out[3 * i + 2] = in[3 * i + 2] - sz;
+    }
+  };
+  // Dot products by fixed blocks, summed in order: the same on any thread count.
+  const auto dot = [&](const std::vector<float>& a, const std::vector<float>& b) {
+    const auto blocks = static_cast<Index>((3 * n + kBlock - 1) / kBlock);
+    block_sums_.resize(static_cast<std::size_t>(blocks));
+#pragma omp parallel for schedule(static) if (count > kParallelStreamingLoop)
+    for (Index blk = 0; blk < blocks; ++blk) {
+      double sum = 0.0;
+      const std::size_t end = std::min(3 * n, (at(blk) + 1) * kBlock);
+      for (std::size_t e = at(blk) * kBlock; e < end; ++e) sum += static_cast<double>(a[e]) * b[e];
+      block_sums_[at(blk)] = sum;
+    }
+    double total = 0.0;
+    for (const double sum : block_sums_) total += sum;
+    return total;
+  };
+  const double b_norm2 = dot(x, x);
+  apply(x, q);
+  for (std::size_t e = 0; e < 3 * n; ++e) r[e] = x[e] - q[e];  // b = v*, x0 = v*
+  d = r;
+  double rr = dot(r, r);
+  const double target2 = 1e-8 * b_norm2;
+  SolveResult result;
+  while (rr > target2 && result.iterations < parameters_.max_iterations) {
+    apply(d, q);
+    const double dq = dot(d, q);
+    if (!(dq > 0.0)) break;
+    const auto alpha = static_cast<float>(rr / dq);
+    for (std::size_t e = 0; e < 3 * n; ++e) {
+      x[e] += alpha * d[e];
+      r[e] -= alpha * q[e];
+    }
+    const double next = dot(r, r);
+    const auto beta = static_cast<float>(next / rr);
+    rr = next;
+    for (std::size_t e = 0; e < 3 * n; ++e) d[e] = r[e] + beta * d[e];
+    ++result.iterations;
+  }
+  result.error = b_norm2 > 0 ? std::sqrt(rr / b_norm2) : 0.0;
+  result.converged = rr <= target2;
+  for (std::size_t i = 0; i < n; ++i) {
+    particles.vx[i] = x[3 * i];
+    particles.vy[i] = x[3 * i + 1];
+    particles.vz[i] = x[3 * i + 2];
+  }
+  return result;
 }
 
 double DfsphStep::compute_residual(const ParticleSet& particles, const std::vector<float>& kappa,

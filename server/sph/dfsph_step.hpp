@@ -65,6 +65,9 @@ class DfsphStep {
   /// v += dt (gravity + viscosity + surface tension + adhesion), then the XSPH correction, at the
   /// current neighbours.
   void apply_non_pressure_forces(ParticleSet& particles, float dt);
+  /// The implicit viscosity solve of the last apply_non_pressure_forces (zero iterations when the
+  /// viscosity is explicit or off).
+  [[nodiscard]] const SolveResult& viscosity_result() const { return viscosity_result_; }
   /// Corrects the velocities so that the positions after dt have density rho0.
   SolveResult solve_density(ParticleSet& particles, float dt);
   /// x += dt v, the bouncing box as last guard; returns its hits and the NaN velocities it stopped.
@@ -79,6 +82,8 @@ class DfsphStep {
   [[nodiscard]] std::size_t bytes() const;
 
  private:
+  /// Weiler et al. 2018's implicit viscosity: v <- (I - dt L)^-1 v by conjugate gradients.
+  SolveResult solve_viscosity(ParticleSet& particles, float dt);
   /// Akinci et al. 2013's surface normals n_i from the step's stored gradients (surface tension).
   void compute_surface_normals(const ParticleSet& particles);
   /// Predicted compression (rho* - 1), or the compression rate, of every fluid and active wall
@@ -122,6 +127,11 @@ class DfsphStep {
   std::vector<float> wall_scale_;
   /// Surface normals n_i of the current step (surface tension only).
   std::vector<float> normal_x_, normal_y_, normal_z_;
+  /// The implicit viscosity's pair weights and CG vectors (x, y, z interleaved).
+  std::vector<float> viscosity_weight_, cg_x_, cg_r_, cg_d_, cg_q_;
+  SolveResult viscosity_result_;
+  /// Scales the viscosity operator so that the lattice's shear response is exact (constructor).
+  float viscosity_correction_ = 1.0f;
   /// The smallest diagonal a wall particle's step uses (see update_walls).
   float wall_alpha_floor_ = 0.0f;
   std::vector<float> wall_kappa_density_, wall_kappa_divergence_;

@@ -134,6 +134,7 @@ FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
   p.kinematic_viscosity = scene.physics.kinematic_viscosity;
   p.surface_tension = scene.physics.surface_tension;
   p.adhesion = scene.physics.adhesion;
+  p.implicit_viscosity = scene.physics.implicit_viscosity;
   return p;
 }
 

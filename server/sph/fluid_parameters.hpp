@@ -62,6 +62,8 @@ struct FluidParameters {
   float kinematic_viscosity = 0.0f;
   /// Akinci et al. 2013's gamma and beta (DFSPH).
   float surface_tension = 0.0f, adhesion = 0.0f;
+  /// DFSPH: the viscosity as an implicit solve (Weiler et al. 2018).
+  bool implicit_viscosity = false;
 
   /// Derives every number from the scene; `initial_positions` and `initial_velocities` give the
   /// fluid height and initial speeds for the default speed of sound (10 x sqrt(2 g H)).

@@ -109,6 +109,13 @@ double Solver::choose_dt(double remaining) const {
 
 Repairs Solver::dfsph_substep(float dt, FrameStats& stats) {
   dfsph_->apply_non_pressure_forces(particles_, dt);
+  const SolveResult& viscosity = dfsph_->viscosity_result();
+  stats.viscosity_iterations += viscosity.iterations;
+  totals_.viscosity_iterations += static_cast<std::uint64_t>(viscosity.iterations);
+  // A viscosity solve that ran and stopped short of its target counts like the others.
+  const int viscosity_unconverged = viscosity.iterations > 0 && !viscosity.converged ? 1 : 0;
+  stats.unconverged_solves += viscosity_unconverged;
+  totals_.unconverged_solves += static_cast<std::uint64_t>(viscosity_unconverged);
   const SolveResult density = dfsph_->solve_density(particles_, dt);
   const Repairs repairs = dfsph_->advect(particles_, dt);
   step_.sort_by_cell(particles_, grid_);

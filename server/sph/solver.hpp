@@ -73,6 +73,8 @@ class Solver {
     int max_density_iterations = 0, max_divergence_iterations = 0;
     double density_error = 0, divergence_error = 0;
     int unconverged_solves = 0;
+    /// DFSPH's implicit viscosity: CG iterations summed over the frame's substeps.
+    int viscosity_iterations = 0;
     /// What the guards repaired during the frame (speed limit, NaN, bouncing box), both solvers.
     Repairs repairs;
     /// Any stability event: a repair or an unconverged solve.
@@ -88,6 +90,7 @@ class Solver {
     std::uint64_t substeps = 0;
     std::uint64_t density_iterations = 0, divergence_iterations = 0;
     std::uint64_t unconverged_solves = 0;
+    std::uint64_t viscosity_iterations = 0;
     Repairs repairs;
   };
   [[nodiscard]] const Totals& totals() const { return totals_; }

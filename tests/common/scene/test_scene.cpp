@@ -276,6 +276,10 @@ TEST(Scene, SurfaceTensionAndAdhesionNeedTheSolverAndWallsThatHaveThem) {
                               "x.json");
   EXPECT_FLOAT_EQ(s.physics.surface_tension, 0.5f);
   EXPECT_FLOAT_EQ(s.physics.adhesion, 20.0f);
+  EXPECT_FALSE(s.physics.implicit_viscosity);
+  EXPECT_TRUE(load_scene("slime_bunny").physics.implicit_viscosity);
+  EXPECT_THAT(error_of(with(R"({ "viscosity_solver": "magic" })", "")),
+              HasSubstr("/physics/viscosity_solver: must be one of explicit, implicit"));
 }
 
 TEST(Scene, AMaterialsLookReachesTheSceneInfo) {
