@@ -388,6 +388,13 @@ void read_obstacles(ObjectReader& root, Scene& scene, std::string_view source, s
     const Box3f b = o.triangles.bounds();
     if (!inside(scene.domain, b.min) || !inside(scene.domain, b.max))
       r.fail("", "the placed mesh (from " + point_text(b.min) + " to " + point_text(b.max) + ") leaves the domain");
+    // The solver samples the surface at the fluid's spacing (100 candidates a sample): bound it.
+    const double samples = o.triangles.area() / (static_cast<double>(scene.particle_spacing) * scene.particle_spacing);
+    if (samples > static_cast<double>(kMaxObstacleSamples))
+      r.fail("", "the placed mesh's surface (" + std::to_string(o.triangles.area()) + " m^2) would take about " +
+                     std::to_string(static_cast<long long>(samples)) + " boundary particles at particle_spacing " +
+                     std::to_string(scene.particle_spacing) + ", more than " + std::to_string(kMaxObstacleSamples) +
+                     ": scale it down or use a coarser spacing");
     return o;
   });
 }

@@ -148,6 +148,10 @@ struct RenderHints {
   friend bool operator==(const RenderHints&, const RenderHints&) = default;
 };
 
+/// The most boundary particles one obstacle's surface may take (its area / spacing^2): the
+/// sampler holds 100 candidates per sample while it works (16 bytes each).
+inline constexpr std::size_t kMaxObstacleSamples = 400'000;
+
 /// A static obstacle: a closed triangle mesh placed in the domain, sampled by the solver into
 /// boundary particles on its surface. Fluid the scene's blocks and spheres would put inside it is
 /// left out.

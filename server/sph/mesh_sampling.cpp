@@ -36,9 +36,10 @@ constexpr double kDiskRadius = 0.8;
 std::vector<Vec3f> sample_surface(const mesh::TriangleMesh& mesh, float spacing) {
   const double s = spacing;
   const double density = kCandidatesPerPoint / (s * s);
+  // 16 bytes a candidate: the sampler holds 100 per kept point.
   struct Candidate {
-    double x, y, z;
-    std::uint64_t key;
+    float x, y, z;
+    std::uint32_t key;
   };
   std::vector<Candidate> candidates;
   SplitMix random{0x5eed5eedULL};
@@ -59,11 +60,12 @@ std::vector<Vec3f> sample_surface(const mesh::TriangleMesh& mesh, float spacing)
       // Uniform on the triangle: (1 - sqrt(r1)) a + sqrt(r1) (1 - r2) b + sqrt(r1) r2 c.
       const double r1 = std::sqrt(random.uniform()), r2 = random.uniform();
       const double wb = r1 * (1 - r2), wc = r1 * r2;
-      candidates.push_back({a.x + wb * ux + wc * vx, a.y + wb * uy + wc * vy, a.z + wb * uz + wc * vz, random.next()});
+      candidates.push_back({static_cast<float>(a.x + wb * ux + wc * vx), static_cast<float>(a.y + wb * uy + wc * vy),
+                            static_cast<float>(a.z + wb * uz + wc * vz), static_cast<std::uint32_t>(random.next() >> 32)});
     }
   }
   // Visit the candidates in a random order, so that the kept set does not follow the triangles.
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& p, const Candidate& q) { return p.key < q.key; });
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& p, const Candidate& q) { return p.key < q.key; });
   const double r = kDiskRadius * s, r2 = r * r;
   const auto cell = [r](double v) { return static_cast<std::int64_t>(std::floor(v / r)); };
   const auto hash = [](std::int64_t i, std::int64_t j, std::int64_t k) {

@@ -253,6 +253,11 @@ TEST(Scene, BadObstaclesAreRefusedWithTheirPath) {
   EXPECT_THAT(error_of(with(R"({ "mesh": "bunny", "scale": 0 })")), HasSubstr("/obstacles/0/scale: must not be 0"));
   EXPECT_THAT(error_of(with(R"({ "mesh": "bunny", "scale": [1, 0, 1] })")), HasSubstr("/obstacles/0/scale"));
   EXPECT_THAT(error_of(with(R"({ "mesh": "bunny", "scale": 0.03, "translation": [0.5, 0.01, 0.5], "sclae": 1 })")), HasSubstr("/obstacles/0/sclae: unknown key"));
+  // A surface that would take more boundary particles than the sampler may hold.
+  EXPECT_THAT(error_of(R"({ "domain": { "min": [0, 0, 0], "max": [1, 1, 1] }, "particle_spacing": 0.001,
+                          "boundary": { "model": "boundary_particles" },
+                          "obstacles": [ { "mesh": "bunny", "scale": 0.09, "translation": [0.5, 0.01, 0.5] } ] })"),
+              HasSubstr("boundary particles at particle_spacing 0.001000, more than 400000"));
   // The bunny as scanned is ten units across: far outside a 1 m domain.
   EXPECT_THAT(error_of(with(R"({ "mesh": "bunny" })")), HasSubstr("/obstacles/0: the placed mesh (from (-4.958, -0.003, -3.730) to (4.949, 9.655, 3.811)) leaves the domain"));
   EXPECT_THAT(error_of(with(R"({ "mesh": "bunny", "scale": 0.03, "translation": [0.5, 0.01, 0.5] })", "bouncing_box")),
