@@ -1,7 +1,7 @@
 // Screen-space fluid, shading: the eye-space surface point from the smoothed depth, its normal
 // from the depth's differences (the smaller one on each axis, so silhouettes do not bend it),
 // Phong with the metaball pipeline's light and material, Beer-Lambert absorption of what lies
-// behind by the thickness (blended: the renderer's blend function does the mix).
+// behind by the thickness, tinted by the material's colour (dual-source blended).
 uniform sampler2D depth_in;
 uniform sampler2D thickness_in;
 uniform mat4 projection;
@@ -14,7 +14,9 @@ uniform float material_shininess;
 uniform float absorption;  // per metre of fluid
 uniform float reflectivity;  // Schlick's R0; 0: no reflection
 uniform bool output_normals;  // write the eye-space normal instead (tests)
-out vec4 frag_colour;
+// Dual-source blending: the renderer blends dst = frag_colour + dst * frag_transmittance.
+layout(location = 0, index = 0) out vec4 frag_colour;
+layout(location = 0, index = 1) out vec4 frag_transmittance;
 
 // The environment a reflective fluid mirrors: a sky gradient over a dim ground (world y up).
 vec3 sky_colour(vec3 d) {
@@ -54,6 +56,7 @@ void main() {
   if (n.z < 0.0) n = -n;  // towards the eye
   if (output_normals) {
     frag_colour = vec4(n, 1.0);
+    frag_transmittance = vec4(0.0);
   } else {
     vec3 world_n = normalize(mat3(inverse_view) * n);
     vec3 world_v = normalize(mat3(inverse_view) * -normalize(p));
@@ -70,9 +73,12 @@ void main() {
       lit = mix(lit, sky_colour(reflect(-world_v, world_n)), fresnel);
       opacity = max(opacity, fresnel);
     }
-    // Premultiplied by the opacity, blended over what lies behind (the background, or an
-    // obstacle): mix(behind, lit, opacity) plus the highlight.
+    // The fluid's own light weighted by its opacity, plus the highlight; what lies behind (the
+    // background, or an obstacle) comes through the rest, tinted by Beer-Lambert absorption of
+    // the channels the material's colour lacks: exp(-absorption thickness (1 - colour)).
+    vec3 tint = exp(-absorption * thickness * (vec3(1.0) - material_colour));
     frag_colour = vec4(lit * opacity + vec3(material_specular * specular), opacity);
+    frag_transmittance = vec4((1.0 - opacity) * tint, 1.0 - opacity);
   }
   vec4 clip = projection * vec4(p, 1.0);
   gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;

@@ -36,7 +36,7 @@ struct Row {
   std::size_t particles = 0;
   double seconds = 0, wall = 0;
   std::uint64_t steps = 0;
-  double density_iterations = 0, divergence_iterations = 0;
+  double density_iterations = 0, divergence_iterations = 0, viscosity_iterations = 0;
   double density_error = 0, max_density_error = 0;
   std::uint64_t unconverged = 0, clamped = 0;
   double front_error = -1, ritter_excess = 0;
@@ -88,6 +88,7 @@ Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
   row.steps = t.substeps;
   row.density_iterations = t.substeps ? double(t.density_iterations) / double(t.substeps) : 0;
   row.divergence_iterations = t.substeps ? double(t.divergence_iterations) / double(t.substeps) : 0;
+  row.viscosity_iterations = t.substeps ? double(t.viscosity_iterations) / double(t.substeps) : 0;
   row.unconverged = t.unconverged_solves;
   row.clamped = t.repairs.positions_clamped;
   row.density_error = frames ? compression_sum / frames : 0;
@@ -165,8 +166,8 @@ int main(int argc, char** argv) {
   if (!json_output) {
     std::printf("scene %s, %.3g simulated s%s\n", scene.name.c_str(), seconds,
                 reference.empty() ? " (no Martin & Moyce reference found: no front error)" : "");
-    std::printf("%-6s %3s %7s %-14s %9s %7s %7s %7s %10s %10s %6s %7s %8s\n", "solver", "thr", "N",
-                "setting", "wall/sim", "steps", "it dens", "it div", "rho err %", "max err %",
+    std::printf("%-6s %3s %7s %-14s %9s %7s %7s %7s %7s %10s %10s %6s %7s %8s\n", "solver", "thr", "N",
+                "setting", "wall/sim", "steps", "it dens", "it div", "it visc", "rho err %", "max err %",
                 "unconv", "clamped", "front");
   }
   nlohmann::json out = nlohmann::json::array();
@@ -192,6 +193,7 @@ int main(int argc, char** argv) {
                      {"real_time_factor", r.wall > 0 ? r.seconds / r.wall : 0}, {"steps", r.steps},
                      {"mean_density_iterations", r.density_iterations},
                      {"mean_divergence_iterations", r.divergence_iterations},
+                     {"mean_viscosity_iterations", r.viscosity_iterations},
                      {"mean_density_error_percent", 100 * r.density_error},
                      {"max_frame_density_error_percent", 100 * r.max_density_error},
                      {"unconverged_solves", r.unconverged}, {"positions_clamped", r.clamped},
@@ -200,9 +202,10 @@ int main(int argc, char** argv) {
     } else {
       char front[16] = "-";
       if (r.front_error >= 0) std::snprintf(front, sizeof front, "%.1f%%", 100 * r.front_error);
-      std::printf("%-6s %3d %7zu %-14s %9.3f %7llu %7.2f %7.2f %10.4f %10.4f %6llu %7llu %8s\n",
+      std::printf("%-6s %3d %7zu %-14s %9.3f %7llu %7.2f %7.2f %7.2f %10.4f %10.4f %6llu %7llu %8s\n",
                   name_of(c.solver), c.threads, r.particles, setting, per_second,
                   static_cast<unsigned long long>(r.steps), r.density_iterations, r.divergence_iterations,
+                  r.viscosity_iterations,
                   100 * r.density_error, 100 * r.max_density_error,
                   static_cast<unsigned long long>(r.unconverged), static_cast<unsigned long long>(r.clamped), front);
       std::fflush(stdout);

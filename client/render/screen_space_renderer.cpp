@@ -425,12 +425,12 @@ void ScreenSpaceRenderer::composite(const OrbitCamera& camera, int width, int he
   glUniform1i(p.uniform("thickness_in"), 1);
   glEnable(GL_DEPTH_TEST);
   // Behind an obstacle the fluid is hidden; in front of one, the obstacle shows through where the
-  // fluid is thin: the shader's colour is premultiplied by its opacity (the same picture as
-  // mixing with the background where nothing lies behind).
+  // fluid is thin: the shader gives its own light (premultiplied by its opacity) and, as a second
+  // source, what it lets through of what lies behind, per channel.
   glDepthFunc(obstacles_->empty() || normals ? GL_ALWAYS : GL_LESS);
   if (!normals) {
     glEnable(GL_BLEND);
-    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glBlendFunc(GL_ONE, GL_SRC1_COLOR);
   }
   glEnable(GL_SCISSOR_TEST);
   glScissor(scissor_[0], scissor_[1], scissor_[2], scissor_[3]);
@@ -438,6 +438,10 @@ void ScreenSpaceRenderer::composite(const OrbitCamera& camera, int width, int he
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_BLEND);
+  // Back to the default factors: a dual-source function left set makes later draws into the
+  // two-target particle framebuffer invalid on Mesa, blending enabled or not (measured: the GL
+  // particle pass drew nothing after a composite).
+  glBlendFunc(GL_ONE, GL_ZERO);
   glDepthFunc(GL_LESS);
 }
 

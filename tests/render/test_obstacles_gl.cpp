@@ -241,10 +241,16 @@ TEST_F(MaterialLooksGl, EachMaterialsColourAndTranslucencyShowAsItsSceneSays) {
     }
     EXPECT_EQ(nearest, m) << names[m];
   }
-  // Mucus (12 / m) lets the slab show through one particle of fluid; milk (3000 / m) does not.
-  const auto distance = [&](glm::ivec3 a) { return glm::length(glm::dvec3(a - bare.centre)); };
-  EXPECT_LT(distance(over_slab[1].centre), 0.5 * distance(over_slab[0].centre));
-  EXPECT_GT(distance(over_slab[0].centre), 40.0);
+  // Mucus (12 / m) lets the slab show through one particle of fluid: its centre pixel changes
+  // with what lies behind it. Milk (3000 / m) hides it: the same pixel over the slab or over
+  // nothing.
+  const auto behind = [&](std::size_t m) {
+    return glm::length(glm::dvec3(over_slab[m].centre - pictures[m].centre));
+  };
+  std::printf("centre pixel over the slab against over nothing: milk %.1f, mucus %.1f, slime %.1f\n", behind(0),
+              behind(1), behind(2));
+  EXPECT_GT(behind(1), 60.0);
+  EXPECT_LT(behind(0), 10.0);
 }
 
 }  // namespace
