@@ -51,6 +51,8 @@ StatsInterval ServerStats::sample() {
       s.density_iterations = substeps > 0 ? static_cast<double>(c->density_iterations - last_solver_.density_iterations) / substeps : 0;
       s.divergence_iterations =
           substeps > 0 ? static_cast<double>(c->divergence_iterations - last_solver_.divergence_iterations) / substeps : 0;
+      s.viscosity_iterations =
+          substeps > 0 ? static_cast<double>(c->viscosity_iterations - last_solver_.viscosity_iterations) / substeps : 0;
       s.density_error_percent = frames_run > 0 ? 100 * (c->compression_sum - last_solver_.compression_sum) / frames_run : 0;
       s.unconverged_solves = c->unconverged_solves - last_solver_.unconverged_solves;
       s.unconverged_total = c->unconverged_solves;
@@ -72,10 +74,11 @@ StatsInterval ServerStats::sample() {
 std::string ServerStats::format_line(const StatsInterval& s) {
   std::string solver;
   if (s.solver == "dfsph")
-    solver = fmt::format(", dfsph {:.1f} steps/frame, {:.2f} density + {:.2f} divergence iterations/step, "
+    solver = fmt::format(", dfsph {:.1f} steps/frame, {:.2f} density + {:.2f} divergence{} iterations/step, "
                          "density error {:.4f} %, unconverged solves {}",
-                         s.steps_per_frame, s.density_iterations, s.divergence_iterations, s.density_error_percent,
-                         s.unconverged_solves);
+                         s.steps_per_frame, s.density_iterations, s.divergence_iterations,
+                         s.viscosity_iterations > 0 ? fmt::format(" + {:.2f} viscosity", s.viscosity_iterations) : "",
+                         s.density_error_percent, s.unconverged_solves);
   else if (!s.solver.empty())
     solver = fmt::format(", {} {:.1f} steps/frame, density error {:.4f} %", s.solver, s.steps_per_frame,
                          s.density_error_percent);
@@ -110,6 +113,7 @@ std::string ServerStats::to_json_line(const StatsInterval& s) {
     if (s.solver == "dfsph") {
       j["density_iterations_per_step"] = s.density_iterations;
       j["divergence_iterations_per_step"] = s.divergence_iterations;
+      j["viscosity_iterations_per_step"] = s.viscosity_iterations;
       j["unconverged_solves"] = s.unconverged_solves;
       j["unconverged_solves_total"] = s.unconverged_total;
     }

@@ -33,6 +33,7 @@ struct StatsInterval {
   /// Mean iterations per solve (DFSPH), the mean per-frame density error (percent), solves that
   /// stopped at the iteration limit above target.
   double density_iterations = 0, divergence_iterations = 0, density_error_percent = 0;
+  double viscosity_iterations = 0;
   std::uint64_t unconverged_solves = 0, unconverged_total = 0;
   /// Repairs over the interval (both solvers): speeds cut to the limit, NaN / infinite particles,
   /// bouncing-box clamps; and since the start.

@@ -50,6 +50,7 @@ net::EncodedFrame LiveSource::next_frame(const net::FrameRequest& request) {
     counters_.substeps += static_cast<std::uint64_t>(s.substeps);
     counters_.density_iterations += static_cast<std::uint64_t>(s.density_iterations);
     counters_.divergence_iterations += static_cast<std::uint64_t>(s.divergence_iterations);
+    counters_.viscosity_iterations += static_cast<std::uint64_t>(s.viscosity_iterations);
     counters_.unconverged_solves += static_cast<std::uint64_t>(s.unconverged_solves);
     counters_.speed_limited += s.repairs.speed_limited;
     counters_.non_finite += s.repairs.non_finite;

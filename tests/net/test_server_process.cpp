@@ -109,8 +109,32 @@ TEST(ServerProcess, StatsReportTheSolver) {
       ++with_steps;
       EXPECT_GE(j.at("density_iterations_per_step").get<double>(), 2.0) << line;
       EXPECT_GE(j.at("divergence_iterations_per_step").get<double>(), 1.0) << line;
+      EXPECT_EQ(j.at("viscosity_iterations_per_step").get<double>(), 0.0) << line;  // no viscosity
       EXPECT_GT(j.at("density_error_percent").get<double>(), 0.0) << line;
     }
+  }
+  EXPECT_GE(with_steps, 1);
+}
+
+// The slime scene's implicit viscosity shows in the stats line and the JSON.
+TEST(ServerProcess, StatsReportTheImplicitViscositySolve) {
+  const std::string stats_path = std::string(FLUIDCAST_BINARY_DIR) + "/test_server_process_slime_stats.jsonl";
+  std::remove(stats_path.c_str());
+  ServerProcess server({"--scene", "slime_bunny", "--port", "0", "--pace", "max", "--duration", "0.1",
+                        "--stats-interval", "0.05", "--stats-json", stats_path});
+  const auto code = server.wait_exit(120s);
+  ASSERT_TRUE(code.has_value()) << server.output();
+  EXPECT_EQ(*code, 0) << server.output();
+  EXPECT_NE(server.output().find(" viscosity iterations/step"), std::string::npos) << server.output();
+  std::ifstream stats(stats_path);
+  std::string line;
+  int with_steps = 0;
+  while (std::getline(stats, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (j.at("steps_per_frame").get<double>() == 0) continue;
+    ++with_steps;
+    EXPECT_GE(j.at("viscosity_iterations_per_step").get<double>(), 1.0) << line;
+    EXPECT_EQ(j.at("unconverged_solves").get<int>(), 0) << line;
   }
   EXPECT_GE(with_steps, 1);
 }
