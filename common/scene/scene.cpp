@@ -466,7 +466,9 @@ SceneError::SceneError(std::string_view source, std::string_view json_path,
                          std::string(problem)) {}
 
 namespace {
-InitialParticles generate_particles_from(const Scene& scene, std::string_view name);
+/// `carve`: leave out the fluid inside obstacles (not needed when only counting: the particle
+/// limit is checked on the blocks before any is left out).
+InitialParticles generate_particles_from(const Scene& scene, std::string_view name, bool carve = true);
 }  // namespace
 
 Scene parse_scene(std::string_view json_text, std::string_view source_name, std::string_view base_directory) {
@@ -520,7 +522,7 @@ Scene parse_scene(std::string_view json_text, std::string_view source_name, std:
                          std::to_string(static_cast<long long>(cells)) + " cells (limit 2^26)");
   if (scene.name.empty()) scene.name = std::string(source_name);
   // Counting here rejects scenes with too many particles at load time, naming the block.
-  (void)generate_particles_from(scene, source_name);
+  (void)generate_particles_from(scene, source_name, false);
   return scene;
 }
 
@@ -555,7 +557,7 @@ InitialParticles generate_particles(const Scene& scene) {
 }
 
 namespace {
-InitialParticles generate_particles_from(const Scene& scene, std::string_view name) {
+InitialParticles generate_particles_from(const Scene& scene, std::string_view name, bool carve) {
   InitialParticles out;
   for (std::size_t i = 0; i < scene.blocks.size(); ++i)
     fill_block(scene.blocks[i], scene.particle_spacing, out, scene.max_particles, name, i);
@@ -569,7 +571,7 @@ InitialParticles generate_particles_from(const Scene& scene, std::string_view na
     out.positions.push_back(p.position);
     out.velocities.push_back(p.velocity);
   }
-  if (scene.obstacles.empty()) return out;
+  if (scene.obstacles.empty() || !carve) return out;
   // Fluid inside an obstacle is left out (explicit particles too: a particle inside a solid would
   // be pushed through its surface).
   std::vector<mesh::InsideTest> tests;

@@ -416,18 +416,26 @@ double DfsphStep::time_step(const ParticleSet& particles, double remaining) cons
 }
 
 namespace {
-/// Akinci, Akinci & Teschner 2013's cohesion kernel C(r), support h.
-float cohesion_kernel(float r, float h) {
-  if (!(r < h) || !(r > 0.0f)) return 0.0f;
-  const float norm = 32.0f / (std::numbers::pi_v<float> * std::pow(h, 9.0f));
-  const float a = (h - r) * (h - r) * (h - r) * r * r * r;
-  return 2.0f * r > h ? norm * a : norm * (2.0f * a - std::pow(h, 6.0f) / 64.0f);
-}
-/// Their adhesion kernel A(r): nonzero on h / 2 < r < h.
-float adhesion_kernel(float r, float h) {
-  if (!(r < h) || !(2.0f * r > h)) return 0.0f;
-  return 0.007f / std::pow(h, 3.25f) * std::pow(-4.0f * r * r / h + 6.0f * r - 2.0f * h, 0.25f);
-}
+/// Akinci, Akinci & Teschner 2013's cohesion kernel C(r) and adhesion kernel A(r), support h, with
+/// their powers of h computed once (they are evaluated per pair and step).
+struct AkinciKernels {
+  explicit AkinciKernels(float support)
+      : h(support),
+        cohesion_norm(32.0f / (std::numbers::pi_v<float> * std::pow(support, 9.0f))),
+        cohesion_offset(std::pow(support, 6.0f) / 64.0f),
+        adhesion_norm(0.007f / std::pow(support, 3.25f)) {}
+  [[nodiscard]] float cohesion(float r) const {
+    if (!(r < h) || !(r > 0.0f)) return 0.0f;
+    const float a = (h - r) * (h - r) * (h - r) * r * r * r;
+    return 2.0f * r > h ? cohesion_norm * a : cohesion_norm * (2.0f * a - cohesion_offset);
+  }
+  /// Nonzero on h / 2 < r < h.
+  [[nodiscard]] float adhesion(float r) const {
+    if (!(r < h) || !(2.0f * r > h)) return 0.0f;
+    return adhesion_norm * std::pow(-4.0f * r * r / h + 6.0f * r - 2.0f * h, 0.25f);
+  }
+  float h, cohesion_norm, cohesion_offset, adhesion_norm;
+};
 }  // namespace
 
 void DfsphStep::compute_surface_normals(const ParticleSet& particles) {
@@ -466,6 +474,7 @@ void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
     const float h = kernels_.support_radius();
     const float eta2 = 0.01f * h * h;
     const float mass = parameters_.particle_mass;
+    const AkinciKernels akinci(h);
     // Viscosity after Monaghan 2005 / Morris et al. 1997 (SPlisHSPlasH's "standard" one):
     // a_i = 2 (d + 2) nu sum_j V / rho^_ij (v_ij . x_ij) / (r^2 + 0.01 h^2) grad W_ij; XSPH as a
     // velocity correction eps sum_j V / rho^_ij (v_j - v_i) W_ij, rho^_ij the pair's mean.
@@ -505,7 +514,7 @@ void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
           // K_ij = 2 rho0 / (rho_i + rho_j), which strengthens them where the surface lacks
           // neighbours (Akinci et al. 2013, eq. 7); antisymmetric, so momentum is kept.
           const float r = std::sqrt(r2);
-          const float cohesion = r > 0.0f ? mass * cohesion_kernel(r, h) / r : 0.0f;
+          const float cohesion = r > 0.0f ? mass * akinci.cohesion(r) / r : 0.0f;
           const float k = -gamma * inv_rho;
           ax += k * (cohesion * dx + normal_x_[i] - normal_x_[j]);
           ay += k * (cohesion * dy + normal_y_[i] - normal_y_[j]);
@@ -528,7 +537,7 @@ void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
           const float dx = px[i] - bx[b], dy = py[i] - by[b], dz = pz[i] - bz[b];
           const float r = std::sqrt(dx * dx + dy * dy + dz * dz);
           if (!(r > 0.0f)) continue;
-          const float s = -beta * psi[b] * adhesion_kernel(r, h) / r;
+          const float s = -beta * psi[b] * akinci.adhesion(r) / r;
           ax += s * dx;
           ay += s * dy;
           az += s * dz;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
 #include <unordered_map>
 
 namespace fluidcast::sph {
@@ -75,7 +74,6 @@ std::vector<Vec3f> sample_surface(const mesh::TriangleMesh& mesh, float spacing)
   // Kept points by cell of size r: a conflict lies in the 27 cells around.
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
   std::vector<Vec3f> kept;
-  std::vector<Candidate> kept_exact;
   for (const auto& p : candidates) {
     const std::int64_t ci = cell(p.x), cj = cell(p.y), ck = cell(p.z);
     bool free = true;
@@ -85,7 +83,7 @@ std::vector<Vec3f> sample_surface(const mesh::TriangleMesh& mesh, float spacing)
           const auto it = cells.find(hash(i, j, k));
           if (it == cells.end()) continue;
           for (const std::uint32_t q : it->second) {
-            const double dx = p.x - kept_exact[q].x, dy = p.y - kept_exact[q].y, dz = p.z - kept_exact[q].z;
+            const double dx = p.x - kept[q].x, dy = p.y - kept[q].y, dz = p.z - kept[q].z;
             if (dx * dx + dy * dy + dz * dz < r2) {
               free = false;
               break;
@@ -93,9 +91,8 @@ std::vector<Vec3f> sample_surface(const mesh::TriangleMesh& mesh, float spacing)
           }
         }
     if (!free) continue;
-    cells[hash(ci, cj, ck)].push_back(static_cast<std::uint32_t>(kept_exact.size()));
-    kept_exact.push_back(p);
-    kept.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
+    cells[hash(ci, cj, ck)].push_back(static_cast<std::uint32_t>(kept.size()));
+    kept.push_back({p.x, p.y, p.z});
   }
   return kept;
 }
