@@ -27,9 +27,22 @@ vec3 sky_colour(vec3 d) {
   return up < 0.0 ? mix(horizon, ground, min(1.0, -up * 4.0)) : mix(horizon, zenith, sqrt(up));
 }
 
+// The eye-space point at eye depth z on a pixel's ray: the ray's direction is affine in the
+// pixel (inverse_projection applied to the pixel's NDC, before the division by w, which cancels),
+// so it is ray_origin + pixel centre . (ray_dx, ray_dy), with no matrix or normalisation per pixel.
+uniform vec3 ray_origin;
+uniform vec3 ray_dx;
+uniform vec3 ray_dy;
 vec3 eye_point(ivec2 pixel, float z) {
-  vec3 dir = eye_ray(vec2(pixel) + 0.5);
+  vec3 dir = ray_origin + (float(pixel.x) + 0.5) * ray_dx + (float(pixel.y) + 0.5) * ray_dy;
   return dir * (z / -dir.z);
+}
+
+// A neighbour's smoothed depth, 0 where it has no fluid or lies off the image.
+float neighbour_depth(ivec2 at, ivec2 size) {
+  bool inside = all(greaterThanEqual(at, ivec2(0))) && all(lessThan(at, size));
+  float z = inside ? texelFetch(depth_in, at, 0).r : 0.0;
+  return is_fluid(z) ? z : 0.0;
 }
 
 void main() {
@@ -38,19 +51,18 @@ void main() {
   if (!is_fluid(z)) discard;
   ivec2 size = textureSize(depth_in, 0);
   vec3 p = eye_point(here, z);
-  vec3 d[4];
-  float zs[4];
-  ivec2 offsets[4] = ivec2[4](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
-  for (int k = 0; k < 4; ++k) {
-    ivec2 at = here + offsets[k];
-    bool inside = all(greaterThanEqual(at, ivec2(0))) && all(lessThan(at, size));
-    zs[k] = inside ? texelFetch(depth_in, at, 0).r : 0.0;
-    if (!is_fluid(zs[k])) zs[k] = 0.0;
-    d[k] = zs[k] > 0.0 ? eye_point(at, zs[k]) - p : vec3(0.0);
-  }
+  // The four neighbours, written out (arrays indexed in a loop cost llvmpipe a gather each).
+  float z_right = neighbour_depth(here + ivec2(1, 0), size);
+  float z_left = neighbour_depth(here + ivec2(-1, 0), size);
+  float z_up = neighbour_depth(here + ivec2(0, 1), size);
+  float z_down = neighbour_depth(here + ivec2(0, -1), size);
+  vec3 right = z_right > 0.0 ? eye_point(here + ivec2(1, 0), z_right) - p : vec3(0.0);
+  vec3 left = z_left > 0.0 ? eye_point(here + ivec2(-1, 0), z_left) - p : vec3(0.0);
+  vec3 up = z_up > 0.0 ? eye_point(here + ivec2(0, 1), z_up) - p : vec3(0.0);
+  vec3 down = z_down > 0.0 ? eye_point(here + ivec2(0, -1), z_down) - p : vec3(0.0);
   // Per axis the neighbour on the same surface: the one with fluid and the smaller jump.
-  vec3 dx = (zs[0] > 0.0 && (zs[1] <= 0.0 || abs(d[0].z) <= abs(d[1].z))) ? d[0] : -d[1];
-  vec3 dy = (zs[2] > 0.0 && (zs[3] <= 0.0 || abs(d[2].z) <= abs(d[3].z))) ? d[2] : -d[3];
+  vec3 dx = (z_right > 0.0 && (z_left <= 0.0 || abs(right.z) <= abs(left.z))) ? right : -left;
+  vec3 dy = (z_up > 0.0 && (z_down <= 0.0 || abs(up.z) <= abs(down.z))) ? up : -down;
   vec3 n = cross(dx, dy);
   n = dot(n, n) > 0.0 ? normalize(n) : vec3(0.0, 0.0, 1.0);
   if (n.z < 0.0) n = -n;  // towards the eye

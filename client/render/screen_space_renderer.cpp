@@ -273,16 +273,22 @@ void ScreenSpaceRenderer::run_passes(const OrbitCamera& camera, int width, int h
 
   // 2. smoothing, x then y, ping-pong, inside the fluid's bounds (the targets are cleared whole:
   // the tests and the composite read them)
-  for (int i = 0; i < 2; ++i) glClearNamedFramebufferfv(smooth_fbo_[i].name(), GL_COLOR, 0, zero);
   scissor_ = screen_bounds(projection * view, width, height);
+  // After the CPU particle pass the CPU's threads smooth too, and fill the target they use whole.
+  const bool cpu_smoothing = particle_pass() == ParticlePass::cpu && !settings_.smooth_on_gl;
+  if (!cpu_smoothing || settings_.filter == DepthFilter::none || !has_frame_ || count == 0)
+    for (int i = 0; i < 2; ++i) glClearNamedFramebufferfv(smooth_fbo_[i].name(), GL_COLOR, 0, zero);
   glEnable(GL_SCISSOR_TEST);
   glScissor(scissor_[0], scissor_[1], scissor_[2], scissor_[3]);
   smoothed_index_ = -1;
-  if (settings_.filter != DepthFilter::none && has_frame_ && count > 0) {
+  const float pixels_per_metre = 0.5f * static_cast<float>(height) * projection[1][1];
+  if (settings_.filter != DepthFilter::none && has_frame_ && count > 0 && cpu_smoothing) {
+    smoothed_index_ = smooth_on_cpu(drawn, pixels_per_metre, width, height);
+  } else if (settings_.filter != DepthFilter::none && has_frame_ && count > 0) {
     const gl::Program& p = programs_->smooth;
     p.use();
     glUniform1f(p.uniform("world_radius"), drawn);
-    glUniform1f(p.uniform("pixels_per_metre_at_unit_depth"), 0.5f * static_cast<float>(height) * projection[1][1]);
+    glUniform1f(p.uniform("pixels_per_metre_at_unit_depth"), pixels_per_metre);
     glUniform1i(p.uniform("max_half_width"), std::max(1, settings_.max_half_width));
     glUniform1i(p.uniform("narrow_range"), settings_.filter == DepthFilter::narrow_range ? 1 : 0);
     glUniform1f(p.uniform("sigma_radii"), settings_.sigma_radii);
@@ -324,15 +330,18 @@ void ScreenSpaceRenderer::splat_on_cpu(const glm::mat4& view, const glm::mat4& p
   const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   // The rays of screen_space_ray.glsl's eye_ray, once per projection and size.
   if (rays_width_ != width || rays_height_ != height || rays_for_ != projection) {
-    rays_.resize(pixels);
+    for (auto& axis : rays_) axis.resize(pixels);
     const glm::mat4 inverse = glm::inverse(projection);
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x) {
         const glm::vec2 ndc{(static_cast<float>(x) + 0.5f) / static_cast<float>(width) * 2 - 1,
                             (static_cast<float>(y) + 0.5f) / static_cast<float>(height) * 2 - 1};
         const glm::vec4 e = inverse * glm::vec4(ndc, -1, 1);
-        rays_[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] =
-            glm::normalize(glm::vec3(e) / e.w);
+        const glm::vec3 dir = glm::normalize(glm::vec3(e) / e.w);
+        const std::size_t at = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+        rays_[0][at] = dir.x;
+        rays_[1][at] = dir.y;
+        rays_[2][at] = dir.z;
       }
     rays_for_ = projection;
     rays_width_ = width;
@@ -343,6 +352,12 @@ void ScreenSpaceRenderer::splat_on_cpu(const glm::mat4& view, const glm::mat4& p
   const float scale = drawn / r;
   const float ratio = volume_ratio(drawn, r);
   const float half_w = 0.5f * static_cast<float>(width), half_h = 0.5f * static_cast<float>(height);
+  constexpr float kSpanMargin = 0.01f;  // pixels
+  // A symmetric perspective (clip x = P00 x, clip y = P11 y, w = -z, as OrbitCamera's): the
+  // spheres' exact extents are known; any other projection takes the sprites' squares.
+  const bool plain_perspective = projection[1][0] == 0 && projection[2][0] == 0 && projection[3][0] == 0 &&
+                                 projection[0][1] == 0 && projection[2][1] == 0 && projection[3][1] == 0 &&
+                                 projection[2][3] == -1 && projection[3][3] == 0;
   // Each particle projected once (in parallel), then listed in the bands of rows it covers.
   const auto n = static_cast<std::ptrdiff_t>(centres_.size());
   splats_.resize(centres_.size());
@@ -355,6 +370,24 @@ void ScreenSpaceRenderer::splat_on_cpu(const glm::mat4& view, const glm::mat4& p
     out.y0 = 1;
     out.y1 = 0;  // empty unless it shows
     if (-out.centre.z <= radius) continue;  // the camera is inside (the sprites skip it too)
+    out.cc = glm::dot(out.centre, out.centre) - radius * radius;
+    if (plain_perspective) {
+      // The sphere's exact extent: between the planes through the eye that touch it (for x
+      // those holding the y axis: x / -z = (c D -+ R sqrt(c^2 + D^2 - R^2)) / (D^2 - R^2) with
+      // D = -z of the centre), the pixels whose centres lie there. The margin covers the float
+      // rounding of this bound (about 1e-6 of the viewport) against the rays' own; a centre that
+      // close to the tangent plane grazes the sphere with no depth or thickness to speak of.
+      const float depth = -out.centre.z, den = depth * depth - radius * radius;
+      const auto span = [&](float c, float focal, float half, int size, int& first, int& last) {
+        const float root = radius * std::sqrt(c * c + den);
+        const float lo = (focal * (c * depth - root) / den + 1) * half, hi = (focal * (c * depth + root) / den + 1) * half;
+        first = std::max(0, static_cast<int>(std::ceil(lo - 0.5f - kSpanMargin)));
+        last = std::min(size - 1, static_cast<int>(std::floor(hi - 0.5f + kSpanMargin)));
+      };
+      span(out.centre.x, projection[0][0], half_w, width, out.x0, out.x1);
+      span(out.centre.y, projection[1][1], half_h, height, out.y0, out.y1);
+      continue;
+    }
     const glm::vec4 clip = projection * glm::vec4(out.centre, 1.0f);
     // The sprite's square: the same size as the vertex shader's.
     const float size = 1.25f * static_cast<float>(height) * projection[1][1] * radius / -out.centre.z + 2.0f;
@@ -363,35 +396,74 @@ void ScreenSpaceRenderer::splat_on_cpu(const glm::mat4& view, const glm::mat4& p
     out.x1 = std::min(width - 1, static_cast<int>(std::ceil(cx + 0.5f * size)));
     out.y0 = std::max(0, static_cast<int>(std::floor(cy - 0.5f * size)));
     out.y1 = std::min(height - 1, static_cast<int>(std::ceil(cy + 0.5f * size)));
-    out.cc = glm::dot(out.centre, out.centre) - radius * radius;
   }
   // Bands of rows, one task each: a band's particles in their order, so the sums are the same
-  // for any thread count.
+  // for any thread count. Listed by a counting sort over fixed chunks of particles (each chunk
+  // counts, then writes, its particles into each band's slice in chunk order).
   const int bands = std::max(1, std::min(height / 4, 128));
-  band_lists_.resize(static_cast<std::size_t>(bands));
-  for (auto& list : band_lists_) list.clear();
-  for (std::size_t i = 0; i < splats_.size(); ++i) {
-    const Splat& sp = splats_[i];
-    if (sp.y0 > sp.y1 || sp.x0 > sp.x1) continue;
-    const int first = sp.y0 * bands / height, last = sp.y1 * bands / height;
-    for (int band = first; band <= last; ++band) band_lists_[static_cast<std::size_t>(band)].push_back(static_cast<std::uint32_t>(i));
+  constexpr int kChunks = 16;
+  const auto ubands = static_cast<std::size_t>(bands);
+  band_counts_.assign(ubands * kChunks, 0);
+  const auto chunk_range = [&](int chunk) {
+    const std::size_t count = splats_.size();
+    return std::pair{count * static_cast<std::size_t>(chunk) / kChunks, count * static_cast<std::size_t>(chunk + 1) / kChunks};
+  };
+  // Calls visit(band, particle) for every band of rows each particle of `chunk` covers, in order.
+  const auto for_each_band = [&](int chunk, auto&& visit) {
+    const auto [begin, end] = chunk_range(chunk);
+    for (std::size_t i = begin; i < end; ++i) {
+      const Splat& sp = splats_[i];
+      if (sp.y0 > sp.y1 || sp.x0 > sp.x1) continue;
+      for (int band = sp.y0 * bands / height; band <= sp.y1 * bands / height; ++band)
+        visit(static_cast<std::size_t>(band), static_cast<std::uint32_t>(i));
+    }
+  };
+#pragma omp parallel for schedule(static)
+  for (int chunk = 0; chunk < kChunks; ++chunk) {
+    std::uint32_t* counts = band_counts_.data() + static_cast<std::size_t>(chunk) * ubands;
+    for_each_band(chunk, [&](std::size_t band, std::uint32_t) { ++counts[band]; });
+  }
+  // Offsets band by band, chunk by chunk within a band.
+  band_start_.assign(ubands + 1, 0);
+  std::uint32_t total = 0;
+  for (std::size_t band = 0; band < ubands; ++band) {
+    band_start_[band] = total;
+    for (std::size_t chunk = 0; chunk < kChunks; ++chunk) {
+      const std::uint32_t c = band_counts_[chunk * ubands + band];
+      band_counts_[chunk * ubands + band] = total;  // now this chunk's cursor in the band
+      total += c;
+    }
+  }
+  band_start_[ubands] = total;
+  band_members_.resize(total);
+#pragma omp parallel for schedule(static)
+  for (int chunk = 0; chunk < kChunks; ++chunk) {
+    std::uint32_t* cursor = band_counts_.data() + static_cast<std::size_t>(chunk) * ubands;
+    for_each_band(chunk, [&](std::size_t band, std::uint32_t i) { band_members_[cursor[band]++] = i; });
   }
 #pragma omp parallel for schedule(dynamic, 1)
   for (int band = 0; band < bands; ++band) {
     const int row0 = (band * height + bands - 1) / bands, row1 = ((band + 1) * height + bands - 1) / bands;
-    for (const std::uint32_t i : band_lists_[static_cast<std::size_t>(band)]) {
-      const Splat& sp = splats_[i];
+    for (std::uint32_t m = band_start_[static_cast<std::size_t>(band)]; m < band_start_[static_cast<std::size_t>(band) + 1]; ++m) {
+      const Splat& sp = splats_[band_members_[m]];
       const int y0 = std::max(row0, sp.y0), y1 = std::min(row1 - 1, sp.y1);
       for (int y = y0; y <= y1; ++y) {
         const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+        const float* rx = rays_[0].data() + row;
+        const float* ry = rays_[1].data() + row;
+        const float* rz = rays_[2].data() + row;
+        float* depth = cpu_depth_.data() + row;
+        float* thickness = cpu_thickness_.data() + row;
+        const glm::vec3 c = sp.centre;
+        // Without branches, so that the row vectorises: a missed ray adds nothing.
+#pragma omp simd
         for (int x = sp.x0; x <= sp.x1; ++x) {
-          const glm::vec3& dir = rays_[row + static_cast<std::size_t>(x)];
-          const float b = glm::dot(dir, sp.centre), disc = b * b - sp.cc;
-          if (disc < 0) continue;
-          const float root = std::sqrt(disc);
-          float& nearest = cpu_depth_[row + static_cast<std::size_t>(x)];
-          nearest = std::min(nearest, -((b - root) * dir.z));
-          cpu_thickness_[row + static_cast<std::size_t>(x)] += 2 * root * ratio;
+          const float b = rx[x] * c.x + ry[x] * c.y + rz[x] * c.z, disc = b * b - sp.cc;
+          const bool hit = disc >= 0.0f;
+          const float root = std::sqrt(hit ? disc : 0.0f);
+          const float z = -((b - root) * rz[x]);
+          depth[x] = hit ? std::min(depth[x], z) : depth[x];
+          thickness[x] += hit ? 2 * root * ratio : 0.0f;
         }
       }
     }
@@ -399,6 +471,63 @@ void ScreenSpaceRenderer::splat_on_cpu(const glm::mat4& view, const glm::mat4& p
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureSubImage2D(raw_depth_.name(), 0, 0, 0, width, height, GL_RED, GL_FLOAT, cpu_depth_.data());
   glTextureSubImage2D(thickness_.name(), 0, 0, 0, width, height, GL_RED, GL_FLOAT, cpu_thickness_.data());
+}
+
+int ScreenSpaceRenderer::smooth_on_cpu(float world_radius, float pixels_per_metre_at_unit_depth, int width,
+                                       int height) {
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  const int x0 = scissor_[0], y0 = scissor_[1], x1 = scissor_[0] + scissor_[2], y1 = scissor_[1] + scissor_[3];
+  const bool narrow = settings_.filter == DepthFilter::narrow_range;
+  const float sigma_radii = settings_.sigma_radii, range = world_radius;
+  const int max_half_width = std::max(1, settings_.max_half_width);
+  const auto is_fluid = [](float z) { return z > 0.0f && z < 1e29f; };
+  for (auto& buffer : cpu_smoothed_) buffer.assign(pixels, 0.0f);
+  const float* source = cpu_depth_.data();
+  int target = 0;
+  const int passes = 2 * std::max(1, settings_.iterations);
+  for (int pass = 0; pass < passes; ++pass) {
+    const bool along_x = pass % 2 == 0;
+    float* out = cpu_smoothed_[target].data();
+    // As screen_space_smooth.frag, in the same float operations, pixel by pixel.
+#pragma omp parallel for schedule(static)
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        const std::size_t here = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+        const float z = source[here];
+        if (!is_fluid(z)) {
+          out[here] = 0.0f;
+          continue;
+        }
+        const float sigma = std::max(sigma_radii * world_radius * pixels_per_metre_at_unit_depth / z, 0.5f);
+        const int half_width = std::min(static_cast<int>(std::ceil(2.0f * sigma)), max_half_width);
+        const int along = along_x ? x : y, limit = along_x ? width : height;
+        const std::ptrdiff_t stride = along_x ? 1 : width;
+        float sum = 0.0f, weights = 0.0f;
+        for (int k = -half_width; k <= half_width; ++k) {
+          if (along + k < 0 || along + k >= limit) continue;  // off the image: no sample
+          float s = source[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(here) + k * stride)];
+          if (!is_fluid(s)) continue;
+          float w = std::exp(-0.5f * static_cast<float>(k * k) / (sigma * sigma));
+          if (narrow) {
+            if (s < z - range) continue;
+            s = std::min(s, z + range);
+          } else {
+            const float d = (s - z) / range;
+            w *= std::exp(-0.5f * d * d);
+          }
+          sum += w * s;
+          weights += w;
+        }
+        out[here] = sum / weights;
+      }
+    }
+    source = out;
+    target = 1 - target;
+  }
+  const int last = 1 - target;
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(smoothed_[last].name(), 0, 0, 0, width, height, GL_RED, GL_FLOAT, cpu_smoothed_[last].data());
+  return last;
 }
 
 void ScreenSpaceRenderer::composite(const OrbitCamera& camera, int width, int height, bool normals) {
@@ -409,6 +538,15 @@ void ScreenSpaceRenderer::composite(const OrbitCamera& camera, int width, int he
   set_ray_uniforms(p, projection, width, height);
   const glm::mat4 inverse_view = glm::inverse(view);
   glUniformMatrix4fv(p.uniform("inverse_view"), 1, GL_FALSE, glm::value_ptr(inverse_view));
+  {
+    // inverse_projection (ndc_x, ndc_y, -1, 1) with ndc = 2 pixel / size - 1, as affine in the pixel.
+    const glm::mat4 inverse = glm::inverse(projection);
+    const glm::vec4 origin = inverse[3] - inverse[2] - inverse[0] - inverse[1];
+    const glm::vec4 dx = inverse[0] * (2.0f / static_cast<float>(width)), dy = inverse[1] * (2.0f / static_cast<float>(height));
+    glUniform3f(p.uniform("ray_origin"), origin.x, origin.y, origin.z);
+    glUniform3f(p.uniform("ray_dx"), dx.x, dx.y, dx.z);
+    glUniform3f(p.uniform("ray_dy"), dy.x, dy.y, dy.z);
+  }
   const glm::vec3 light = glm::normalize(glm::vec3(0.4f, 1.0f, 0.6f));  // the metaball pipeline's
   glUniform3f(p.uniform("light_direction"), light.x, light.y, light.z);
   const Material& m = settings_.material;

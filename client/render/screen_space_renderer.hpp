@@ -9,7 +9,9 @@
 ///     own volume (a slab of depth D gives D). On llvmpipe the CPU's threads splat them instead
 ///     (ParticlePass), the same rays and spheres;
 ///  2. smoothing of the depth, separable (x then y), narrow-range or bilateral, about one particle
-///     radius wide at each pixel's depth;
+///     radius wide at each pixel's depth; after the CPU particle pass the CPU's threads run the
+///     same filter (smooth_on_cpu) and upload the result, where llvmpipe's full-screen passes cost
+///     about 2 ms each;
 ///  3. composite into the caller's framebuffer: normals from the smoothed depth's differences,
 ///     Phong with the metaball pipeline's light and material, Beer-Lambert absorption of the
 ///     background by the thickness, and the depth buffer written so that the box outline drawn
@@ -51,6 +53,9 @@ enum class ParticlePass { automatic, gl, cpu };
 struct ScreenSpaceSettings {
   ParticlePass particle_pass = ParticlePass::automatic;
   DepthFilter filter = DepthFilter::narrow_range;
+  /// After the CPU particle pass the smoothing runs on the CPU's threads too (the same filter as
+  /// the shader's), unless this is set: then the shader smooths the uploaded depth (tests compare).
+  bool smooth_on_gl = false;
   /// Smoothing passes (each an x and a y pass) and their standard deviation in drawn particle
   /// radii. Measured on exact shapes (tests/render/test_screen_space.cpp): a plane of particles
   /// needs about 0.28 radii in all (its normals within 10 degrees), a lone sphere keeps its normals
@@ -118,6 +123,10 @@ class ScreenSpaceRenderer {
   /// The particle pass on the CPU: depth (nearest, kNoFluid where none) and thickness per pixel,
   /// uploaded into raw_depth_ and thickness_.
   void splat_on_cpu(const glm::mat4& view, const glm::mat4& projection, int width, int height, float drawn, float r);
+  /// screen_space_smooth.frag's passes on the CPU's threads, from the CPU pass's raw depth, inside
+  /// the scissor; uploads the result into smoothed_ (where llvmpipe spends about 2 ms on each
+  /// full-screen pass, these take a fraction of it). Returns the index of the texture it filled.
+  int smooth_on_cpu(float world_radius, float pixels_per_metre_at_unit_depth, int width, int height);
   void ensure_targets(int width, int height);
   void run_passes(const OrbitCamera& camera, int width, int height);
   /// Raw depth to kNoFluid, thickness to 0 (the GL particle pass, or no fluid).
@@ -138,6 +147,8 @@ class ScreenSpaceRenderer {
   /// The frame's particles (x, y, z, radius) for the CPU pass, and its buffers.
   std::vector<glm::vec4> centres_;
   std::vector<float> cpu_depth_, cpu_thickness_;
+  /// The CPU smoothing's ping-pong buffers (0 where no fluid, as the GL targets).
+  std::vector<float> cpu_smoothed_[2];
   /// A particle on screen for the CPU pass: its eye-space centre, |c|^2 - r^2 and the pixels of
   /// its sprite (empty when y0 > y1).
   struct Splat {
@@ -146,9 +157,11 @@ class ScreenSpaceRenderer {
     int x0, x1, y0, y1;
   };
   std::vector<Splat> splats_;
-  std::vector<std::vector<std::uint32_t>> band_lists_;
+  /// The splats by band of rows: band b's are band_members_[band_start_[b] .. band_start_[b + 1]),
+  /// in particle order; band_counts_ is the counting sort's scratch (chunks x bands).
+  std::vector<std::uint32_t> band_start_, band_members_, band_counts_;
   /// Each pixel's eye-space ray for the CPU pass, for rays_for_.
-  std::vector<glm::vec3> rays_;
+  std::vector<float> rays_[3];  // x, y, z apart (the splat's rows vectorise)
   glm::mat4 rays_for_{0};
   int rays_width_ = 0, rays_height_ = 0;
   SceneInfoData scene_;

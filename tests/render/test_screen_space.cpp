@@ -271,6 +271,41 @@ TEST_P(ScreenSpace, CpuAndGlParticlePassesAgree) {
   EXPECT_LE(worst_thickness, 0.05 * r);
 }
 
+// After the CPU particle pass the CPU's threads smooth the depth with their own copy of the
+// shader's filter: on the same raw depth both give the same smoothed depth, to float rounding
+// (exp and the division may differ by an ulp), with large spheres and a wide filter (about the
+// largest half-width, 12 pixels) and with small ones (the narrowest, 1 pixel).
+TEST_P(ScreenSpace, CpuSmoothingMatchesTheShader) {
+  std::vector<glm::vec3> centres;
+  for (int i = 0; i < 600; ++i)
+    centres.push_back({0.1f + 0.8f * std::fmod(0.618f * static_cast<float>(i), 1.0f),
+                       0.1f + 0.8f * std::fmod(0.377f * static_cast<float>(i), 1.0f),
+                       0.1f + 0.8f * std::fmod(0.853f * static_cast<float>(i), 1.0f)});
+  for (const float r : {0.06f, 0.01f}) {
+    const Frame frame = make_frame(centres, r);
+    renderer_->settings().particle_pass = ParticlePass::cpu;
+    renderer_->settings().sigma_radii = r > 0.05f ? 1.0f : 0.2f;  // the close-up reaches max_half_width
+    std::vector<float> smoothed[2];
+    for (const bool on_gl : {true, false}) {
+      renderer_->settings().smooth_on_gl = on_gl;
+      render(unit_scene(r), frame);
+      smoothed[on_gl ? 0 : 1] = renderer_->read_smoothed_depth();
+    }
+    std::size_t fluid = 0, differ = 0;
+    double worst = 0;
+    for (std::size_t k = 0; k < smoothed[0].size(); ++k) {
+      fluid += smoothed[0][k] > 0;
+      const double d = std::abs(smoothed[0][k] - smoothed[1][k]);
+      worst = std::max(worst, d / std::max(1e-6f, smoothed[0][k]));
+      differ += d > 1e-5 * smoothed[0][k] ? 1 : 0;
+    }
+    std::printf("radius %.2f: %zu fluid pixels, smoothed depth differs on %zu (worst %.2g relative)\n", r, fluid,
+                differ, worst);
+    EXPECT_GT(fluid, 2000u);
+    EXPECT_EQ(differ, 0u);
+  }
+}
+
 // The two renderers on the same dam-break frame (the shipped scene after 0.5 s, splashing on the
 // far wall): where both show fluid, the surfaces lie within half a particle radius of each other
 // on average, and their coverage differs on at most 3 % of the pixels.
