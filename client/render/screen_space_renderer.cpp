@@ -488,8 +488,12 @@ int ScreenSpaceRenderer::smooth_on_cpu(float world_radius, float pixels_per_metr
   for (int pass = 0; pass < passes; ++pass) {
     const bool along_x = pass % 2 == 0;
     float* out = cpu_smoothed_[target].data();
-    // As screen_space_smooth.frag, in the same float operations, pixel by pixel.
-#pragma omp parallel for schedule(static)
+    // As screen_space_smooth.frag, in the same float operations, pixel by pixel; the Gaussian's
+    // weights once per pixel for each |k| (the shader's exp of the same argument at -k and k).
+#pragma omp parallel
+    {
+    std::vector<float> spatial(static_cast<std::size_t>(max_half_width) + 1);
+#pragma omp for schedule(static)
     for (int y = y0; y < y1; ++y) {
       for (int x = x0; x < x1; ++x) {
         const std::size_t here = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
@@ -502,12 +506,14 @@ int ScreenSpaceRenderer::smooth_on_cpu(float world_radius, float pixels_per_metr
         const int half_width = std::min(static_cast<int>(std::ceil(2.0f * sigma)), max_half_width);
         const int along = along_x ? x : y, limit = along_x ? width : height;
         const std::ptrdiff_t stride = along_x ? 1 : width;
+        for (int k = 0; k <= half_width; ++k)
+          spatial[static_cast<std::size_t>(k)] = std::exp(-0.5f * static_cast<float>(k * k) / (sigma * sigma));
         float sum = 0.0f, weights = 0.0f;
         for (int k = -half_width; k <= half_width; ++k) {
           if (along + k < 0 || along + k >= limit) continue;  // off the image: no sample
           float s = source[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(here) + k * stride)];
           if (!is_fluid(s)) continue;
-          float w = std::exp(-0.5f * static_cast<float>(k * k) / (sigma * sigma));
+          float w = spatial[static_cast<std::size_t>(std::abs(k))];
           if (narrow) {
             if (s < z - range) continue;
             s = std::min(s, z + range);
@@ -520,6 +526,7 @@ int ScreenSpaceRenderer::smooth_on_cpu(float world_radius, float pixels_per_metr
         }
         out[here] = sum / weights;
       }
+    }
     }
     source = out;
     target = 1 - target;
