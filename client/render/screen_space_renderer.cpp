@@ -274,17 +274,18 @@ void ScreenSpaceRenderer::run_passes(const OrbitCamera& camera, int width, int h
   // 2. smoothing, x then y, ping-pong, inside the fluid's bounds (the targets are cleared whole:
   // the tests and the composite read them)
   scissor_ = screen_bounds(projection * view, width, height);
+  const bool smoothing = settings_.filter != DepthFilter::none && has_frame_ && count > 0;
   // After the CPU particle pass the CPU's threads smooth too, and fill the target they use whole.
-  const bool cpu_smoothing = particle_pass() == ParticlePass::cpu && !settings_.smooth_on_gl;
-  if (!cpu_smoothing || settings_.filter == DepthFilter::none || !has_frame_ || count == 0)
+  const bool cpu_smoothing = smoothing && particle_pass() == ParticlePass::cpu && !settings_.smooth_on_gl;
+  if (!cpu_smoothing)
     for (int i = 0; i < 2; ++i) glClearNamedFramebufferfv(smooth_fbo_[i].name(), GL_COLOR, 0, zero);
   glEnable(GL_SCISSOR_TEST);
   glScissor(scissor_[0], scissor_[1], scissor_[2], scissor_[3]);
   smoothed_index_ = -1;
   const float pixels_per_metre = 0.5f * static_cast<float>(height) * projection[1][1];
-  if (settings_.filter != DepthFilter::none && has_frame_ && count > 0 && cpu_smoothing) {
+  if (cpu_smoothing) {
     smoothed_index_ = smooth_on_cpu(drawn, pixels_per_metre, width, height);
-  } else if (settings_.filter != DepthFilter::none && has_frame_ && count > 0) {
+  } else if (smoothing) {
     const gl::Program& p = programs_->smooth;
     p.use();
     glUniform1f(p.uniform("world_radius"), drawn);
@@ -542,7 +543,9 @@ void ScreenSpaceRenderer::composite(const OrbitCamera& camera, int width, int he
   const glm::mat4 projection = camera.projection(aspect), view = camera.view();
   const gl::Program& p = programs_->composite;
   p.use();
-  set_ray_uniforms(p, projection, width, height);
+  // The composite needs the projection (its depth) and the rays as affine in the pixel, not
+  // set_ray_uniforms' inverse projection per pixel.
+  glUniformMatrix4fv(p.uniform("projection"), 1, GL_FALSE, glm::value_ptr(projection));
   const glm::mat4 inverse_view = glm::inverse(view);
   glUniformMatrix4fv(p.uniform("inverse_view"), 1, GL_FALSE, glm::value_ptr(inverse_view));
   {
