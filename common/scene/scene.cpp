@@ -319,6 +319,8 @@ void read_dfsph(ObjectReader& root, DfsphSettings& d, std::string_view source) {
            [](double v) { return v > 0 && v <= 10 ? "" : "must be in (0, 10] percent"; });
   r.number("max_divergence_error", d.max_divergence_error,
            [](double v) { return v > 0 && v <= 1000 ? "" : "must be in (0, 1000] percent per second"; });
+  r.number("over_pressure_weight", d.over_pressure_weight,
+           [](double v) { return v >= 0 && v <= 1 ? "" : "must be in [0, 1]"; });
   r.count("min_iterations", d.min_iterations);
   r.count("max_iterations", d.max_iterations);
   if (d.max_iterations > 100000) r.fail("max_iterations", "must be at most 100000");

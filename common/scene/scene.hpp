@@ -128,6 +128,12 @@ struct DfsphSettings {
   /// would cause over one step, dt max(D(rho/rho0)/Dt, 0) (SPlisHSPlasH's measure of its
   /// "maxErrorV"; 0.1 % per step).
   float max_divergence_error = 0.1f;
+  /// Share of the over-pressure counted in the density solve's error, in [0, 1]: where the
+  /// predicted density is below rho0 but the particle still carries pressure, that pressure is too
+  /// high by up to the expansion (the complementarity residual min(rho0 - rho*, kappa dt^2 /
+  /// alpha)). 0 counts compression alone (SPlisHSPlasH's criterion), under which a solve may stop
+  /// with the fluid pushed apart; 1 asks for the whole complementarity residual.
+  float over_pressure_weight = 0.0f;
   /// Iteration bounds of the density solve (the divergence solve runs at least one).
   std::size_t min_iterations = 2;
   std::size_t max_iterations = 100;

@@ -31,6 +31,8 @@ constexpr float kLowering = 0.25f;
 /// iteration, then NaN); from then on that solve takes half the step, halved again at each growth.
 /// Measured: 1.5 holds the 3-particle shaft, 3 is too late; the dam break's iterations do not change.
 constexpr double kGrowth = 1.5;
+/// ... or by more than this factor over the smallest error since the solve began (or last halved).
+constexpr double kDiverged = 10.0;
 /// Below this share of a full interior neighbourhood a particle is taken to be at the free
 /// surface, where the divergence solve leaves it alone (20 of ~33 at h = 2 dx, as SPlisHSPlasH).
 constexpr double kSurfaceNeighbourShare = 0.6;
@@ -686,6 +688,16 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
   // The divergence residual is reported as the compression it would cause over the step,
   // dt D(rho/rho0)/Dt (SPlisHSPlasH's measure), so that both targets are fractions of rho0.
   const float rate_to_error = divergence ? dt : 1.0f;
+  // The density solve also counts a share of the over-pressure: an expanded particle (e < 0) that
+  // still carries pressure kappa is pushed apart by up to min(-e, kappa / (alpha k_scale)) too
+  // much. With compression alone the solve stops as soon as nothing is compressed, and a warm
+  // start that carries the impulse of a step which had to stop the fluid throws it upwards
+  // (docs/performance/scene.md, "2026-12-23" and "2026-12-23, evening").
+  const float over_weight = divergence ? 0.0f : parameters_.over_pressure_weight;
+  const auto over_pressure = [over_weight, k_scale](float e, float total, float alpha) {
+    return over_weight > 0.0f && e < 0.0f && alpha > 0.0f ? over_weight * std::min(-e, total / (alpha * k_scale))
+                                                           : 0.0f;
+  };
   // The residual keeps its sign: where the pressure is positive, too little density lowers it
   // again. The pressure itself is projected onto k >= 0 (projected Jacobi, the clamp IISPH puts
   // on its pressure), so the solver never pulls (no tension at a free surface). Raising a
@@ -718,7 +730,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
         e = density_[i] + dt * s - 1.0f;
       }
       k_[i] = project(kappa[i], e * alpha_[i] * k_scale, active);
-      sum += active && e > 0.0f ? e * rate_to_error : 0.0f;
+      sum += active && e > 0.0f ? e * rate_to_error : over_pressure(e, kappa[i], alpha_[i]);
     }
     block_sums_[at(b)] = sum;
   }
@@ -750,7 +762,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
         e = wall_density_[b] + dt * s - 1.0f;
       }
       wall_k_[b] = project(wall_kappa[b], e * wall_alpha_[b] * k_scale, active);
-      sum += active && e > 0.0f ? e * rate_to_error : 0.0f;
+      sum += active && e > 0.0f ? e * rate_to_error : over_pressure(e, wall_kappa[b], wall_alpha_[b]);
     }
     wall_block_sums_[at(wb)] = sum;
   }
@@ -806,13 +818,22 @@ SolveResult iterate(float warm_start, double target, int min_iterations, int max
   }
   SolveResult result;
   result.error = residual();
+  // A slow divergence (1.4x per iteration, as a shaft's Jacobi does with viscosity) never grows
+  // 1.5x in one iteration: growth past kDiverged times the smallest error of the solve (since the
+  // last halving) is caught too.
+  double smallest = result.error;
   while ((result.error > target || result.iterations < min_iterations) &&
          result.iterations < max_iterations) {
     apply(true);
     const double previous = result.error;
     result.error = residual();
     ++result.iterations;
-    if (result.error > kGrowth * previous) damp();
+    if (result.error > kGrowth * previous || result.error > kDiverged * smallest) {
+      damp();
+      smallest = result.error;
+    } else {
+      smallest = std::min(smallest, result.error);
+    }
   }
   result.converged = result.error <= target;
   return result;

@@ -127,6 +127,7 @@ FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
   p.dfsph_min_time_step = std::min(p.dfsph_min_time_step, p.dfsph_max_time_step);
   p.max_density_error = d.max_density_error * 0.01f;
   p.max_divergence_error = d.max_divergence_error * 0.01f;
+  p.over_pressure_weight = d.over_pressure_weight;
   p.min_iterations = static_cast<int>(d.min_iterations);
   p.max_iterations = static_cast<int>(d.max_iterations);
   p.divergence_solve = d.divergence_solve;

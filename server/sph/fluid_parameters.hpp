@@ -54,6 +54,8 @@ struct FluidParameters {
   /// remaining divergence causes over one step, dt max(D(rho/rho0)/Dt, 0).
   float max_density_error = 1.0e-4f;
   float max_divergence_error = 1.0e-3f;
+  /// Share of the over-pressure counted in the density error (scene::DfsphSettings).
+  float over_pressure_weight = 0.0f;
   int min_iterations = 2;
   int max_iterations = 100;
   bool divergence_solve = true;

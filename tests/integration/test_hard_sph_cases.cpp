@@ -115,7 +115,11 @@ std::string solver_name(scene::SolverKind kind) { return kind == scene::SolverKi
 /// The built-in dam break made small: spacing 0.02 m, the given domain and one block, wall
 /// particles, with `solver`. WCSPH runs with Monaghan alpha 0.5, the value the hydrostatic
 /// accuracy test validates with wall particles (at the dam break's old 0.05 a resting column
-/// leaks through them, docs/STABILITY.md); DFSPH without viscosity, as the shipped dam break.
+/// leaks through them, docs/STABILITY.md); DFSPH as the dam break had it before 2026-12-23: no
+/// viscosity, compression alone in the stopping error at 0.01 %, 100 iterations. (With the
+/// shipped dam break's settings the high drop's splash puts 28 particles through the floor's wall
+/// particles, and with the old ones at a 0.02 % target 38, which the bouncing box catches and
+/// counts: docs/performance/scene.md, "2026-12-23, evening".)
 scene::Scene small_scene(const std::string& name, Box3f domain, Box3f block, scene::SolverKind solver) {
   scene::Scene s = scene::load_scene("dam_break");
   s.solver = solver;
@@ -125,6 +129,10 @@ scene::Scene small_scene(const std::string& name, Box3f domain, Box3f block, sce
   s.blocks = {scene::FluidBlock{block, {}}};
   s.frame_rate = 30.0f;
   s.physics.viscosity = 0.5f;
+  s.physics.kinematic_viscosity = 0.0f;
+  s.dfsph.over_pressure_weight = 0.0f;
+  s.dfsph.max_density_error = 0.01f;
+  s.dfsph.max_iterations = 100;
   return s;
 }
 
@@ -215,6 +223,19 @@ TEST_P(HardSphNarrowShaft, DomainThreeParticlesWideKeepsAColumnBounded) {
       EXPECT_EQ(run.violation, "");
     }
   }
+  // With a viscosity and the over-pressure weight (the values dam_break ships with since
+  // 2026-12-23): DFSPH's Jacobi then diverges slowly, about 1.4x per iteration and never 1.5x in
+  // one (NaN in the first frame at a 0.01 % target, 7.9 rho0 at 0.02 %), until the solve also
+  // compared its error with the smallest one it had reached.
+  scene::Scene viscous = s;
+  viscous.physics.kinematic_viscosity = 0.003f;
+  viscous.dfsph.over_pressure_weight = 0.5f;
+  viscous.dfsph.max_density_error = 0.02f;
+  viscous.dfsph.max_iterations = 1000;
+  Solver solver(viscous, 1);
+  const RunResult run = run_checked(solver, viscous, 15, {limit, 1.3, 0});
+  print(run, viscous.name + "/viscous");
+  EXPECT_EQ(run.violation, "");
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolversBothWalls, HardSphNarrowShaft,
