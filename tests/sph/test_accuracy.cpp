@@ -244,15 +244,12 @@ TEST(Accuracy, DfsphDamBreakAtTheShippedSettingsMatchesMartinMoyce) {
 }
 
 // The dam break's column held at rest by walls, at the shipped scene's own settings (DFSPH,
-// dx = 0.02): density, hydrostatic pressure slope and height after 0.75 s, with the gates.
-// DISABLED: it fails today, and that is the open defect of the solver (docs/performance/scene.md,
-// "Open: a column at rest does not stay at rest"): the column churns at 0.17 m/s r.m.s. after
-// 0.75 s, stands 3.2 % too tall, mean |rho/rho0 - 1| 0.113 %, slope 0.975 rho0 g (2026-12-17,
-// with the step halved on a growing error; before it 0.16 m/s, 2.0 %, 0.104 %, 0.978). Measured
-// on 2026-12-23: the warm start carries the impulse of the step that stopped the column (it
-// breathes by several percent), and even a converged solve lets the cubic lattice rearrange and
-// churn (0.06 m/s), which takes the slope to 0.94-0.96. Run it with --gtest_also_run_disabled_tests.
-TEST(Accuracy, DISABLED_DfsphColumnAtRestAtTheShippedSettings) {
+// dx = 0.02, its viscosity and its over-pressure weight): density, hydrostatic pressure slope and
+// height after 0.75 s, with the gates, and every solve within its target. Without the
+// over-pressure in the stopping error the warm start throws the column up and it breathes by
+// several percent; without viscosity the cubic lattice's rearrangement churns on at 0.06-0.17 m/s
+// (docs/performance/scene.md, "2026-12-23").
+TEST(Accuracy, DfsphColumnAtRestAtTheShippedSettings) {
   auto scene = scene::load_scene("dam_break");
   const Box3f column = scene.blocks.at(0).box;
   scene.domain.max.x = column.max.x;
