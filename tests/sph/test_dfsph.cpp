@@ -159,6 +159,47 @@ TEST(Dfsph, AgreesWithWcsphOnTheHeightOfARestingLayer) {
   EXPECT_NEAR(hd / hw, 1.0, 0.01);
 }
 
+// A warm start that pushes harder than the column's weight (three times hydrostatic, as the step
+// that stopped a falling column leaves it): counting compression alone, the first solve stops as
+// soon as the floor's layer is no longer compressed, the pushed-apart column above shows no error,
+// and the column is thrown up. Counting half the over-pressure (dam_break's weight), the solve
+// lowers the pressure before it stops and the column stays at its height. (Here the first solve
+// spends its 1000 iterations, counted as unconverged: the Jacobi step lowers a pressure a quarter
+// step at a time, and three times hydrostatic is far from the answer.)
+TEST(Dfsph, OverPressureWeightLowersAWarmStartThatPushesTheFluidApart) {
+  auto scene = dfsph(box_scene({{0, 0, 0}, {0.1f, 0.3f, 0.06f}}, 0.01f));
+  const float height = 0.2f;
+  scene.blocks.push_back({{{0, 0, 0}, {0.1f, height, 0.06f}}, {}});
+  scene.boundary.model = scene::BoundaryModel::BoundaryParticles;
+  scene.dfsph.max_iterations = 1000;
+  struct Outcome {
+    int first_iterations;
+    double mean_kappa, top;
+  };
+  const auto run = [&](float weight) {
+    scene.dfsph.over_pressure_weight = weight;
+    Solver solver(scene, 1);
+    auto& p = solver.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) p.kappa_density[i] = 3.0f * 9.81f * (height - p.y[i]);
+    solver.advance_substep(0.004);
+    Outcome out{static_cast<int>(solver.totals().density_iterations), 0.0, 0.0};
+    for (const float k : solver.particles().kappa_density) out.mean_kappa += k;
+    out.mean_kappa /= static_cast<double>(solver.size());
+    for (int frame = 0; frame < 6; ++frame) solver.advance_frame();
+    for (const float y : solver.y()) out.top = std::max<double>(out.top, y + 0.005);
+    return out;
+  };
+  const Outcome compression_only = run(0.0f), weighted = run(0.5f);
+  std::printf("first solve: %d / %d iterations, mean kappa %.3f / %.3f (hydrostatic %.3f); top after 0.1 s "
+              "%.4f / %.4f m (H = %.2f)\n",
+              compression_only.first_iterations, weighted.first_iterations, compression_only.mean_kappa,
+              weighted.mean_kappa, 9.81 * height / 2, compression_only.top, weighted.top, height);
+  EXPECT_GT(weighted.first_iterations, compression_only.first_iterations);
+  EXPECT_LT(weighted.mean_kappa, compression_only.mean_kappa);
+  EXPECT_GT(compression_only.top, 1.05 * height) << "the warm start no longer throws the column up";
+  EXPECT_NEAR(weighted.top, height, 0.01 * height);
+}
+
 TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
   const auto scene = scene::parse_scene(R"({
     "domain": { "min": [0,0,0], "max": [1,1,1] },
