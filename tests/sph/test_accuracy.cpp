@@ -248,7 +248,8 @@ TEST(Accuracy, DfsphDamBreakAtTheShippedSettingsMatchesMartinMoyce) {
 // height after 0.75 s, with the gates, and every solve within its target. Without the
 // over-pressure in the stopping error the warm start throws the column up and it breathes by
 // several percent; without viscosity the cubic lattice's rearrangement churns on at 0.06-0.17 m/s
-// (docs/performance/scene.md, "2026-12-23").
+// (docs/performance/scene.md, "2026-12-23" and "2026-12-23, evening"). The slope is a 15-frame
+// mean: the density solve's pressure oscillates by +-15 % over about six steps.
 TEST(Accuracy, DfsphColumnAtRestAtTheShippedSettings) {
   auto scene = scene::load_scene("dam_break");
   const Box3f column = scene.blocks.at(0).box;
