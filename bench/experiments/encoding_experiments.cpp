@@ -91,7 +91,7 @@ ResultTable run_encoding(const ExperimentOptions& options) {
     const char* name = q16 ? "q16" : "f32";
     table.add_row(fmt::format("wire {}", name),
                   {q16 ? 1.0 : 0.0, kNaN, bytes / n, bytes / n / static_cast<double>(particles), max_error,
-                   max_error / s.particle_spacing, encode_ms / n, 1.0});
+                   max_error / s.particle_spacing, encode_ms / n, kNaN});  // lossless: recordings only
 
     for (const auto compression : {mcap::Compression::none, mcap::Compression::lz4, mcap::Compression::zstd}) {
       const auto path = temp / fmt::format("{}_{}.mcap", name, static_cast<int>(compression));

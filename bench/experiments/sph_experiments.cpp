@@ -8,6 +8,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "scene/scene.hpp"
@@ -33,10 +34,66 @@ constexpr double kGateShift = 0.175;
 constexpr float kColumnWidth = 0.05715f;
 /// Particles that must have reached the front position (2 columns of the 4-layer slab).
 constexpr std::size_t kFrontParticles = 8;
-/// Compression beyond which a run counts as unstable (WCSPH aims at about 1 %).
-constexpr double kUnstableDensityRatio = 1.2;
+/// A run counts as unstable when its guards repaired anything (a speed cut to the limit, a NaN
+/// put back, a position the domain box put back), a solve stopped unconverged, the state went
+/// non-finite, or its mean density error (the time mean over frames of the mean over particles of
+/// max(rho/rho0 - 1, 0)) passes this fraction: the same test for every experiment and solver.
+constexpr double kUnstableMeanCompression = 0.01;
 
 using Clock = std::chrono::steady_clock;
+
+/// What a run's guards repaired and its solves left undone, from the solver's totals; and the
+/// steps it took (the time step actually taken, so a row's label can be checked against it).
+struct Guards {
+  double speed_limited = 0, non_finite = 0, positions_clamped = 0;
+  double unconverged = kNaN;  ///< DFSPH's solves; NaN (not applicable) for WCSPH
+  double steps = 0, min_dt = kNaN, max_dt = kNaN;
+  bool state_finite = true;
+  [[nodiscard]] double repairs() const { return speed_limited + non_finite + positions_clamped; }
+  /// The one stability test of docs/REPORT.md (see kUnstableMeanCompression).
+  [[nodiscard]] bool stable(double mean_compression) const {
+    return state_finite && repairs() == 0 && !(unconverged > 0) && std::isfinite(mean_compression) &&
+           mean_compression <= kUnstableMeanCompression;
+  }
+  void track_frame(const sph::Solver& solver) {
+    const auto& f = solver.last_frame_stats();
+    if (f.substeps > 0) {
+      min_dt = std::isfinite(min_dt) ? std::min(min_dt, f.min_dt) : f.min_dt;
+      max_dt = std::isfinite(max_dt) ? std::max(max_dt, f.max_dt) : f.max_dt;
+    }
+  }
+  void finish(const sph::Solver& solver) {
+    const auto& t = solver.totals();
+    speed_limited = static_cast<double>(t.repairs.speed_limited);
+    non_finite = static_cast<double>(t.repairs.non_finite);
+    positions_clamped = static_cast<double>(t.repairs.positions_clamped);
+    if (solver.solver_kind() == scene::SolverKind::Dfsph) unconverged = static_cast<double>(t.unconverged_solves);
+    steps = static_cast<double>(t.substeps);
+  }
+};
+
+/// The guard columns every SPH experiment's table carries (in this order, see guard_figures).
+const std::vector<std::string> kGuardColumns{"speed_cuts", "nan_repairs", "positions_clamped", "unconverged_solves"};
+
+std::vector<std::string> with_guard_columns(std::vector<std::string> columns) {
+  columns.insert(columns.end(), kGuardColumns.begin(), kGuardColumns.end());
+  return columns;
+}
+
+std::vector<double> with_guard_figures(std::vector<double> figures, const Guards& g) {
+  figures.insert(figures.end(), {g.speed_limited, g.non_finite, g.positions_clamped, g.unconverged});
+  return figures;
+}
+
+/// The note every SPH experiment carries on its stability test.
+std::string stability_note() {
+  return fmt::format(
+      "unstable = any repair (speed cut to the limit, NaN repaired, position put back by the domain box; with "
+      "the bouncing box as the walls its hits are the wall model and not counted, server/sph/solver.cpp), an "
+      "unconverged solve (DFSPH; - for WCSPH, which has none), a non-finite state, or a mean density error "
+      "(time mean of mean max(rho/rho0 - 1, 0)) above {:g} %",
+      100 * kUnstableMeanCompression);
+}
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -115,6 +172,7 @@ struct DamBreakResult {
   double max_speed_ratio = 0;     ///< max |v| / speed limit over the run
   double mean_dt = kNaN;
   std::size_t particles = 0;
+  Guards guards;
 };
 
 DamBreakResult run_dam_break(const scene::Scene& s, double t_final_dimensionless, int threads) {
@@ -133,15 +191,16 @@ DamBreakResult run_dam_break(const scene::Scene& s, double t_final_dimensionless
   while (solver.time() < t_end) {
     solver.advance_frame();
     substeps += solver.last_frame_stats().substeps;
+    r.guards.track_frame(solver);
     const Health h = health_of(solver);
     ++frames;
     compression_sum += h.mean_compression;
     r.max_density_ratio = std::max(r.max_density_ratio, h.max_density_ratio);
     r.max_speed_ratio = std::max(r.max_speed_ratio, h.max_speed / solver.parameters().speed_limit);
-    if (!h.finite || h.max_density_ratio > kUnstableDensityRatio ||
-        h.max_speed >= 0.99 * solver.parameters().speed_limit)
-      r.stable = false;
-    if (!h.finite) break;
+    if (!h.finite) {
+      r.guards.state_finite = false;
+      break;
+    }
     // The leading edge without the odd particle squirted ahead along the floor: the x that
     // kFrontParticles particles (two lattice columns of the 4-layer slab) reach.
     front_x.assign(solver.x().begin(), solver.x().end());
@@ -155,6 +214,8 @@ DamBreakResult run_dam_break(const scene::Scene& s, double t_final_dimensionless
   r.cost = solver.time() > 0 ? wall / solver.time() : kNaN;
   r.mean_compression = frames > 0 ? compression_sum / frames : kNaN;
   r.mean_dt = substeps > 0 ? solver.time() / substeps : kNaN;
+  r.guards.finish(solver);
+  r.stable = r.guards.stable(r.mean_compression);
   const auto rms = [&](double shift) {
     double sum = 0;
     int count = 0;
@@ -186,7 +247,9 @@ struct HydrostaticResult {
   double interior_pressure_error = kNaN;
   double height_error = kNaN;    ///< (H_sim - H0) / H0, H_sim = top-layer height, robust to splashes
   double density_bias = kNaN;    ///< mean rho/rho0 - 1 below the surface layer (signed)
+  double mean_compression = kNaN;  ///< time mean over all frames of mean max(rho/rho0 - 1, 0)
   std::size_t particles = 0, boundary_particles = 0;
+  Guards guards;
 };
 
 HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int threads) {
@@ -204,16 +267,19 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
   const std::size_t n = solver.size();
   std::vector<double> mean_p(n, 0.0), mean_y(n, 0.0), mean_x(n, 0.0), mean_z(n, 0.0);
   std::vector<float> sorted_y;
-  double density_sum = 0, bias_sum = 0, height_sum = 0;
-  int samples = 0;
+  double density_sum = 0, bias_sum = 0, height_sum = 0, compression_sum = 0;
+  int samples = 0, frames = 0;
   const auto start = Clock::now();
   while (solver.time() < settle_time - 1e-9) {
     solver.advance_frame();
+    r.guards.track_frame(solver);
     const Health health = health_of(solver);
-    if (!health.finite || health.max_density_ratio > kUnstableDensityRatio ||
-        health.max_speed >= 0.99 * solver.parameters().speed_limit)
-      r.stable = false;
-    if (!health.finite) break;
+    compression_sum += health.mean_compression;
+    ++frames;
+    if (!health.finite) {
+      r.guards.state_finite = false;
+      break;
+    }
     if (solver.time() < 0.5 * settle_time) continue;
     const auto x = solver.x(), y = solver.y(), z = solver.z();
     const auto rho = solver.densities(), p = solver.pressures();
@@ -261,15 +327,22 @@ HydrostaticResult run_hydrostatic(const scene::Scene& s, double settle_time, int
     r.density_error = density_sum / samples;
     r.height_error = (height_sum / samples - h0) / h0;
   }
+  r.mean_compression = frames > 0 ? compression_sum / frames : kNaN;
+  r.guards.finish(solver);
+  r.stable = r.guards.stable(r.mean_compression);
   return r;
 }
 
 }  // namespace
 
 ResultTable run_time_stepping(const ExperimentOptions& options) {
-  ResultTable table("time_stepping", {"cfl", "fixed_dt_s", "mean_dt_s", "wall_s_per_sim_s",
-                                      "front_rms_Z", "front_rms_Z_unshifted", "mean_compression",
-                                      "max_density_ratio"});
+  ResultTable table("time_stepping",
+                    with_guard_columns({"cfl", "fixed_dt_s", "mean_dt_s", "min_dt_s", "max_dt_s", "steps_per_sim_s",
+                                        "step_matches_label", "wall_s_per_sim_s", "front_rms_Z",
+                                        "front_rms_Z_unshifted", "mean_compression", "max_density_ratio"}));
+  const auto steps_per_second = [](const DamBreakResult& r) {
+    return std::isfinite(r.mean_dt) && r.mean_dt > 0 ? 1.0 / r.mean_dt : kNaN;
+  };
   const int resolution = options.quick ? 6 : 10;
   const double t_final = options.quick ? 2.7 : 4.6;
   const scene::Scene base = dam_break(resolution);
@@ -280,35 +353,47 @@ ResultTable run_time_stepping(const ExperimentOptions& options) {
     s.time_stepping.cfl_number = static_cast<float>(cfl);
     const DamBreakResult r = run_dam_break(s, t_final, options.threads);
     table.add_row(fmt::format("cfl {:.1f}", cfl),
-                  {cfl, kNaN, r.mean_dt, r.cost, r.front_rms, r.front_rms_unshifted, r.mean_compression,
-                   r.max_density_ratio},
+                  with_guard_figures({cfl, kNaN, r.mean_dt, r.guards.min_dt, r.guards.max_dt, steps_per_second(r), kNaN,
+                                      r.cost, r.front_rms, r.front_rms_unshifted, r.mean_compression,
+                                      r.max_density_ratio},
+                                     r.guards),
                   r.stable);
   }
-  // Fixed steps: the CFL and force criteria switched off, every substep max_time_step.
-  std::vector<double> fixed = options.quick ? std::vector<double>{2e-4, 1.6e-3}
-                                            : std::vector<double>{1e-4, 2e-4, 4e-4, 8e-4, 1.6e-3, 2.5e-3};
+  // Fixed steps: the CFL and force criteria switched off, every substep max_time_step. The steps
+  // divide the output frame (1/400 s) so that no frame ends in a shorter remainder step: every
+  // substep is the label's, and the row shows the smallest and largest step taken to prove it.
+  std::vector<double> fixed = options.quick ? std::vector<double>{2.5e-4, 1.25e-3}
+                                            : std::vector<double>{1e-4, 2.5e-4, 5e-4, 1.25e-3, 2.5e-3};
   for (const double dt : fixed) {
     scene::Scene s = base;
     s.time_stepping.cfl_number = 1e6f;
     s.time_stepping.force_factor = 1e6f;
     s.time_stepping.max_time_step = static_cast<float>(dt);
     const DamBreakResult r = run_dam_break(s, t_final, options.threads);
+    // The label's step against the steps taken (relative 1e-3: float steps of a double time).
+    const auto near = [dt](double v) { return std::isfinite(v) && std::abs(v - dt) <= 1e-3 * dt; };
+    const bool matches = near(r.guards.min_dt) && near(r.guards.max_dt) && near(r.mean_dt);
     table.add_row(fmt::format("fixed {:.3g} s", dt),
-                  {kNaN, dt, r.mean_dt, r.cost, r.front_rms, r.front_rms_unshifted, r.mean_compression,
-                   r.max_density_ratio},
+                  with_guard_figures({kNaN, dt, r.mean_dt, r.guards.min_dt, r.guards.max_dt, steps_per_second(r),
+                                      matches ? 1.0 : 0.0, r.cost, r.front_rms, r.front_rms_unshifted,
+                                      r.mean_compression, r.max_density_ratio},
+                                     r.guards),
                   r.stable);
   }
   table.add_note(fmt::format(
       "Martin & Moyce column a = {} m, {} particles per width, 4 layers deep; front = the x that 8 particles "
       "reach, + dx/2; compared at "
-      "T_sim = T_exp - {} up to T = {}; unstable = NaN, max rho/rho0 > {} or |v| at the speed limit",
-      kColumnWidth, resolution, kGateShift, t_final, kUnstableDensityRatio));
+      "T_sim = T_exp - {} up to T = {}; {}; fixed steps: CFL and force criteria off, each a divisor of the "
+      "1/400 s output frame, step_matches_label = 1 when the smallest, largest and mean step taken all equal "
+      "the label's (relative 1e-3)",
+      kColumnWidth, resolution, kGateShift, t_final, stability_note()));
   return table;
 }
 
 ResultTable run_equation_of_state(const ExperimentOptions& options) {
-  ResultTable table("equation_of_state", {"speed_of_sound", "stiffness_K", "wall_s_per_sim_s",
-                                          "density_error", "density_bias", "height_error"});
+  ResultTable table("equation_of_state",
+                    with_guard_columns({"speed_of_sound", "stiffness_K", "wall_s_per_sim_s", "density_error",
+                                        "density_bias", "height_error", "mean_compression"}));
   const float dx = options.quick ? 0.025f : 0.0125f;
   const float height = 0.2f;
   const double settle = options.quick ? 0.3 : 0.6;
@@ -318,7 +403,11 @@ ResultTable run_equation_of_state(const ExperimentOptions& options) {
     s.physics.equation_of_state = scene::EquationOfState::Tait;
     s.physics.speed_of_sound = c;
     const HydrostaticResult r = run_hydrostatic(s, settle, options.threads);
-    table.add_row(fmt::format("tait c={:g}", c), {c, kNaN, r.cost, r.density_error, r.density_bias, r.height_error}, r.stable);
+    table.add_row(fmt::format("tait c={:g}", c),
+                  with_guard_figures({c, kNaN, r.cost, r.density_error, r.density_bias, r.height_error,
+                                      r.mean_compression},
+                                     r.guards),
+                  r.stable);
   }
   const std::vector<float> stiffnesses = options.quick ? std::vector<float>{100, 1600}
                                                        : std::vector<float>{20, 100, 400, 1600, 6400};
@@ -328,39 +417,46 @@ ResultTable run_equation_of_state(const ExperimentOptions& options) {
     s.physics.stiffness = k;
     s.physics.speed_of_sound = std::sqrt(k);  // the sound speed of p = K (rho - rho0)
     const HydrostaticResult r = run_hydrostatic(s, settle, options.threads);
-    table.add_row(fmt::format("ideal gas K={:g}", k), {std::sqrt(k), k, r.cost, r.density_error, r.density_bias, r.height_error},
+    table.add_row(fmt::format("ideal gas K={:g}", k),
+                  with_guard_figures({std::sqrt(k), k, r.cost, r.density_error, r.density_bias, r.height_error,
+                                      r.mean_compression},
+                                     r.guards),
                   r.stable);
   }
   table.add_note(fmt::format("hydrostatic column 0.1 x 0.1 x {} m, spacing {} m, boundary particles, settled {} s, "
                              "errors averaged over the second half; density error = mean |rho/rho0 - 1| "
-                             "below the surface layer; time step from c (CFL 0.4)",
-                             height, dx, settle));
+                             "below the surface layer; time step from c (CFL 0.4); {}",
+                             height, dx, settle, stability_note()));
   return table;
 }
 
 ResultTable run_resolution(const ExperimentOptions& options) {
-  ResultTable table("resolution", {"particles_per_width", "particles", "wall_s_per_sim_s", "front_rms_Z",
-                                   "front_rms_Z_unshifted", "mean_compression", "max_density_ratio",
-                                   "max_speed_over_limit"});
+  ResultTable table("resolution",
+                    with_guard_columns({"particles_per_width", "particles", "wall_s_per_sim_s", "front_rms_Z",
+                                        "front_rms_Z_unshifted", "mean_compression", "max_density_ratio",
+                                        "max_speed_over_limit"}));
   const std::vector<int> resolutions = options.quick ? std::vector<int>{5, 10} : std::vector<int>{10, 20, 40};
   const double t_final = options.quick ? 2.7 : 3.4;
   for (const int n : resolutions) {
     const DamBreakResult r = run_dam_break(dam_break(n), t_final, options.threads);
     table.add_row(fmt::format("{} per width", n),
-                  {static_cast<double>(n), static_cast<double>(r.particles), r.cost, r.front_rms,
-                   r.front_rms_unshifted, r.mean_compression, r.max_density_ratio, r.max_speed_ratio},
+                  with_guard_figures({static_cast<double>(n), static_cast<double>(r.particles), r.cost, r.front_rms,
+                                      r.front_rms_unshifted, r.mean_compression, r.max_density_ratio,
+                                      r.max_speed_ratio},
+                                     r.guards),
                   r.stable);
   }
   table.add_note(fmt::format("Martin & Moyce column 4 layers deep, CFL 0.4, Tait c = 10 sqrt(2 g 2a), front = the x that 8 "
-                             "particles reach, compared at T_sim = T_exp - 0.175 up to T = {}",
-                             t_final));
+                             "particles reach, compared at T_sim = T_exp - 0.175 up to T = {}; {}",
+                             t_final, stability_note()));
   return table;
 }
 
 ResultTable run_boundary_model(const ExperimentOptions& options) {
-  ResultTable table("boundary_model", {"spacing_m", "particles", "boundary_particles", "wall_s_per_sim_s",
-                                       "wall_pressure_error", "interior_pressure_error", "height_error",
-                                       "density_error"});
+  ResultTable table("boundary_model",
+                    with_guard_columns({"spacing_m", "particles", "boundary_particles", "wall_s_per_sim_s",
+                                        "wall_pressure_error", "interior_pressure_error", "height_error",
+                                        "density_error", "mean_compression"}));
   const std::vector<float> spacings = options.quick ? std::vector<float>{0.025f} : std::vector<float>{0.02f, 0.01f};
   const double settle = options.quick ? 0.3 : 0.5;
   for (const float dx : spacings) {
@@ -370,15 +466,18 @@ ResultTable run_boundary_model(const ExperimentOptions& options) {
       const HydrostaticResult r = run_hydrostatic(s, settle, options.threads);
       const bool box = model == scene::BoundaryModel::BouncingBox;
       table.add_row(fmt::format("{} dx={:g}", box ? "bouncing box" : "boundary particles", dx),
-                    {dx, static_cast<double>(r.particles), static_cast<double>(r.boundary_particles), r.cost,
-                     r.wall_pressure_error, r.interior_pressure_error, r.height_error, r.density_error},
+                    with_guard_figures({dx, static_cast<double>(r.particles),
+                                        static_cast<double>(r.boundary_particles), r.cost, r.wall_pressure_error,
+                                        r.interior_pressure_error, r.height_error, r.density_error,
+                                        r.mean_compression},
+                                       r.guards),
                     r.stable);
     }
   }
   table.add_note(fmt::format("hydrostatic column 0.1 x 0.1 x 0.2 m, Tait c = 10 sqrt(2 g H), settled {} s; pressure "
                              "error = mean over particles of |time-mean p - rho0 g (H - y)| / (rho0 g H0) within one support of the floor "
-                             "and the four side walls (wall) or farther (interior)",
-                             settle));
+                             "and the four side walls (wall) or farther (interior); {}",
+                             settle, stability_note()));
   return table;
 }
 
