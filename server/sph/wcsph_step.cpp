@@ -37,12 +37,9 @@ constexpr std::size_t kLanes = 8;
 
 /// The lane loops below vectorise 8 wide with AVX2 and 4 wide with the baseline SSE; a clone per
 /// instruction set, picked at load time, runs the same per-lane arithmetic (no FMA contraction:
-/// "avx2" does not enable FMA), so results are bit-identical on every x86-64 machine.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define FLUIDCAST_SIMD_CLONES [[gnu::target_clones("avx2", "default")]]
-#else
-#define FLUIDCAST_SIMD_CLONES
-#endif
+/// "avx2" does not enable FMA), so results are bit-identical on every x86-64 machine. The ASan
+/// build keeps the clones (sph/simd_clones.hpp); tests/sph/test_simd_dispatch.cpp asserts which ran.
+#include "sph/simd_clones.hpp"  // FLUIDCAST_SIMD_CLONES (macros only)
 
 /// Per-thread scratch: candidate distances and compacted neighbour indices.
 struct NeighbourScratch {
