@@ -7,12 +7,14 @@
 #include <signal.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
 #include <thread>
 
 #include "e2e_support.hpp"
+#include "mcap/mcap_reader.hpp"
 #include "mcap/recording_reader.hpp"
 #include "net/stream_client.hpp"
 #include "protocol/message_parser.hpp"
@@ -175,15 +177,21 @@ TEST(RecordReplay, ServerKilledWhileRecordingLeavesARecoverableFile) {
   }
 }
 
-// A crash loses at most a second: the real server recording with its defaults (lz4, 4 MiB chunks,
-// 1 s chunks), SIGKILLed 4 s into a real-time run, leaves a file from which `recover` brings back
-// at least 2.5 s of frames, each byte-identical to what a client received. (With size-only chunks
-// the 100-particle scene's first 4 MiB chunk is minutes away, and nothing came back.)
-TEST(RecordReplay, ServerKilledFourSecondsIntoADefaultRecordingLosesAtMostASecond) {
+// A crash loses at most one chunk: the real server recording with its defaults (lz4, 4 MiB chunks)
+// but chunks of at most 0.5 simulated seconds (--record-chunk-seconds 0.5, half the default, so
+// that a server ignoring the option fails), SIGKILLed 4 s into a real-time run. The killed file's
+// chunks, read as a crashed reader finds them, each span at most 0.5 s of frames; `recover`
+// brings back every frame up to the last the client received but at most 0.5 s plus the
+// recorder's queue, each byte-identical to what the client received. (With size-only chunks the
+// 100-particle scene's first 4 MiB chunk is minutes away, and nothing came back.)
+TEST(RecordReplay, ServerKilledFourSecondsIntoARecordingLosesAtMostOneChunk) {
+  constexpr double kChunkSeconds = 0.5;
+  constexpr double kFramePeriod = 1.0 / 60;  // seed_box's frame rate
+  constexpr std::uint64_t kRecorderQueueFrames = 16;  // FrameRecorderOptions::queue_frames
   const std::string dir = scratch_dir();
   const std::string path = dir + "/default.mcap";
   std::uint16_t port = 0;
-  auto server = start_server({"--scene", "seed_box", "--record", path}, port);
+  auto server = start_server({"--scene", "seed_box", "--record", path, "--record-chunk-seconds", "0.5"}, port);
   ASSERT_NE(port, 0) << server->output();
   auto client = make_client(port, "crash-witness");
   client.start();
@@ -200,6 +208,36 @@ TEST(RecordReplay, ServerKilledFourSecondsIntoADefaultRecordingLosesAtMostASecon
   ASSERT_EQ(server->wait_exit(5s), -SIGKILL);
   client.stop();
 
+  ASSERT_FALSE(received.empty());
+
+  // The chunks the killed server finished, as a reader scanning the unfinished file finds them:
+  // each spans at most kChunkSeconds of frames (log times are simulated times; a chunk ends once
+  // a frame is kChunkSeconds past its first, and with frame times k / 60 in double precision the
+  // frame exactly 0.5 s on may still get in, so a chunk holds up to 31 frames, 0.5 s apart).
+  {
+    const mcap::McapReader crashed(path);
+    EXPECT_FALSE(crashed.has_summary()) << "SIGKILL leaves no summary";
+    const auto& chunks = crashed.chunk_indexes();
+    ASSERT_GE(chunks.size(), 4u) << "about 4 s of 0.5 s chunks, all but the open one on disk";
+    const auto limit_ns = static_cast<std::uint64_t>(kChunkSeconds * 1e9);
+    std::uint64_t previous_end = 0;
+    for (std::size_t c = 0; c < chunks.size(); ++c) {
+      const auto& chunk = chunks[c];
+      ASSERT_GE(chunk.message_end_time, chunk.message_start_time) << "chunk " << c;
+      EXPECT_LE(chunk.message_end_time - chunk.message_start_time, limit_ns)
+          << "chunk " << c << " spans " << static_cast<double>(chunk.message_end_time - chunk.message_start_time) / 1e9
+          << " s";
+      if (c > 0) {
+        // (>=: the first chunk, the scene alone, shares its time with the first frame's.)
+        EXPECT_GE(chunk.message_start_time, previous_end) << "chunk " << c << " overlaps its predecessor";
+        // Consecutive: the next chunk starts with the next frame, nothing in between.
+        EXPECT_LE(chunk.message_start_time - previous_end, static_cast<std::uint64_t>(1.5 * kFramePeriod * 1e9))
+            << "a gap before chunk " << c;
+      }
+      previous_end = chunk.message_end_time;
+    }
+  }
+
   const std::string recovered = dir + "/default-recovered.mcap";
   const auto recover = run_program(FLUIDCAST_REC_EXE, {"recover", path, recovered}, 60s);
   ASSERT_EQ(recover.exit_code, 0) << recover.output;
@@ -207,7 +245,18 @@ TEST(RecordReplay, ServerKilledFourSecondsIntoADefaultRecordingLosesAtMostASecon
   ASSERT_GT(reader.frame_count(), 0u);
   EXPECT_EQ(reader.scene_info().scene_name, "seed_box") << "the scene description comes back too";
   const double first = reader.frame_time(0), last = reader.frame_time(reader.frame_count() - 1);
-  EXPECT_GE(last - first + 1.0 / 60, 2.5) << reader.frame_count() << " frames recovered";
+  EXPECT_GE(last - first + kFramePeriod, 2.5) << reader.frame_count() << " frames recovered";
+  // The loss: frames the client received after the last recovered one. At most an open chunk
+  // (kChunkSeconds / kFramePeriod + 1 frames) and the recorder's queue; the server may have
+  // simulated a few more that neither saw, which only makes this bound stricter.
+  const auto last_recovered =
+      message_root(reader.read_frame(reader.frame_count() - 1).message->bytes())->payload_as_Frame()->sequence();
+  const std::uint64_t last_received = received.rbegin()->first;
+  const auto chunk_frames = static_cast<std::uint64_t>(std::llround(kChunkSeconds / kFramePeriod)) + 1;
+  EXPECT_LE(last_received, last_recovered + chunk_frames + kRecorderQueueFrames)
+      << "received up to frame " << last_received << ", recovered up to " << last_recovered;
+  std::printf("killed: %zu frames recovered up to sequence %llu, the client had %llu\n", reader.frame_count(),
+              static_cast<unsigned long long>(last_recovered), static_cast<unsigned long long>(last_received));
   std::size_t compared = 0;
   for (std::size_t i = 0; i < reader.frame_count(); ++i) {
     const auto frame = reader.read_frame(i);
