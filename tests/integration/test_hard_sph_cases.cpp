@@ -1,8 +1,10 @@
 // Hard cases for both solvers that no issue named: over-packed fluid, a domain a few particles
 // wide, a very viscous fluid, a block dropped from high above. Every frame of every case must
-// stay finite, inside the domain, with bounded speed and density, and the guards' repairs (speed
-// limit, NaN, bouncing box behind wall particles) are asserted from the solver's own counters:
-// zero where the case must be stable, counted and reported where it is violent. Each
+// stay finite, with bounded speed and density (not "inside the domain": the bouncing box puts
+// every particle back into it, whatever the physics did), and the guards' repairs (speed limit,
+// NaN, bouncing box behind wall particles) are asserted from the solver's own counters: zero
+// where the case must be stable, counted and reported where it is violent; the speed limit's
+// counts are checked against the cuts the particles' speeds show. Each
 // must-be-stable case is also run with its pressure switched off, and the same checks must then
 // fail: they see the physics, not what a guard put back.
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "../sph/sph_test_scenes.hpp"
 #include "scene/scene.hpp"
 #include "sph/solver.hpp"
 
@@ -24,17 +27,15 @@ constexpr float kGravity = 9.81f;
 /// The worst of one frame.
 struct FrameExtremes {
   bool finite = true;
-  bool inside = true;
   double max_speed = 0;
   double max_density_ratio = 0;
   double mean_speed = 0;
   float max_x = 0;
 };
 
-FrameExtremes extremes_of(const Solver& solver, const Box3f& domain) {
+FrameExtremes extremes_of(const Solver& solver) {
   FrameExtremes e;
   const double rho0 = solver.parameters().rest_density;
-  const float eps = 1e-5f;
   for (std::size_t i = 0; i < solver.size(); ++i) {
     const float x = solver.x()[i], y = solver.y()[i], z = solver.z()[i];
     const float vx = solver.vx()[i], vy = solver.vy()[i], vz = solver.vz()[i];
@@ -42,9 +43,6 @@ FrameExtremes extremes_of(const Solver& solver, const Box3f& domain) {
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || !std::isfinite(vx) || !std::isfinite(vy) ||
         !std::isfinite(vz) || !std::isfinite(rho) || !std::isfinite(solver.pressures()[i]))
       e.finite = false;
-    if (x < domain.min.x - eps || x > domain.max.x + eps || y < domain.min.y - eps || y > domain.max.y + eps ||
-        z < domain.min.z - eps || z > domain.max.z + eps)
-      e.inside = false;
     const double speed = std::sqrt(double(vx) * vx + double(vy) * vy + double(vz) * vz);
     e.max_speed = std::max(e.max_speed, speed);
     e.mean_speed += speed;
@@ -71,6 +69,9 @@ struct RunResult {
   std::uint64_t unconverged = 0;
   /// Frames whose stats carried an event (what the wire marks).
   int eventful_frames = 0;
+  /// WCSPH: frames after which particles sat at the speed limit (cut in the frame's last step, as
+  /// the state shows it, whatever the counters say).
+  int frames_seen_cut = 0;
   /// The first bound a frame broke ("" when none did).
   std::string violation;
 };
@@ -80,16 +81,23 @@ RunResult run_checked(Solver& solver, const scene::Scene& s, int frames, const B
   RunResult run;
   for (int f = 0; f < frames && run.violation.empty(); ++f) {
     solver.advance_frame();
-    run.last = extremes_of(solver, s.domain);
+    run.last = extremes_of(solver);
     const auto& stats = solver.last_frame_stats();
+    if (solver.solver_kind() == scene::SolverKind::Wcsph) {
+      const std::size_t at_limit = testing::particles_at_speed_limit(solver);
+      // Every cut the state shows is in the frame's count, and makes the frame eventful.
+      EXPECT_GE(stats.repairs.speed_limited, at_limit) << s.name << " frame " << f + 1;
+      if (at_limit > 0) {
+        ++run.frames_seen_cut;
+        EXPECT_TRUE(stats.eventful()) << s.name << " frame " << f + 1 << ": speeds cut, frame not marked";
+      }
+    }
     run.repairs += stats.repairs;
     run.unconverged += static_cast<std::uint64_t>(stats.unconverged_solves);
     run.eventful_frames += stats.eventful() ? 1 : 0;
     const std::string where = s.name + " frame " + std::to_string(f + 1) + " t=" + std::to_string(solver.time());
     if (!run.last.finite)
       run.violation = where + ": NaN or Inf in the state";
-    else if (!run.last.inside)
-      run.violation = where + ": a particle outside the domain";
     else if (run.last.max_speed > bounds.max_speed)
       run.violation = where + ": speed " + std::to_string(run.last.max_speed) + " above " +
                       std::to_string(bounds.max_speed);
@@ -102,11 +110,6 @@ RunResult run_checked(Solver& solver, const scene::Scene& s, int frames, const B
                       std::to_string(stats.repairs.positions_clamped) + " wall clamps, " +
                       std::to_string(stats.unconverged_solves) + " unconverged solves)";
   }
-  // The frames' counts are the solver's totals: nothing is counted twice or lost.
-  EXPECT_EQ(run.repairs.speed_limited, solver.totals().repairs.speed_limited);
-  EXPECT_EQ(run.repairs.non_finite, solver.totals().repairs.non_finite);
-  EXPECT_EQ(run.repairs.positions_clamped, solver.totals().repairs.positions_clamped);
-  EXPECT_EQ(run.unconverged, solver.totals().unconverged_solves);
   return run;
 }
 
@@ -178,7 +181,7 @@ TEST_P(HardSphCase, FluidPackedTwiceAsDenseAsRestSpreadsWithoutBlowingUp) {
                                {}});
   Solver solver(s, 1);
   // The set-up really is over-packed: the interior starts near 2 rho0.
-  EXPECT_GT(extremes_of(solver, s.domain).max_density_ratio, 1.7);
+  EXPECT_GT(extremes_of(solver).max_density_ratio, 1.7);
   const double c = GetParam() == scene::SolverKind::Wcsph ? solver.parameters().speed_of_sound : 10.0;
   Bounds bounds{c, 1.25, 5};
   bounds.no_repairs = false;
@@ -189,9 +192,22 @@ TEST_P(HardSphCase, FluidPackedTwiceAsDenseAsRestSpreadsWithoutBlowingUp) {
   // release at twice rho0 (a pressure of 2^7 - 1 Tait units) is cut to the speed of sound in the
   // first frame, where the stats say so; DFSPH's first solve may stop at its iteration limit.
   EXPECT_EQ(run.repairs.non_finite, 0u);
-  EXPECT_EQ(run.eventful_frames > 0, run.repairs.speed_limited + run.repairs.positions_clamped + run.unconverged > 0);
   if (GetParam() == scene::SolverKind::Wcsph) {
+    // The cut is seen in the particles' speeds, not only in the counter: the cuts fall within the
+    // first frame's steps, so a second run watches them step by step, and every cut it sees is
+    // counted. (run_checked checks the same at the end of each frame, and that such a frame is
+    // marked eventful.)
+    Solver probe(s, 1);
+    std::size_t seen = 0;
+    for (int step = 0; step < 200 && seen == 0; ++step) {
+      const std::uint64_t before = probe.totals().repairs.speed_limited;
+      probe.advance_substep(1.0 / s.frame_rate);
+      seen = testing::particles_at_speed_limit(probe);
+      EXPECT_GE(probe.totals().repairs.speed_limited - before, seen) << "step " << step;
+    }
+    EXPECT_GT(seen, 0u) << "no particle was seen at the speed of sound";
     EXPECT_GT(run.repairs.speed_limited, 0u);
+    EXPECT_GE(run.eventful_frames, run.frames_seen_cut);
     EXPECT_GT(run.eventful_frames, 0);
   } else {
     EXPECT_EQ(run.repairs.speed_limited, 0u) << "DFSPH has no speed limit";

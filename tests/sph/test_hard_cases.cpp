@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
 
+#include "sph/bouncing_box.hpp"
 #include "sph/kernels.hpp"
 #include "sph/solver.hpp"
 #include "sph_test_scenes.hpp"
@@ -16,6 +19,10 @@ namespace {
 using testing::box_scene;
 using testing::expect_no_repairs;
 using testing::expect_sane;
+using testing::on_a_wall;
+using testing::particles_at_speed_limit;
+
+constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
 const Box3f kUnitBox{{0, 0, 0}, {1, 1, 1}};
 
@@ -32,13 +39,22 @@ TEST(HardCases, ParticlesAtExactlyTheSamePosition) {
   for (int i = 0; i < 50; ++i) scene.particles.push_back({{0.5f, 0.5f, 0.5f}, {}});
   for (int i = 0; i < 20; ++i) scene.particles.push_back({{0.5f, 0.52f, 0.5f}, {}});
   Solver solver(scene);
-  const double limit = solver.parameters().speed_limit;
+  std::size_t seen_at_limit = 0;
   for (int frame = 0; frame < 30; ++frame) {
     solver.advance_frame();
-    expect_sane(solver, scene.domain, limit, density_bound(solver), "frame " + std::to_string(frame));
+    // No speed bound: the limit cuts every speed to itself. What must hold is that each cut the
+    // state shows (a particle at the limit after the frame's last step) is in the frame's count.
+    expect_sane(solver, kUnbounded, density_bound(solver), "frame " + std::to_string(frame));
+    const std::size_t at_limit = particles_at_speed_limit(solver);
+    EXPECT_GE(solver.last_frame_stats().repairs.speed_limited, at_limit) << "frame " << frame;
+    seen_at_limit += at_limit;
   }
   // Violent: coincident particles have no pressure gradient between them but huge ones with the
-  // rest; the blast is cut to the speed limit, and counted. No particle becomes NaN.
+  // rest; the blast is cut to the speed limit, and counted (the cuts happen within the frames,
+  // where TheSpeedLimitCountsExactlyTheSpeedsItCuts sees them step by step). No particle becomes
+  // NaN.
+  std::printf("coincident: %zu particles seen at the limit after a frame, %llu cuts counted\n", seen_at_limit,
+              static_cast<unsigned long long>(solver.totals().repairs.speed_limited));
   EXPECT_GT(solver.totals().repairs.speed_limited, 0u);
   EXPECT_EQ(solver.totals().repairs.non_finite, 0u);
 }
@@ -59,19 +75,31 @@ TEST(HardCases, ParticlesExactlyOnWallsAndInCorners) {
     scene.boundary.model = model;
     Solver solver(scene);
     const double limit = solver.parameters().speed_limit;
+    std::size_t on_walls_after_first_frame = 0;
     for (int frame = 0; frame < 30; ++frame) {
       solver.advance_frame();
-      expect_sane(solver, scene.domain, limit, density_bound(solver), "frame " + std::to_string(frame));
+      expect_sane(solver, limit, density_bound(solver), "frame " + std::to_string(frame));
+      EXPECT_EQ(particles_at_speed_limit(solver), 0u) << "frame " << frame << ": a speed was cut";
+      if (frame == 0) {
+        std::size_t on_walls = 0;
+        for (std::size_t i = 0; i < solver.size(); ++i) on_walls += on_a_wall(solver, i) ? 1 : 0;
+        on_walls_after_first_frame = on_walls;
+      }
     }
+    // Half the particles start on walls moving out of them (the corners, and the x = 1 line at
+    // 2 m/s): the box caught them, and it still holds some (those resting on the floor).
+    EXPECT_GT(on_walls_after_first_frame, 0u);
     const auto& repairs = solver.totals().repairs;
     EXPECT_EQ(repairs.speed_limited, 0u);
     EXPECT_EQ(repairs.non_finite, 0u);
-    // With the bouncing box the box is the wall and its contacts are not repairs. With wall
-    // particles, these few scattered particles are below rest density, so WCSPH's wall pushes
-    // them with no pressure and the bouncing box behind the wall holds them on the floor: counted
-    // (about 16,600 clamps in 30 frames, docs/STABILITY.md), not hidden.
+    // With the bouncing box the box is the wall and its contacts (seen above: particles on the
+    // walls) are not repairs: Solver::substep drops the count by policy, so the zero below says
+    // only that the policy holds, not that no wall was reached. With wall particles, these few
+    // scattered particles are below rest density, so WCSPH's wall pushes them with no pressure and
+    // the bouncing box behind the wall holds them on the floor: counted (about 16,600 clamps in
+    // 30 frames, docs/STABILITY.md), not hidden.
     if (model == scene::BoundaryModel::BouncingBox)
-      EXPECT_EQ(repairs.positions_clamped, 0u);
+      EXPECT_EQ(repairs.positions_clamped, 0u) << "the bouncing box's contacts are the wall model, not repairs";
     else
       EXPECT_GT(repairs.positions_clamped, 0u) << "the WCSPH wall holds sparse particles now: make this strict";
   }
@@ -89,7 +117,7 @@ TEST(HardCases, RequestedTimeStepFarBeyondCfl) {
     const auto& stats = solver.last_frame_stats();
     EXPECT_LE(stats.max_dt, p.cfl_number * p.smoothing_length / p.speed_of_sound * (1 + 1e-9));
     EXPECT_GT(stats.substeps, 50);
-    expect_sane(solver, scene.domain, p.speed_limit, 2.0, "frame " + std::to_string(frame));
+    expect_sane(solver, p.speed_limit, 2.0, "frame " + std::to_string(frame));
     expect_no_repairs(solver, "frame " + std::to_string(frame));
   }
 }
@@ -105,7 +133,7 @@ TEST(HardCases, OneParticleThrownAt100MetresPerSecond) {
   for (int frame = 0; frame < 3; ++frame) {
     solver.advance_frame();
     // The walls only take energy away; gravity adds at most g t.
-    expect_sane(solver, scene.domain, 100.0 * (1 + 1e-5) + 9.81 * solver.time(), 2.0,
+    expect_sane(solver, 100.0 * (1 + 1e-5) + 9.81 * solver.time(), 2.0,
                 "frame " + std::to_string(frame));
     // c >= 1000 m/s keeps the limit far above 100 m/s: nothing is cut; the wall bounce is the
     // bouncing box's own job.
@@ -124,18 +152,22 @@ TEST(HardCases, ThousandParticlesInsideOneSmoothingLength) {
   std::uniform_real_distribution<float> u(0.5f - 0.5f * l, 0.5f + 0.5f * l);
   for (int i = 0; i < 1000; ++i) scene.particles.push_back({{u(rng), u(rng), u(rng)}, {}});
   Solver solver(scene);
-  const double limit = solver.parameters().speed_limit;
   EXPECT_EQ(solver.last_frame_stats().substeps, 0) << "no frame advanced yet";
+  std::size_t seen_at_limit = 0;
   for (int frame = 0; frame < 10; ++frame) {
     solver.advance_frame();
-    expect_sane(solver, scene.domain, limit * (1 + 1e-6), density_bound(solver),
-                "frame " + std::to_string(frame));
+    // No speed bound (the limit cuts every speed to itself): every cut the state shows is counted.
+    expect_sane(solver, kUnbounded, density_bound(solver), "frame " + std::to_string(frame));
+    const std::size_t at_limit = particles_at_speed_limit(solver);
+    EXPECT_GE(solver.last_frame_stats().repairs.speed_limited, at_limit) << "frame " << frame;
+    seen_at_limit += at_limit;
     // The step never collapses: the stability floor bounds the substeps per frame.
     EXPECT_LE(solver.last_frame_stats().substeps,
               static_cast<int>(1.0 / 60.0 / (0.4 * l / (2 * solver.parameters().speed_of_sound))) + 2);
   }
-  // Violent: the clump's pressure throws particles beyond the speed limit, which cuts them, and
-  // says so; none becomes NaN.
+  // Violent: the clump's pressure throws particles beyond the speed limit, which cuts them (they
+  // are seen at it), and says so; none becomes NaN.
+  EXPECT_GT(seen_at_limit, 0u) << "no particle was ever seen at the speed limit";
   EXPECT_GT(solver.totals().repairs.speed_limited, 0u);
   EXPECT_EQ(solver.totals().repairs.non_finite, 0u);
   // The clump has blown apart.
@@ -161,7 +193,7 @@ TEST(HardCases, OneParticleFallsAndRestsOnTheFloor) {
   Solver solver(scene);
   for (int frame = 0; frame < 90; ++frame) {
     solver.advance_frame();
-    expect_sane(solver, scene.domain, 9.81 * solver.time() + 1e-3, 2.0, "frame " + std::to_string(frame));
+    expect_sane(solver, 9.81 * solver.time() + 1e-3, 2.0, "frame " + std::to_string(frame));
     expect_no_repairs(solver, "frame " + std::to_string(frame));
   }
   EXPECT_FLOAT_EQ(solver.y()[0], 0.0f);  // free fall of 0.9 m takes 0.43 s; it has landed
@@ -175,7 +207,7 @@ TEST(HardCases, ColumnTenTimesTallerThanWide) {
   const double limit = solver.parameters().speed_limit;
   for (int frame = 0; frame < 10; ++frame) {
     solver.advance_frame();
-    expect_sane(solver, scene.domain, limit, 3.0, "frame " + std::to_string(frame));
+    expect_sane(solver, limit, 3.0, "frame " + std::to_string(frame));
     expect_no_repairs(solver, "frame " + std::to_string(frame));
   }
   // It collapses: the top has come down.
@@ -199,6 +231,61 @@ TEST(HardCases, ColumnWithoutPressureBreaksTheDensityBound) {
     worst = std::max(worst, solver.last_frame_stats().max_density_ratio);
   }
   EXPECT_GT(worst, 3.0);
+}
+
+// The speed limit's counter counts the cuts, step by step: after each WCSPH step, the particles
+// the state shows at the limit (off the walls) were cut in that step, and the cuts counted are
+// those plus at most the particles the box moved onto a wall (which rescales their speed).
+TEST(HardCases, TheSpeedLimitCountsExactlyTheSpeedsItCuts) {
+  auto scene = box_scene(kUnitBox, 0.05f);
+  for (int i = 0; i < 50; ++i) scene.particles.push_back({{0.5f, 0.5f, 0.5f}, {}});
+  for (int i = 0; i < 20; ++i) scene.particles.push_back({{0.5f, 0.52f, 0.5f}, {}});
+  Solver solver(scene);
+  std::uint64_t before = solver.totals().repairs.speed_limited;
+  std::size_t seen = 0;
+  for (int step = 0; step < 400; ++step) {
+    solver.advance_substep(1.0 / 60.0);
+    const std::uint64_t cut = solver.totals().repairs.speed_limited - before;
+    before = solver.totals().repairs.speed_limited;
+    const std::size_t at_limit = particles_at_speed_limit(solver);
+    std::size_t on_walls = 0;
+    for (std::size_t i = 0; i < solver.size(); ++i) on_walls += on_a_wall(solver, i) ? 1 : 0;
+    ASSERT_GE(cut, at_limit) << "step " << step << ": speeds at the limit that were not counted";
+    ASSERT_LE(cut, at_limit + on_walls) << "step " << step << ": cuts counted that the state does not show";
+    seen += at_limit;
+  }
+  EXPECT_GT(seen, 0u) << "the case must cut speeds";
+}
+
+// The bouncing box, which keeps every particle of both solvers inside the domain (so no solver
+// test can see a particle outside it): what it does to one particle.
+TEST(BouncingBox, PutsAParticleBeyondAWallBackOnItAndReflectsItsNormalVelocity) {
+  const Box3f box{{0, 0, 0}, {1, 2, 3}};
+  float x[3] = {-0.1f, 2.5f, 1.0f};
+  float v[3] = {-2.0f, 4.0f, 1.0f};
+  EXPECT_TRUE(bounce_into_box(x, v, box, 0.5f, 0.8f));
+  EXPECT_EQ(x[0], 0.0f);
+  EXPECT_EQ(x[1], 2.0f);
+  EXPECT_EQ(x[2], 1.0f);
+  EXPECT_FLOAT_EQ(v[0], 1.0f);    // -restitution * v, into the box
+  EXPECT_FLOAT_EQ(v[1], -2.0f);
+  EXPECT_FLOAT_EQ(v[2], 0.8f);    // tangential, times (1 - friction)
+  // Inside, it does nothing.
+  float y[3] = {0.5f, 1.0f, 1.5f};
+  float w[3] = {3.0f, -3.0f, 3.0f};
+  EXPECT_FALSE(bounce_into_box(y, w, box, 0.5f, 0.8f));
+  EXPECT_EQ(y[0], 0.5f);
+  EXPECT_EQ(w[1], -3.0f);
+  // On a wall already moving inwards, the velocity is kept; NaN lands on the lower wall, stopped.
+  float z[3] = {1.0f, std::nanf(""), 3.5f};
+  float u[3] = {-1.0f, std::nanf(""), 1.0f};
+  EXPECT_TRUE(bounce_into_box(z, u, box, 0.5f, 1.0f));
+  EXPECT_EQ(z[0], 1.0f);
+  EXPECT_EQ(u[0], -1.0f);
+  EXPECT_EQ(z[1], 0.0f);
+  EXPECT_EQ(u[1], 0.0f);
+  EXPECT_EQ(z[2], 3.0f);
+  EXPECT_FLOAT_EQ(u[2], -0.5f);
 }
 
 }  // namespace
