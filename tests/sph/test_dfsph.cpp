@@ -42,16 +42,22 @@ TEST(Dfsph, MomentumConservedWithoutGravityAndWalls) {
   const double norm = std::sqrt(p0[0] * p0[0] + p0[1] * p0[1] + p0[2] * p0[2]);
   ASSERT_GT(norm, 0.0);
   double max_pressure = 0;
+  // How close any particle came to a wall (the box at +-1 m), over every step: the bouncing box
+  // has no count here (its contacts are the wall model, Solver::substep), so the state says it.
+  double nearest_wall = 1.0;
   for (int step = 0; step < 1000; ++step) {
     solver.advance_substep(1e-4);
     for (const float p : solver.pressures()) max_pressure = std::max<double>(max_pressure, p);
+    for (std::size_t i = 0; i < solver.size(); ++i)
+      for (const float c : {solver.x()[i], solver.y()[i], solver.z()[i]})
+        nearest_wall = std::min(nearest_wall, 1.0 - std::abs(static_cast<double>(c)));
   }
   const auto p1 = testing::total_momentum(solver);
   const double drift = std::sqrt((p1[0] - p0[0]) * (p1[0] - p0[0]) + (p1[1] - p0[1]) * (p1[1] - p0[1]) +
                                  (p1[2] - p0[2]) * (p1[2] - p0[2]));
   EXPECT_LE(drift / norm, 1e-6) << "p0 (" << p0[0] << ", " << p0[1] << ", " << p0[2] << ") p1 (" << p1[0]
                                 << ", " << p1[1] << ", " << p1[2] << ")";
-  EXPECT_EQ(solver.totals().repairs.positions_clamped, 0u) << "no wall was reached";
+  EXPECT_GT(nearest_wall, solver.parameters().support_radius) << "the fluid came within a support radius of a wall";
   EXPECT_GT(max_pressure, 100.0) << "the solves pushed";
   EXPECT_GE(solver.totals().divergence_iterations, 1000u);
 }
@@ -85,8 +91,11 @@ TEST(Dfsph, BitIdenticalForOneAndTwoThreads) {
 }
 
 // The solves' contracts on a collapsing column: every solve reaches its target within the
-// iteration limit, pressures are never negative, the walls hold the fluid (no particle needs the
-// bouncing box), and the density stays within the target's order.
+// iteration limit, the pressure grows with depth (the solve projects it onto p >= 0, so "never
+// negative" would test nothing; a column that held its weight by anything but its pressure, or
+// a solve that pushed the wrong particles, would fail), the walls hold the fluid (no particle
+// needs the bouncing box, which counts behind wall particles), and the density stays within the
+// target's order.
 TEST(Dfsph, SolvesMeetTheirTargetsAndTheWallsHold) {
   auto scene = small_dam_break();
   Solver solver(scene, 0);
@@ -98,7 +107,27 @@ TEST(Dfsph, SolvesMeetTheirTargetsAndTheWallsHold) {
     EXPECT_LE(s.density_error, 1e-4) << "frame " << frame;
     EXPECT_GE(s.density_iterations, 2 * s.substeps) << "at least two iterations per solve";
     worst_compression = std::max(worst_compression, s.mean_compression);
-    for (const float p : solver.pressures()) ASSERT_GE(p, 0.0f);
+    // The bottom layer (y below 2 spacings) against the rest: the fluid's weight rests on it, so
+    // its mean pressure is above the mean of the fluid above it (hydrostatic pressure, linear in
+    // depth, would give it about twice that; the collapsing column measures 1.4-4.3 x).
+    double bottom = 0, above = 0;
+    std::size_t n_bottom = 0, n_above = 0;
+    for (std::size_t i = 0; i < solver.size(); ++i) {
+      const double p = solver.pressures()[i];
+      if (solver.y()[i] < 2 * scene.particle_spacing) {
+        bottom += p;
+        ++n_bottom;
+      } else {
+        above += p;
+        ++n_above;
+      }
+    }
+    ASSERT_GT(n_bottom, 0u);
+    ASSERT_GT(n_above, 0u);
+    EXPECT_GT(bottom / static_cast<double>(n_bottom), above / static_cast<double>(n_above))
+        << "frame " << frame << ": the bottom layer carries no more pressure than the fluid above it";
+    std::printf("frame %d: mean pressure bottom %.1f, above %.1f\n", frame, bottom / static_cast<double>(n_bottom),
+                  above / static_cast<double>(n_above));
   }
   EXPECT_EQ(solver.totals().repairs.positions_clamped, 0u);
   EXPECT_LT(worst_compression, 1e-3);
