@@ -65,11 +65,42 @@ TEST(SolverStats, RepairsAreCountedAndMarkedOnTheFrame) {
   ASSERT_NE(repairs, nullptr);
   EXPECT_EQ(repairs->speed_limited(), stats.repairs.speed_limited);
   EXPECT_EQ(repairs->non_finite(), 0u);
-  // A frame without events carries no repairs field.
+  // A frame without events carries no repairs field. (Each count, not eventful(), which the
+  // wire's marking is built from: a definition that lost a term would hide it from both.)
   sources::LiveSource calm(small_dfsph_column(), {});
   const auto calm_frame = calm.next_frame({1, false});
-  ASSERT_FALSE(calm.solver().last_frame_stats().eventful());
+  const auto& calm_stats = calm.solver().last_frame_stats();
+  ASSERT_EQ(calm_stats.repairs.speed_limited, 0u);
+  ASSERT_EQ(calm_stats.repairs.non_finite, 0u);
+  ASSERT_EQ(calm_stats.repairs.positions_clamped, 0u);
+  ASSERT_EQ(calm_stats.unconverged_solves, 0);
   EXPECT_EQ(message_root(calm_frame.plain->bytes())->payload_as_Frame()->repairs(), nullptr);
+}
+
+// eventful() (what --strict stops at) against its contract, "a repair or an unconverged solve",
+// one event at a time: each alone makes a frame eventful, none leaves it calm.
+TEST(SolverStats, EachRepairAndAnUnconvergedSolveAloneMakeAFrameEventful) {
+  using Stats = sph::Solver::FrameStats;
+  EXPECT_FALSE(Stats{}.eventful());
+  Stats limited;
+  limited.repairs.speed_limited = 1;
+  EXPECT_TRUE(limited.eventful());
+  Stats lost;
+  lost.repairs.non_finite = 1;
+  EXPECT_TRUE(lost.eventful());
+  Stats clamped;
+  clamped.repairs.positions_clamped = 1;
+  EXPECT_TRUE(clamped.eventful());
+  Stats unconverged;
+  unconverged.unconverged_solves = 1;
+  EXPECT_TRUE(unconverged.eventful());
+  // Work that is not an event: steps, iterations, errors, compression.
+  Stats busy;
+  busy.substeps = 9;
+  busy.density_iterations = busy.divergence_iterations = busy.viscosity_iterations = 50;
+  busy.density_error = busy.divergence_error = busy.mean_compression = 0.5;
+  busy.max_speed = 99;
+  EXPECT_FALSE(busy.eventful());
 }
 
 TEST(SolverStats, StrictStopsAtTheFirstEventAndNamesIt) {
