@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,8 +39,18 @@ struct Row {
   std::uint64_t steps = 0;
   double density_iterations = 0, divergence_iterations = 0, viscosity_iterations = 0;
   double density_error = 0, max_density_error = 0;
-  std::uint64_t unconverged = 0, clamped = 0;
-  double front_error = -1, ritter_excess = 0;
+  std::uint64_t unconverged = 0;
+  sph::Repairs repairs;
+  /// Front errors against the primary reference (Martin & Moyce a = 2.25 in): the leading edge
+  /// (tests/data/reference/README.md), and beside it the farthest particle and the 98th percentile.
+  double front_error = -1, front_error_farthest = -1, front_error_p98 = -1, ritter_excess = 0;
+  /// The leading edge against every reference series.
+  struct SeriesError {
+    std::string name;
+    double error = -1;
+    int points = 0;
+  };
+  std::vector<SeriesError> series;
   /// The speed of sound the WCSPH run used (derived when the scene gives 0).
   double speed_of_sound_used = 0;
   int front_points = 0;
@@ -48,7 +59,7 @@ struct Row {
 const char* name_of(SolverKind k) { return k == SolverKind::Dfsph ? "dfsph" : "wcsph"; }
 
 Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
-        const std::vector<sph::FrontPoint>& reference) {
+        const std::vector<sph::ReferenceSeries>& references, const std::string& front_csv) {
   auto scene = base;
   scene.solver = c.solver;
   if (c.solver == SolverKind::Dfsph) {
@@ -60,7 +71,8 @@ Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
   sph::Solver solver(scene, c.threads);
   const auto width = sph::dam_break_width(scene);
   const double g = std::abs(scene.physics.gravity.y);
-  std::vector<sph::FrontPoint> front{{0.0, 1.0}};
+  std::vector<sph::FrontPoint> front{{0.0, 1.0}}, farthest{{0.0, 1.0}}, p98{{0.0, 1.0}};
+  const double tank_width = scene.domain.max.z - scene.domain.min.z;
   Row row;
   row.c = c;
   row.particles = solver.size();
@@ -77,27 +89,59 @@ Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
     row.max_density_error = std::max(row.max_density_error, s.mean_compression);
     ++frames;
     if (width) {
-      const float x_max = *std::max_element(solver.x().begin(), solver.x().end());
-      front.push_back({solver.time() * std::sqrt(2 * g / *width),
-                       (x_max - scene.domain.min.x + 0.5 * scene.particle_spacing) / *width});
+      const auto m = sph::measure_front(solver.x(), scene.domain.min.x, scene.particle_spacing, tank_width);
+      const double T = solver.time() * std::sqrt(2 * g / *width), x0 = scene.domain.min.x;
+      const double half = 0.5 * scene.particle_spacing;
+      front.push_back({T, (m.leading_edge - x0) / *width});
+      farthest.push_back({T, (m.farthest + half - x0) / *width});
+      p98.push_back({T, (m.p98 + half - x0) / *width});
     }
   }
   row.seconds = solver.time();
   row.wall = wall;
+  if (!front_csv.empty() && width) {
+    std::ofstream csv(front_csv);
+    csv << "T,Z_leading_edge,Z_farthest,Z_p98\n";
+    for (std::size_t k = 0; k < front.size(); ++k)
+      csv << front[k].T << ',' << front[k].Z << ',' << farthest[k].Z << ',' << p98[k].Z << '\n';
+    if (!csv) std::fprintf(stderr, "fluidcast-bench-scene: --front-csv: cannot write '%s'\n", front_csv.c_str());
+  }
   const auto& t = solver.totals();
   row.steps = t.substeps;
   row.density_iterations = t.substeps ? double(t.density_iterations) / double(t.substeps) : 0;
   row.divergence_iterations = t.substeps ? double(t.divergence_iterations) / double(t.substeps) : 0;
   row.viscosity_iterations = t.substeps ? double(t.viscosity_iterations) / double(t.substeps) : 0;
   row.unconverged = t.unconverged_solves;
-  row.clamped = t.repairs.positions_clamped;
+  row.repairs = t.repairs;
   row.density_error = frames ? compression_sum / frames : 0;
-  if (width && !reference.empty()) {
-    row.front_error = sph::front_error(front, reference, sph::kGateReleaseShift, 0.8, 3.0, &row.front_points);
+  if (width && !references.empty() && !references[0].points.empty()) {
+    const auto& reference = references[0].points;
+    const double t_last = sph::last_comparable_time(reference, scene, *width);
+    row.front_error = sph::front_error(front, reference, sph::kGateReleaseShift, 0.8, t_last, &row.front_points);
+    int n = 0;
+    row.front_error_farthest = sph::front_error(farthest, reference, sph::kGateReleaseShift, 0.8, t_last, &n);
+    row.front_error_p98 = sph::front_error(p98, reference, sph::kGateReleaseShift, 0.8, t_last, &n);
     row.ritter_excess = sph::ritter_excess(front);
-    if (row.front_points == 0) row.front_error = -1;
+    if (row.front_points == 0) row.front_error = row.front_error_farthest = row.front_error_p98 = -1;
+    for (const auto& r : references) {
+      Row::SeriesError e{r.name, -1, 0};
+      if (!r.points.empty()) {
+        e.error = sph::front_error(front, r.points, sph::kGateReleaseShift, 0.8,
+                                   sph::last_comparable_time(r.points, scene, *width), &e.points);
+        if (e.points == 0) e.error = -1;
+      }
+      row.series.push_back(e);
+    }
   }
   return row;
+}
+
+nlohmann::json optional(double value) { return value >= 0 ? nlohmann::json(value) : nlohmann::json(); }
+
+nlohmann::json series_json(const Row& r) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& e : r.series) out.push_back({{"series", e.name}, {"error", optional(e.error)}, {"points", e.points}});
+  return out;
 }
 
 }  // namespace
@@ -105,7 +149,9 @@ Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
 int main(int argc, char** argv) {
   CLI::App app{"fluidcast-bench-scene: runs a scene for a simulated time with each solver and thread "
                "count; prints wall s per simulated s, substeps, mean solver iterations, the mean "
-               "density error and (dam breaks) the front error against Martin & Moyce 1952."};
+               "density error, what the guards repaired and (dam breaks) the leading edge's error against "
+               "Martin & Moyce 1952 (the farthest particle's and the 98th percentile's beside it) and "
+               "every reference series (tests/data/reference/README.md)."};
   std::string scene_name = "dam_break";
   std::vector<std::string> solvers{"dfsph", "wcsph"};
   std::vector<int> thread_counts{1, 2};
@@ -114,6 +160,8 @@ int main(int argc, char** argv) {
   std::vector<float> density_errors, cfls, sound_speeds;
   bool json_output = false;
   std::string reference_path;
+  int validation_per_width = 0;
+  std::string front_csv;
   app.add_option("--scene", scene_name, "Built-in scene name or scene file")->capture_default_str();
   app.add_option("--solver", solvers, "Solvers to run: dfsph, wcsph")->delimiter(',')->capture_default_str();
   app.add_option("--threads", thread_counts, "Thread counts")->delimiter(',')->capture_default_str();
@@ -126,7 +174,15 @@ int main(int argc, char** argv) {
       ->delimiter(',')->check(CLI::Range(1e-3, 2.0));
   app.add_option("--speed-of-sound", sound_speeds, "WCSPH speeds of sound to sweep (m/s; default: the scene's)")
       ->delimiter(',')->check(CLI::PositiveNumber);
-  app.add_option("--reference", reference_path, "Martin & Moyce CSV (default: shared/reference)");
+  app.add_option("--reference", reference_path,
+                 "Martin & Moyce CSV in place of tests/data/reference/dam_break_martin_moyce_1952.csv");
+  app.add_option("--validation-tank", validation_per_width,
+                 "Run the dam break in the 3 m validation tank at N particles per column width, 10 layers "
+                 "deep (every reference point comparable; its physics and solver those of --scene)")
+      ->check(CLI::Range(2, 200));
+  app.add_option("--front-csv", front_csv,
+                 "Write the front's samples (T, Z of the leading edge, farthest particle, 98th percentile) "
+                 "of the last run to this CSV");
   app.add_flag("--json", json_output, "Print machine-readable figures instead of the table");
   CLI11_PARSE(app, argc, argv);
 
@@ -137,9 +193,26 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fluidcast-bench-scene: %s\n", e.what());
     return 2;
   }
+  if (validation_per_width > 0) {
+    if (!sph::dam_break_width(scene)) {
+      std::fprintf(stderr, "fluidcast-bench-scene: --validation-tank: scene '%s' is not a dam break (one block "
+                   "at the domain's low corner, twice as high as wide)\n", scene.name.c_str());
+      return 2;
+    }
+    scene = sph::validation_tank(scene, validation_per_width);
+  }
   if (spacing > 0) scene.particle_spacing = spacing;
-  if (reference_path.empty()) reference_path = sph::find_martin_moyce_reference(FLUIDCAST_SOURCE_DIR);
-  const auto reference = sph::read_front_reference(reference_path);
+  auto references = sph::read_dam_break_references(FLUIDCAST_SOURCE_DIR);
+  if (!reference_path.empty()) {
+    references.at(0).file = reference_path;
+    references.at(0).points = sph::read_front_reference(reference_path);
+    if (references[0].points.empty()) {
+      std::fprintf(stderr, "fluidcast-bench-scene: --reference: cannot read front points from '%s'\n",
+                   reference_path.c_str());
+      return 2;
+    }
+  }
+  const bool no_reference = references.empty() || references[0].points.empty();
 
   std::vector<Case> cases;
   for (const auto& name : solvers) {
@@ -165,14 +238,14 @@ int main(int argc, char** argv) {
 
   if (!json_output) {
     std::printf("scene %s, %.3g simulated s%s\n", scene.name.c_str(), seconds,
-                reference.empty() ? " (no Martin & Moyce reference found: no front error)" : "");
-    std::printf("%-6s %3s %7s %-14s %9s %7s %7s %7s %7s %10s %10s %6s %7s %8s\n", "solver", "thr", "N",
-                "setting", "wall/sim", "steps", "it dens", "it div", "it visc", "rho err %", "max err %",
-                "unconv", "clamped", "front");
+                no_reference ? " (no Martin & Moyce reference found: no front error)" : "");
+    std::printf("%-6s %3s %7s %-14s %9s %7s %7s %7s %7s %10s %10s %6s %7s %6s %6s %8s %8s %8s\n", "solver", "thr",
+                "N", "setting", "wall/sim", "steps", "it dens", "it div", "it visc", "rho err %", "max err %",
+                "unconv", "clamped", "cut", "NaN", "front", "farthest", "p98");
   }
   nlohmann::json out = nlohmann::json::array();
   for (const Case& c : cases) {
-    const Row r = run(scene, c, seconds, reference);
+    const Row r = run(scene, c, seconds, references, front_csv);
     const double per_second = r.seconds > 0 ? r.wall / r.seconds : 0;
     char setting[64];
     if (c.solver == SolverKind::Dfsph)
@@ -196,18 +269,35 @@ int main(int argc, char** argv) {
                      {"mean_viscosity_iterations", r.viscosity_iterations},
                      {"mean_density_error_percent", 100 * r.density_error},
                      {"max_frame_density_error_percent", 100 * r.max_density_error},
-                     {"unconverged_solves", r.unconverged}, {"positions_clamped", r.clamped},
-                     {"front_error", r.front_error >= 0 ? nlohmann::json(r.front_error) : nlohmann::json()},
-                     {"front_points", r.front_points}, {"ritter_excess", r.ritter_excess}});
+                     {"mean_step_seconds", r.steps ? r.seconds / double(r.steps) : 0.0},
+                     {"unconverged_solves", r.unconverged}, {"positions_clamped", r.repairs.positions_clamped},
+                     {"speeds_limited", r.repairs.speed_limited}, {"non_finite_repaired", r.repairs.non_finite},
+                     {"repairs", r.repairs.positions_clamped + r.repairs.speed_limited + r.repairs.non_finite},
+                     {"front_error", optional(r.front_error)},
+                     {"front_error_farthest", optional(r.front_error_farthest)},
+                     {"front_error_p98", optional(r.front_error_p98)},
+                     {"front_points", r.front_points}, {"ritter_excess", r.ritter_excess},
+                     {"front_errors", series_json(r)}});
     } else {
-      char front[16] = "-";
-      if (r.front_error >= 0) std::snprintf(front, sizeof front, "%.1f%%", 100 * r.front_error);
-      std::printf("%-6s %3d %7zu %-14s %9.3f %7llu %7.2f %7.2f %7.2f %10.4f %10.4f %6llu %7llu %8s\n",
+      const auto percent = [](double e) {
+        char text[16] = "-";
+        if (e >= 0) std::snprintf(text, sizeof text, "%.1f%%", 100 * e);
+        return std::string(text);
+      };
+      std::printf("%-6s %3d %7zu %-14s %9.3f %7llu %7.2f %7.2f %7.2f %10.4f %10.4f %6llu %7llu %6llu %6llu %8s %8s %8s\n",
                   name_of(c.solver), c.threads, r.particles, setting, per_second,
                   static_cast<unsigned long long>(r.steps), r.density_iterations, r.divergence_iterations,
                   r.viscosity_iterations,
                   100 * r.density_error, 100 * r.max_density_error,
-                  static_cast<unsigned long long>(r.unconverged), static_cast<unsigned long long>(r.clamped), front);
+                  static_cast<unsigned long long>(r.unconverged),
+                  static_cast<unsigned long long>(r.repairs.positions_clamped),
+                  static_cast<unsigned long long>(r.repairs.speed_limited),
+                  static_cast<unsigned long long>(r.repairs.non_finite), percent(r.front_error).c_str(),
+                  percent(r.front_error_farthest).c_str(), percent(r.front_error_p98).c_str());
+      if (r.series.size() > 1 && r.front_points > 0)
+        for (const auto& e : r.series)
+          std::printf("         leading edge against %-36s %s over %d points\n", e.name.c_str(),
+                      percent(e.error).c_str(), e.points);
       std::fflush(stdout);
     }
   }

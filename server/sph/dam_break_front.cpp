@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 namespace fluidcast::sph {
 
@@ -23,14 +24,78 @@ std::vector<FrontPoint> read_front_reference(const std::string& path) {
   return points;
 }
 
+std::string reference_dir(const std::string& source_dir) { return source_dir + "/tests/data/reference"; }
+
 std::string find_martin_moyce_reference(const std::string& source_dir) {
-  const std::string name = "dam_break_martin_moyce_1952.csv";
-  for (const std::string& dir : {source_dir + "/../shared/reference", source_dir + "/shared/reference",
-                                 std::string("/work/shared/reference")}) {
-    const std::string path = dir + "/" + name;
-    if (std::filesystem::exists(path)) return path;
+  return reference_dir(source_dir) + "/dam_break_martin_moyce_1952.csv";
+}
+
+std::vector<ReferenceSeries> read_dam_break_references(const std::string& source_dir) {
+  std::vector<ReferenceSeries> series{
+      {"Martin & Moyce 1952, a = 2.25 in", "dam_break_martin_moyce_1952.csv", {}},
+      {"Martin & Moyce 1952, a = 1.125 in", "dam_break_martin_moyce_1952_small.csv", {}},
+      {"Koshizuka & Oka 1996", "dam_break_koshizuka_oka_1996.csv", {}},
+  };
+  for (auto& s : series) s.points = read_front_reference(reference_dir(source_dir) + "/" + s.file);
+  return series;
+}
+
+FrontMeasures measure_front(std::span<const float> x, double x_wall, double spacing, double width) {
+  FrontMeasures m{x_wall, x_wall, x_wall};
+  if (x.empty() || !(spacing > 0) || !(width > 0)) return m;
+  std::vector<float> sorted(x.begin(), x.end());
+  m.farthest = *std::max_element(sorted.begin(), sorted.end());
+  const std::size_t k = static_cast<std::size_t>(std::floor(0.98 * static_cast<double>(sorted.size() - 1)));
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
+  m.p98 = sorted[k];
+  // Cells of dx / 16 from the wall to past the farthest particle; each holds the mean height over
+  // its length, from the overlap of every particle's slab [x - dx/2, x + dx/2] with it.
+  const double cell = spacing / 16.0;
+  const double end = std::max(m.farthest, x_wall) + spacing;
+  const std::size_t cells = static_cast<std::size_t>(std::ceil((end - x_wall) / cell)) + 1;
+  std::vector<double> height(cells, 0.0);
+  const double per_length = spacing * spacing / width;  // height per unit overlap length / cell
+  for (const float xi : x) {
+    const double lo = std::max(static_cast<double>(xi) - 0.5 * spacing, x_wall);
+    const double hi = static_cast<double>(xi) + 0.5 * spacing;
+    if (!(hi > lo)) continue;
+    auto c = static_cast<std::size_t>((lo - x_wall) / cell);
+    for (; c < cells; ++c) {
+      const double a = x_wall + static_cast<double>(c) * cell, b = a + cell;
+      if (a >= hi) break;
+      const double overlap = std::min(b, hi) - std::max(a, lo);
+      if (overlap > 0) height[c] += overlap * per_length / cell;
+    }
   }
-  return {};
+  // A relative margin keeps a full single layer (height exactly dx) on the fluid's side of it.
+  const double threshold = spacing * (1.0 - 1e-4);
+  std::size_t c = 0;
+  while (c < cells && height[c] >= threshold) ++c;
+  m.leading_edge = x_wall + static_cast<double>(c) * cell;
+  return m;
+}
+
+scene::Scene validation_tank(const scene::Scene& dam_break, int particles_per_width, double length,
+                             int depth_layers) {
+  scene::Scene s = dam_break;
+  const auto a = dam_break_width(dam_break);
+  if (!a) return s;
+  const float dx = static_cast<float>(*a / particles_per_width);
+  const float depth = dx * static_cast<float>(depth_layers);
+  s.particle_spacing = dx;
+  s.domain.max.x = s.domain.min.x + static_cast<float>(length);
+  s.domain.max.z = s.domain.min.z + depth;
+  s.blocks.at(0).box.max.z = s.blocks[0].box.min.z + depth;
+  s.name = dam_break.name + "_validation_a" + std::to_string(particles_per_width);
+  return s;
+}
+
+double last_comparable_time(const std::vector<FrontPoint>& reference, const scene::Scene& scene, double width) {
+  const double wall_z = (scene.domain.max.x - scene.domain.min.x) / width;
+  double t_last = 0;
+  for (const auto& r : reference)
+    if (r.Z < wall_z) t_last = std::max(t_last, r.T);
+  return t_last;
 }
 
 std::optional<double> dam_break_width(const scene::Scene& scene) {
