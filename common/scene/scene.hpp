@@ -57,6 +57,16 @@ enum class BoundaryModel {
 };
 
 /// The fluid's material and the body force.
+/// DFSPH's artificial viscosity alpha when a scene sets none: 0.01, the value DualSPHysics
+/// recommends for near-irrotational free-surface flows (its case definitions: "a value of 0.01 is
+/// recommended for near irrotational flows"). An incompressible solver needs little: it has no
+/// acoustic waves to damp.
+inline constexpr float kDfsphArtificialViscosity = 0.01f;
+/// WCSPH's when a scene sets none: 0.08, the low end of the range Becker & Teschner 2007 give for
+/// their weakly compressible free-surface SPH ("a viscous constant between 0.08 and 0.5"), the
+/// model this project's WCSPH follows (Tait equation, c = 10 v_max).
+inline constexpr float kWcsphArtificialViscosity = 0.08f;
+
 struct Physics {
   float rest_density = 1000.0f;         ///< kg/m^3
   Vec3f gravity{0.0f, -9.81f, 0.0f};    ///< m/s^2
@@ -67,12 +77,16 @@ struct Physics {
   float speed_of_sound = 0.0f;
   /// Ideal-gas stiffness K in m^2/s^2; 0 uses c^2.
   float stiffness = 0.0f;
-  /// Monaghan's artificial viscosity alpha (dimensionless); 0 switches the term off.
-  float viscosity = 0.02f;
+  /// Monaghan's artificial viscosity alpha (dimensionless), both solvers' one numerical
+  /// dissipation: alpha c h on approaching pairs, c the speed of sound above. Unset (negative),
+  /// each solver takes its own published value, the same in every scene
+  /// (kDfsphArtificialViscosity, kWcsphArtificialViscosity); no shipped scene sets it. 0 switches
+  /// the term off.
+  float viscosity = -1.0f;
   /// XSPH velocity smoothing epsilon (Monaghan 1989); 0 switches it off.
   float xsph = 0.0f;
-  /// Kinematic viscosity nu, m^2/s, of the DFSPH solver's explicit viscosity (the WCSPH solver
-  /// uses the artificial `viscosity` alpha instead); 0 switches it off.
+  /// The fluid's own kinematic viscosity nu, m^2/s (water at 20 C: 1.0e-6), in Morris et al.
+  /// 1997's form in both solvers (DFSPH may solve it implicitly); 0 switches it off.
   float kinematic_viscosity = 0.0f;
   /// DFSPH: integrate that viscosity implicitly (Weiler et al. 2018: a linear solve per step, no
   /// step limit from it) instead of explicitly (dt <= 0.125 h^2 / nu).

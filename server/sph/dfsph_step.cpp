@@ -409,6 +409,13 @@ double DfsphStep::time_step(const ParticleSet& particles, double remaining) cons
     const double h = parameters_.smoothing_length;
     dt = std::min(dt, 0.125 * h * h / (viscosity_correction_ * parameters_.kinematic_viscosity));
   }
+  // The same limit for the artificial viscosity's equivalent nu = alpha c h / 10.
+  const double artificial_nu =
+      0.1 * parameters_.viscosity_alpha * parameters_.speed_of_sound * parameters_.smoothing_length;
+  if (artificial_nu > 0.0) {
+    const double h = parameters_.smoothing_length;
+    dt = std::min(dt, 0.125 * h * h / artificial_nu);
+  }
   dt = std::max(dt, static_cast<double>(parameters_.dfsph_min_time_step));
   // A step limit stored as a float (the frame interval) falls a rounding short of the double
   // remainder: within that, it is the whole remainder, not two halves.
@@ -472,7 +479,11 @@ void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
   const float beta = boundary_ != nullptr ? parameters_.adhesion : 0.0f;
   const Index n = static_cast<Index>(particles.size());
   if (gamma > 0.0f) compute_surface_normals(particles);
-  if (nu > 0.0f || xsph > 0.0f || gamma > 0.0f || beta > 0.0f) {
+  // Monaghan's artificial viscosity, alpha c h on approaching pairs (c the scene's reference speed
+  // of sound, 10 x the expected speed, as WCSPH's): the one numerical dissipation of both solvers,
+  // equivalent to a kinematic viscosity alpha c h / 10 that vanishes as h does.
+  const float artificial = parameters_.viscosity_alpha * parameters_.speed_of_sound * parameters_.smoothing_length;
+  if (nu > 0.0f || artificial > 0.0f || xsph > 0.0f || gamma > 0.0f || beta > 0.0f) {
     const float h = kernels_.support_radius();
     const float eta2 = 0.01f * h * h;
     const float mass = parameters_.particle_mass;
@@ -501,7 +512,9 @@ void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
         // 2 / (rho_i + rho_j) instead of 1 / rho_j: the pair terms stay antisymmetric, so
         // viscosity and XSPH conserve momentum.
         const float inv_rho = 2.0f / (density_[i] + density_[j]);
-        const float s = viscosity * inv_rho * (dvx * dx + dvy * dy + dvz * dz) / (r2 + eta2);
+        const float v_dot_x = dvx * dx + dvy * dy + dvz * dz;
+        const float s =
+            (viscosity * v_dot_x + artificial * std::min(v_dot_x, 0.0f)) * inv_rho / (r2 + eta2);
         ax += s * grad_x_[p];
         ay += s * grad_y_[p];
         az += s * grad_z_[p];

@@ -101,7 +101,9 @@ FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
     p.stiffness = p.rest_density * c2 / p.tait_exponent;
   else
     p.stiffness = scene.physics.stiffness > 0 ? scene.physics.stiffness : c2;
-  p.viscosity_alpha = scene.physics.viscosity;
+  p.viscosity_alpha = scene.physics.viscosity >= 0.0f ? scene.physics.viscosity
+                      : scene.solver == scene::SolverKind::Dfsph ? scene::kDfsphArtificialViscosity
+                                                                  : scene::kWcsphArtificialViscosity;
   p.xsph_epsilon = scene.physics.xsph;
   p.cfl_number = scene.time_stepping.cfl_number;
   p.force_factor = scene.time_stepping.force_factor;

@@ -240,7 +240,7 @@ namespace {
 /// Everything the fluid-fluid force loop reads, gathered once per call.
 struct ForceInputs {
   const float *px, *py, *pz, *vx, *vy, *vz, *rho, *pressure_term;
-  float h, h2, gradient_norm, mass, eta2, viscosity_coefficient, xsph_factor;
+  float h, h2, gradient_norm, mass, eta2, viscosity_coefficient, laminar_coefficient, xsph_factor;
 };
 
 struct ForceSums {
@@ -274,8 +274,11 @@ FLUIDCAST_SIMD_CLONES ForceSums fluid_forces(const ForceInputs& in, std::size_t 
       if constexpr (kViscous) {
         const float v_dot_x = dvx * dx + dvy * dy + dvz * dz;
         const float approaching = v_dot_x < 0.0f ? v_dot_x : 0.0f;
-        // Monaghan: Pi_ij = -alpha c h (v_ij . x_ij) / ((r^2 + eta^2) (rho_i + rho_j) / 2).
-        s -= in.viscosity_coefficient * 2.0f * approaching / ((r2 + in.eta2) * rho_sum);
+        // Monaghan: Pi_ij = -alpha c h (v_ij . x_ij) / ((r^2 + eta^2) (rho_i + rho_j) / 2), on
+        // approaching pairs; the fluid's own viscosity nu in Morris et al. 1997's form, which is
+        // the same pair term with 2 (d + 2) nu = 10 nu in place of alpha c h, on every pair.
+        s -= (in.viscosity_coefficient * approaching + in.laminar_coefficient * v_dot_x) * 2.0f /
+             ((r2 + in.eta2) * rho_sum);
       }
       const float f = in.mass * s * in.gradient_norm * q * q * inv_r;
       ax[l] -= f * dx;
@@ -312,12 +315,13 @@ void WcsphStep::compute_forces(ParticleSet& particles, const NeighbourGrid& grid
   const float smoothing = parameters_.smoothing_length;
   const float eta2 = 0.01f * smoothing * smoothing;
   const float viscosity_coefficient = parameters_.viscosity_alpha * parameters_.speed_of_sound * smoothing;
-  const bool viscous = viscosity_coefficient > 0.0f;
+  const float laminar_coefficient = 10.0f * parameters_.kinematic_viscosity;
+  const bool viscous = viscosity_coefficient > 0.0f || laminar_coefficient > 0.0f;
   const bool xsph = parameters_.xsph_epsilon > 0.0f;
   const ForceInputs in{particles.x.data(),  particles.y.data(),  particles.z.data(),
                        particles.vx.data(), particles.vy.data(), particles.vz.data(),
                        particles.density.data(), particles.pressure_term.data(),
-                       h, h2, gradient_norm, mass, eta2, viscosity_coefficient,
+                       h, h2, gradient_norm, mass, eta2, viscosity_coefficient, laminar_coefficient,
                        parameters_.xsph_epsilon * mass * kernels_.poly6_norm()};
   const auto sums_for = viscous ? (xsph ? &fluid_forces<true, true> : &fluid_forces<true, false>)
                                 : (xsph ? &fluid_forces<false, true> : &fluid_forces<false, false>);
@@ -413,8 +417,13 @@ double WcsphStep::time_step(const MotionExtremes& e, double remaining) const {
   const double floor = cfl * length / (c + parameters_.speed_limit);
   dt = std::max(dt, std::min<double>(floor, parameters_.max_time_step));
   if (!(dt > 0.0) || !std::isfinite(dt)) dt = std::min<double>(floor, parameters_.max_time_step);
-  // End exactly on the output time, without leaving a sliver of a step.
-  if (dt >= remaining) return remaining;
+  // The laminar viscosity's own limit, dt <= 0.125 h^2 / nu (Morris et al. 1997).
+  if (parameters_.kinematic_viscosity > 0.0f)
+    dt = std::min(dt, 0.125 * length * length / parameters_.kinematic_viscosity);
+  // End exactly on the output time, without leaving a sliver of a step. A step limit stored as a
+  // float (a fixed step, the frame interval) falls a rounding short of the double remainder:
+  // within that it is the whole remainder, not two halves.
+  if (dt >= remaining * (1.0 - 1e-6)) return remaining;
   if (2.0 * dt > remaining) return 0.5 * remaining;
   return dt;
 }

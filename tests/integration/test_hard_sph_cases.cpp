@@ -131,7 +131,9 @@ scene::Scene small_scene(const std::string& name, Box3f domain, Box3f block, sce
   s.domain = domain;
   s.blocks = {scene::FluidBlock{block, {}}};
   s.frame_rate = 30.0f;
-  s.physics.viscosity = 0.5f;
+  // The settings these cases were written for (the walls issue moves them to the shipped ones):
+  // WCSPH's artificial viscosity 0.5, none in DFSPH (which ignored alpha then).
+  s.physics.viscosity = solver == scene::SolverKind::Wcsph ? 0.5f : 0.0f;
   s.physics.kinematic_viscosity = 0.0f;
   s.dfsph.over_pressure_weight = 0.0f;
   s.dfsph.max_density_error = 0.01f;

@@ -158,8 +158,8 @@ TEST(Dfsph, AgreesWithWcsphOnTheHeightOfARestingLayer) {
   auto scene = box_scene({{0, 0, 0}, {0.2f, 0.2f, 0.06f}}, 0.01f);
   scene.blocks.push_back({{{0, 0, 0}, {0.2f, 0.08f, 0.06f}}, {}});
   scene.boundary.model = scene::BoundaryModel::BoundaryParticles;
-  scene.physics.viscosity = 0.05f;
-  scene.physics.kinematic_viscosity = 1e-3f;
+  // Water, with each solver's own artificial viscosity (scene::Physics::viscosity unset).
+  scene.physics.kinematic_viscosity = 1e-6f;
   const auto surface = [](const Solver& s) {
     // The mean height of the top 5 % of the particles.
     std::vector<float> y(s.y().begin(), s.y().end());
@@ -170,8 +170,8 @@ TEST(Dfsph, AgreesWithWcsphOnTheHeightOfARestingLayer) {
     return sum / static_cast<double>(top);
   };
   Solver wcsph(scene, 0), dfsph_solver(dfsph(scene), 0);
-  // Compared over 0.1-0.3 s. (Later the WCSPH layer at alpha 0.05 starts to splash: its surface
-  // is 0.083 m at 0.4 s and 0.129 m at 1 s, while the DFSPH one stays at 0.0745-0.0755 m.)
+  // Compared over 0.1-0.3 s. (With alpha 0.05, before each solver had its own, the WCSPH layer
+  // later started to splash: 0.083 m at 0.4 s, 0.129 m at 1 s; DFSPH stayed at 0.0745-0.0755 m.)
   double hw = 0, hd = 0;
   int compared = 0;
   for (int frame = 0; frame < 18; ++frame) {
