@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "mesh/triangle_mesh.hpp"
@@ -30,6 +31,19 @@ std::size_t draped(const Solver& solver, const Box3f& bunny) {
     count += solver.x()[i] > bunny.min.x && solver.x()[i] < bunny.max.x && solver.z()[i] > bunny.min.z &&
              solver.z()[i] < bunny.max.z && solver.y()[i] > 0.1f;
   return count;
+}
+
+/// The one repair these scenes are expected to need, and why: the pour's impact presses particles
+/// through the wall particles, which push only with the fluid's extrapolated pressure (zero in the
+/// thin splash), and the bouncing box puts them back; counted and printed, never hidden (the walls
+/// issue replaces that wall model and makes these zero). No speed is ever cut and nothing is NaN.
+void expect_only_wall_clamps(const Solver& solver, const std::string& what) {
+  const auto& r = solver.totals().repairs;
+  EXPECT_EQ(r.speed_limited, 0u) << what << ": speeds cut to the limit";
+  EXPECT_EQ(r.non_finite, 0u) << what << ": NaN repaired";
+  EXPECT_EQ(solver.totals().unconverged_solves, 0u) << what;
+  std::printf("%s: %llu positions put back by the bouncing box (the expected wall-model repair)\n", what.c_str(),
+              static_cast<unsigned long long>(r.positions_clamped));
 }
 
 TEST(Obstacles, TheShippedBunnyPourNeverPutsFluidInsideTheBunny) {
@@ -63,6 +77,7 @@ TEST(Obstacles, TheShippedBunnyPourNeverPutsFluidInsideTheBunny) {
   // The bunny holds fluid up: far more of it over its footprint and above 0.1 m than when the
   // block falls onto the bare floor.
   EXPECT_GT(on_bunny, 3 * on_nothing + 50);
+  expect_only_wall_clamps(solver, "bunny_pour");
 }
 
 /// Share of the fluid on the bunny: within 1.5 spacings of its surface samples and over 3 spacings
@@ -109,6 +124,7 @@ TEST(Materials, WhatStaysOnTheBunnyFollowsTheMaterial) {
                 static_cast<unsigned long long>(solver.totals().substeps));
     EXPECT_EQ(entered, 0u) << names[m];
     EXPECT_EQ(unconverged, 0u) << names[m];
+    expect_only_wall_clamps(solver, names[m]);
   }
   EXPECT_GT(share[0], share[1]);  // slime holds more than mucus (both adhere; slime is viscous)
   EXPECT_GT(share[1], share[2]);  // mucus more than milk (which does not adhere)
