@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
   std::vector<float> density_errors, cfls, sound_speeds;
   bool json_output = false;
   std::string reference_path;
-  int validation_per_width = 0;
+  int validation_per_width = 0, validation_layers = 10;
   std::string front_csv;
   app.add_option("--scene", scene_name, "Built-in scene name or scene file")->capture_default_str();
   app.add_option("--solver", solvers, "Solvers to run: dfsph, wcsph")->delimiter(',')->capture_default_str();
@@ -180,6 +180,11 @@ int main(int argc, char** argv) {
                  "Run the dam break in the 3 m validation tank at N particles per column width, 10 layers "
                  "deep (every reference point comparable; its physics and solver those of --scene)")
       ->check(CLI::Range(2, 200));
+  app.add_option("--tank-layers", validation_layers,
+                 "With --validation-tank: the tank's depth in particle layers (a sensitivity check; the "
+                 "validation runs use 10)")
+      ->check(CLI::Range(1, 400))
+      ->capture_default_str();
   app.add_option("--front-csv", front_csv,
                  "Write the front's samples (T, Z of the leading edge, farthest particle, 98th percentile) "
                  "of the last run to this CSV");
@@ -199,7 +204,7 @@ int main(int argc, char** argv) {
                    "at the domain's low corner, twice as high as wide)\n", scene.name.c_str());
       return 2;
     }
-    scene = sph::validation_tank(scene, validation_per_width);
+    scene = sph::validation_tank(scene, validation_per_width, 3.0, validation_layers);
   }
   if (spacing > 0) scene.particle_spacing = spacing;
   auto references = sph::read_dam_break_references(FLUIDCAST_SOURCE_DIR);
