@@ -4,6 +4,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
@@ -101,6 +102,7 @@ TEST(ServerProcess, StatsReportTheSolver) {
   std::ifstream stats(stats_path);
   std::string line;
   int with_steps = 0;
+  double largest_error = 0;
   while (std::getline(stats, line)) {
     const auto j = nlohmann::json::parse(line);
     ASSERT_EQ(j.at("solver"), "dfsph") << line;
@@ -110,10 +112,14 @@ TEST(ServerProcess, StatsReportTheSolver) {
       EXPECT_GE(j.at("density_iterations_per_step").get<double>(), 2.0) << line;
       EXPECT_GE(j.at("divergence_iterations_per_step").get<double>(), 1.0) << line;
       EXPECT_EQ(j.at("viscosity_iterations_per_step").get<double>(), 0.0) << line;  // no viscosity
-      EXPECT_GT(j.at("density_error_percent").get<double>(), 0.0) << line;
+      // An interval of only the first frame can end with no particle compressed (the column has
+      // barely started to fall): the error is reported, and nonzero somewhere in the run.
+      EXPECT_GE(j.at("density_error_percent").get<double>(), 0.0) << line;
+      largest_error = std::max(largest_error, j.at("density_error_percent").get<double>());
     }
   }
   EXPECT_GE(with_steps, 1);
+  EXPECT_GT(largest_error, 0.0) << "no interval measured any compression";
 }
 
 // The slime scene's implicit viscosity shows in the stats line and the JSON.
