@@ -302,4 +302,19 @@ std::string_view payload_name(wire::Payload type) {
   return name != nullptr && *name != '\0' ? std::string_view(name) : std::string_view("unknown");
 }
 
+SharedBuffer with_send_time(const SharedBuffer& frame_message, std::int64_t send_time_ns) {
+  if (!frame_message || frame_message->size() <= kSizePrefixBytes) return frame_message;
+  const auto source = frame_message->bytes();
+  std::vector<std::uint8_t> bytes(source.begin(), source.end());
+  auto* message = flatbuffers::GetMutableRoot<wire::Message>(bytes.data() + kSizePrefixBytes);
+  if (message == nullptr || message->payload_type() != wire::Payload::Frame) return frame_message;
+  // The copy is ours: the Frame table's scalar is written in place, as flatc's --gen-mutable
+  // accessors do (a generated table is its flatbuffers::Table, inherited privately).
+  const wire::Frame* frame = message->payload_as_Frame();
+  if (frame == nullptr) return frame_message;
+  auto* table = reinterpret_cast<flatbuffers::Table*>(const_cast<wire::Frame*>(frame));
+  if (!table->SetField<std::int64_t>(wire::Frame::VT_SEND_TIME_NS, send_time_ns, 0)) return frame_message;
+  return std::make_shared<const Buffer>(std::move(bytes));
+}
+
 }  // namespace fluidcast

@@ -131,6 +131,13 @@ struct FrameHeader {
 /// Wall clock, nanoseconds since the Unix epoch.
 [[nodiscard]] std::int64_t wall_clock_ns();
 
+/// A copy of an encoded Frame message (size prefix + FlatBuffer, already verified) with its
+/// send_time_ns set to `send_time_ns`, every other byte unchanged: a replay sends recorded frames
+/// stamped with the time it sends them, so that a client's latency is the network's and not the
+/// recording's age. The message itself (shared, not copied) when it is not a Frame or stores no
+/// send time.
+[[nodiscard]] SharedBuffer with_send_time(const SharedBuffer& frame_message, std::int64_t send_time_ns);
+
 [[nodiscard]] SharedBuffer encode_hello(const HelloData& hello);
 [[nodiscard]] SharedBuffer encode_welcome(std::string_view server_name, const SceneInfoData& scene,
                                           std::uint32_t protocol_version = kProtocolVersion);

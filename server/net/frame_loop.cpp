@@ -68,7 +68,8 @@ FrameLoopCounters FrameLoop::counters() const {
 void FrameLoop::produce_frame() {
   const auto started = Clock::now();
   const FrameRequest request{next_sequence_++, broadcaster_.any_wants_speed()};
-  const EncodedFrame frame = source_.next_frame(request);
+  EncodedFrame frame = source_.next_frame(request);
+  frame.stream_index = request.sequence;
   broadcaster_.publish(frame);
   const double busy = std::chrono::duration<double>(Clock::now() - started).count();
   const std::lock_guard lock(mutex_);
@@ -130,7 +131,7 @@ void FrameLoop::run() {
   // The state before the first step, at once: the first step of a large scene takes seconds.
   try {
     if (auto initial = source_.initial_frame({next_sequence_, broadcaster_.any_wants_speed()})) {
-      ++next_sequence_;
+      initial->stream_index = next_sequence_++;
       broadcaster_.publish_preview(*initial);
     }
   } catch (const std::exception& e) {

@@ -21,7 +21,12 @@ struct FrameRequest {
 
 /// One simulation output, encoded once into shared immutable buffers.
 struct EncodedFrame {
+  /// The wire sequence: the frame loop's for a simulation, the recorded one for a replay (which
+  /// goes back when the replay loops or seeks back).
   std::uint64_t sequence = 0;
+  /// The frame loop's count of frames it published (set by FrameLoop, from 1): strictly
+  /// increasing whatever the source does, so a subscriber can tell a frame it has from a new one.
+  std::uint64_t stream_index = 0;
   double sim_time = 0;
   /// The frame without extras; never null for a produced frame.
   SharedBuffer plain;

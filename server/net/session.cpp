@@ -261,8 +261,10 @@ void Session::on_frame(const EncodedFrame& frame) {
   bool schedule = false;
   {
     const std::lock_guard lock(mutex_);
-    if (!accepting_frames_ || frame.sequence <= last_sequence_) return;
-    last_sequence_ = frame.sequence;
+    // By the loop's stream index, not the wire sequence: a replay's goes back when it loops or
+    // seeks back, and every one of those frames is new to this client.
+    if (!accepting_frames_ || frame.stream_index <= last_stream_index_) return;
+    last_stream_index_ = frame.stream_index;
     frames_.push_back(frame.variant(wants_speed_.load()));
     if (frames_.size() > options_.queue_depth) {
       frames_.pop_front();

@@ -106,7 +106,9 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   mutable std::mutex mutex_;
   std::deque<SharedBuffer> frames_;
   std::deque<SharedBuffer> replies_;
-  std::uint64_t last_sequence_ = 0;
+  /// EncodedFrame::stream_index of the last frame queued (the latest frame handed over on
+  /// subscribe may come again with the next publish).
+  std::uint64_t last_stream_index_ = 0;
   bool accepting_frames_ = false;
   bool write_scheduled_ = false;
   SessionCounters counters_;

@@ -4,6 +4,7 @@
 
 #include "mcap/mcap_error.hpp"
 #include "protocol/message_parser.hpp"
+#include "protocol/messages.hpp"
 
 namespace fluidcast::sources {
 
@@ -32,10 +33,18 @@ net::EncodedFrame ReplaySource::next_frame(const net::FrameRequest& /*request*/)
   const auto* message = message_root(recorded->message->bytes());
   frame.sequence = message->payload_as_Frame()->sequence();
   frame.sim_time = recorded->sim_time;
-  frame.plain = std::move(recorded->message);
+  // Stamped with the time it is sent, as a live frame is: a client's latency is the network's.
+  frame.plain = with_send_time(recorded->message, wall_clock_ns());
   sim_time_ = frame.sim_time;
   frame.encode_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return frame;
+}
+
+std::optional<net::EncodedFrame> ReplaySource::initial_frame(const net::FrameRequest& request) {
+  if (cursor_->at_end()) return std::nullopt;
+  auto frame = next_frame(request);
+  if (!frame.plain) return std::nullopt;
   return frame;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
-/// The replay frame source: streams a recording's frames to the broadcaster exactly as they were
-/// recorded (byte-identical, recorded sequence numbers and times), so clients cannot tell a replay
-/// from a live run except by SceneInfo.source. Seek, reset and looping work; pacing is the
-/// FrameLoop's, at the recorded frame rate.
+/// The replay frame source: streams a recording's frames to the broadcaster as they were recorded
+/// (recorded sequence numbers, times and particles, byte for byte) except for the send time,
+/// which is when the replay sends them, so that a client's latency is the network's. Clients
+/// cannot tell a replay from a live run except by SceneInfo.source. Seek, reset and looping work
+/// (the frame loop's stream index keeps every subscriber fed when the sequence goes back);
+/// pacing is the FrameLoop's, at the recorded frame rate.
 
 #include <filesystem>
 #include <memory>
@@ -31,6 +33,10 @@ class ReplaySource final : public net::FrameSource {
   /// The next recorded frame, unchanged (the request's sequence is not used: a replay keeps the
   /// recorded numbering). Variants with speed exist only if they were recorded.
   [[nodiscard]] net::EncodedFrame next_frame(const net::FrameRequest& request) override;
+  /// The first recorded frame, at once (the frame loop previews it to the clients, paused or not;
+  /// the next frame is the second): a replay started --paused shows its scene and picture, and a
+  /// controller can resume or step from there.
+  [[nodiscard]] std::optional<net::EncodedFrame> initial_frame(const net::FrameRequest& request) override;
   [[nodiscard]] double sim_time() const override { return sim_time_; }
   void reset() override;
   bool seek(double sim_time) override;

@@ -6,18 +6,24 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <mutex>
+#include <random>
 #include <thread>
+#include <vector>
 
 #include "e2e_support.hpp"
 #include "mcap/mcap_reader.hpp"
 #include "mcap/recording_reader.hpp"
 #include "net/stream_client.hpp"
 #include "protocol/message_parser.hpp"
+#include "protocol/messages.hpp"
 
 namespace fluidcast::testing {
 namespace {
@@ -64,10 +70,17 @@ TEST(RecordReplay, ReplayIsByteIdenticalInOrderWithRecordedTimes) {
   EXPECT_EQ(scene->scene_name, "seed_box");
   EXPECT_NEAR(scene->start_time, recorded.front().sim_time, 1e-9);
   EXPECT_NEAR(scene->end_time, recorded.back().sim_time, 1e-9);
-  (void)client.send_control(wire::ControlAction::Resume);
-
+  // Paused, the first frame comes at once: taken before Resume, so that the mailbox (which keeps
+  // only the newest) cannot lose it to the second.
   std::vector<client::ReceivedFrame> received;
   const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (received.empty() && std::chrono::steady_clock::now() < deadline) {
+    if (auto frame = client.latest_frame()) received.push_back(std::move(*frame));
+    else std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_EQ(received.size(), 1u) << "no first frame while paused\n" << server->output();
+  (void)client.send_control(wire::ControlAction::Resume);
+
   while (received.size() < recorded.size() && std::chrono::steady_clock::now() < deadline) {
     if (auto frame = client.latest_frame()) {
       received.push_back(std::move(*frame));
@@ -77,10 +90,17 @@ TEST(RecordReplay, ReplayIsByteIdenticalInOrderWithRecordedTimes) {
   }
   ASSERT_EQ(received.size(), recorded.size()) << server->output();
   for (std::size_t i = 0; i < recorded.size(); ++i) {
-    const auto sent = recorded[i].message->bytes();
-    const auto got = received[i].buffer->bytes();
+    // Every byte as recorded but the send time, which is the replay's (network latency).
+    const auto sent_copy = with_send_time(recorded[i].message, 0), got_copy = with_send_time(received[i].buffer, 0);
+    const auto sent = sent_copy->bytes();
+    const auto got = got_copy->bytes();
     ASSERT_EQ(got.size(), sent.size()) << "frame " << i;
     EXPECT_EQ(std::memcmp(got.data(), sent.data(), sent.size()), 0) << "frame " << i << " differs";
+    const std::int64_t sent_at = received[i].frame()->send_time_ns();
+    EXPECT_GT(sent_at, message_root(recorded[i].message->bytes())->payload_as_Frame()->send_time_ns())
+        << "frame " << i << " carries the recording's send time";
+    EXPECT_LT(std::abs(static_cast<double>(received[i].receive_time_ns - sent_at)), 2e9)
+        << "frame " << i << ": latency is not the network's";
     // Recordings keep times as integer nanoseconds (MCAP log time).
     EXPECT_NEAR(received[i].frame()->sim_time(), recorded[i].sim_time, 1e-9) << "frame " << i;
   }
@@ -112,6 +132,17 @@ TEST(RecordReplay, SeekDeliversTheNearestFrameToThreeClients) {
     clients.back()->start();
   }
   for (auto& c : clients) ASSERT_TRUE(c->wait_for_state(client::ClientState::streaming, 10s));
+  // Paused, each has the first frame at once; taken here, so that what comes next is the seek's.
+  for (auto& c : clients) {
+    std::optional<client::ReceivedFrame> first;
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    while (!first && std::chrono::steady_clock::now() < deadline) {
+      first = c->latest_frame();
+      if (!first) std::this_thread::sleep_for(2ms);
+    }
+    ASSERT_TRUE(first.has_value());
+    EXPECT_NEAR(first->frame()->sim_time(), reader.frame_time(0), 1e-9);
+  }
   const auto seek = clients[0]->send_control(wire::ControlAction::Seek, target);
   ASSERT_TRUE(clients[0]->wait_for_control_ack(seek, 5s).has_value());
   const auto step = clients[0]->send_control(wire::ControlAction::Step);
@@ -315,6 +346,190 @@ TEST(RecordReplay, HeadlessRendersARecordingWithoutAServer) {
   std::size_t pngs = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir + "/png")) pngs += entry.path().extension() == ".png";
   EXPECT_EQ(pngs, 3u) << "30 frames, every 10th";
+}
+
+/// Every frame a client receives, with its arrival time, from the I/O thread's tap.
+struct FrameLog {
+  std::mutex mutex;
+  std::vector<std::pair<std::int64_t, double>> frames;  // receive time (ns), sim time
+  void attach(client::StreamClient& client) {
+    client.set_frame_tap([this](const client::ReceivedFrame& f, const SceneInfoData&) {
+      const std::lock_guard lock(mutex);
+      frames.emplace_back(f.receive_time_ns, f.frame()->sim_time());
+    });
+  }
+  std::vector<std::pair<std::int64_t, double>> snapshot() {
+    const std::lock_guard lock(mutex);
+    return frames;
+  }
+};
+
+/// Times the simulated time went back (a loop's wrap) in `frames`.
+int wraps(const std::vector<std::pair<std::int64_t, double>>& frames) {
+  int n = 0;
+  for (std::size_t k = 1; k < frames.size(); ++k) n += frames[k].second < frames[k - 1].second ? 1 : 0;
+  return n;
+}
+
+// A looping replay server keeps every client fed across its wraps: two clients each see three full
+// loops, with no gap between frames longer than two frame intervals. (Before, every frame after the
+// first wrap carried a recorded sequence below the last one sent and was dropped as old.)
+TEST(RecordReplay, LoopingReplayFeedsTwoClientsThroughThreeLoops) {
+  const std::string dir = scratch_dir();
+  const std::string path = record_run(dir, "0.5");
+  mcap::RecordingReader reader(path);
+  ASSERT_EQ(reader.frame_count(), 30u);
+  const double speed = 0.25;  // 15 frames/s: two intervals are 133 ms
+  const double interval_ns = 1e9 / 60 / speed;
+  std::uint16_t port = 0;
+  auto server = start_server({"--replay", path, "--loop", "--speed", "0.25"}, port);
+  ASSERT_NE(port, 0) << server->output();
+  auto a = make_client(port, "loop-a"), b = make_client(port, "loop-b");
+  FrameLog log_a, log_b;
+  log_a.attach(a);
+  log_b.attach(b);
+  a.start();
+  b.start();
+  const auto deadline = std::chrono::steady_clock::now() + 40s;
+  while (std::chrono::steady_clock::now() < deadline &&
+         (wraps(log_a.snapshot()) < 4 || wraps(log_b.snapshot()) < 4))
+    std::this_thread::sleep_for(20ms);
+  a.stop();
+  b.stop();
+  for (auto* log : {&log_a, &log_b}) {
+    const auto frames = log->snapshot();
+    // Four wraps: the loop the client joined in, then three full ones.
+    EXPECT_GE(wraps(frames), 4) << frames.size() << " frames\n" << server->output();
+    double worst = 0;
+    for (std::size_t k = 1; k < frames.size(); ++k)
+      worst = std::max(worst, static_cast<double>(frames[k].first - frames[k - 1].first));
+    EXPECT_LE(worst, 2 * interval_ns) << "longest gap " << worst / 1e6 << " ms";
+    EXPECT_GE(frames.size(), 3 * reader.frame_count());
+  }
+  server->signal(SIGTERM);
+  EXPECT_EQ(server->wait_exit(5s), 0);
+}
+
+// Twenty seeks back and forth while the replay plays: after each, both clients get a frame near the
+// asked time within 0.5 s (a seek back used to stop the stream for good).
+TEST(RecordReplay, SeeksBothWaysKeepEveryClientFed) {
+  const std::string dir = scratch_dir();
+  const std::string path = record_run(dir, "2");
+  std::uint16_t port = 0;
+  auto server = start_server({"--replay", path, "--allow-control"}, port);
+  ASSERT_NE(port, 0) << server->output();
+  auto control = make_client(port, "seeker"), other = make_client(port, "watcher");
+  FrameLog log_control, log_other;
+  log_control.attach(control);
+  log_other.attach(other);
+  control.start();
+  other.start();
+  ASSERT_TRUE(control.wait_for_state(client::ClientState::streaming, 10s));
+  ASSERT_TRUE(other.wait_for_state(client::ClientState::streaming, 10s));
+  std::mt19937 random(20261224);
+  std::uniform_real_distribution<double> when(0.0, 0.8);  // + at most 1 s of play < the 2 s recording
+  int backward = 0;
+  double last_target = 1.0;
+  for (int k = 0; k < 20; ++k) {
+    const double target = when(random);
+    backward += target < last_target ? 1 : 0;
+    last_target = target;
+    const auto asked = std::chrono::steady_clock::now();
+    const std::int64_t asked_ns = wall_clock_ns();
+    const auto id = control.send_control(wire::ControlAction::Seek, target);
+    ASSERT_TRUE(control.wait_for_control_ack(id, 5s).has_value()) << "seek " << k;
+    for (auto* log : {&log_control, &log_other}) {
+      bool fed = false;
+      while (!fed && std::chrono::steady_clock::now() - asked < 500ms) {
+        for (const auto& [at, t] : log->snapshot())
+          fed = fed || (at > asked_ns && std::abs(t - target) < 0.1);
+        if (!fed) std::this_thread::sleep_for(5ms);
+      }
+      EXPECT_TRUE(fed) << "seek " << k << " to " << target << ": no frame near it within 0.5 s";
+    }
+  }
+  EXPECT_GE(backward, 5) << "the seeks must go back as well as forth";
+  control.stop();
+  other.stop();
+  server->signal(SIGTERM);
+  EXPECT_EQ(server->wait_exit(5s), 0);
+}
+
+// --paused: the first frame comes at once (the client has the scene and a picture, and control);
+// nothing more until Resume over the wire, then the replay plays on from there.
+TEST(RecordReplay, PausedReplaySendsItsFirstFrameAndResumesOverTheWire) {
+  const std::string dir = scratch_dir();
+  const std::string path = record_run(dir, "1");
+  std::uint16_t port = 0;
+  auto server = start_server({"--replay", path, "--paused", "--allow-control"}, port);
+  ASSERT_NE(port, 0) << server->output();
+  auto client = make_client(port, "paused");
+  FrameLog log;
+  log.attach(client);
+  client.start();
+  ASSERT_TRUE(client.wait_for_state(client::ClientState::streaming, 10s));
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (log.snapshot().empty() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  ASSERT_EQ(log.snapshot().size(), 1u) << "a paused replay sends its first frame at once";
+  EXPECT_NEAR(log.snapshot()[0].second, mcap::RecordingReader(path).frame_time(0), 1e-9);
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(log.snapshot().size(), 1u) << "paused: nothing more";
+  const auto id = client.send_control(wire::ControlAction::Resume);
+  const auto ack = client.wait_for_control_ack(id, 5s);
+  ASSERT_TRUE(ack.has_value());
+  EXPECT_FALSE(ack->paused);
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (log.snapshot().size() < 20 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+  const auto frames = log.snapshot();
+  ASSERT_GE(frames.size(), 20u);
+  for (std::size_t k = 1; k < frames.size(); ++k) EXPECT_GT(frames[k].second, frames[k - 1].second) << "frame " << k;
+  client.stop();
+  server->signal(SIGTERM);
+  EXPECT_EQ(server->wait_exit(5s), 0);
+}
+
+// Both clients on a recording with one flipped byte in a middle chunk: no abort; the frames that
+// read back are shown, the damaged ones skipped with a warning naming the file, and the run ends
+// with exit status 4 and the file named (before: "terminate called ... McapError", status 134).
+TEST(RecordReplay, BothClientsOnADamagedRecordingSkipTheDamageAndExitWithTheFileNamed) {
+  const std::string dir = scratch_dir();
+  const std::string path = record_run(dir, "1");  // 16 KiB chunks: several
+  const auto chunks = mcap::McapReader(path).chunk_indexes();
+  ASSERT_GE(chunks.size(), 4u);
+  {
+    const auto& victim = chunks.at(chunks.size() / 2);
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    const auto at = static_cast<std::streamoff>(victim.chunk_start_offset + victim.chunk_length / 2);
+    char c = 0;
+    f.seekg(at);
+    f.read(&c, 1);
+    c = static_cast<char>(c ^ 0x10);
+    f.seekp(at);
+    f.write(&c, 1);
+  }
+  const auto headless = run_program(FLUIDCAST_HEADLESS_EXE,
+                                    {"--replay", path, "--frames", "1000", "--every", "20", "--png-dir", dir + "/png",
+                                     "--width", "160", "--height", "120", "--grid", "32"},
+                                    120s, headless_env());
+  EXPECT_EQ(headless.exit_code, 4) << headless.output;
+  EXPECT_EQ(headless.output.find("terminate called"), std::string::npos) << headless.output;
+  EXPECT_NE(headless.output.find("skipped frames"), std::string::npos) << headless.output;
+  EXPECT_NE(headless.output.find(path), std::string::npos) << "the file is named\n" << headless.output;
+  std::size_t pngs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/png")) pngs += entry.path().extension() == ".png";
+  EXPECT_GE(pngs, 2u) << "the frames before and after the damage are rendered";
+
+  std::vector<std::string> env = headless_env();
+  env.erase(std::remove_if(env.begin(), env.end(), [](const std::string& e) { return e.rfind("EGL_PLATFORM", 0) == 0; }),
+            env.end());
+  const auto viewer = run_program("/usr/bin/xvfb-run",
+                                  {"-a", "-s", "-screen 0 1024x768x24", FLUIDCAST_VIEWER_EXE, "--replay", path,
+                                   "--frames", "100000", "--grid", "32", "--width", "320", "--height", "240",
+                                   "--screenshot", dir + "/end.png"},
+                                  120s, env);
+  EXPECT_EQ(viewer.exit_code, 4) << viewer.output;
+  EXPECT_EQ(viewer.output.find("terminate called"), std::string::npos) << viewer.output;
+  EXPECT_NE(viewer.output.find(path), std::string::npos) << "the file is named\n" << viewer.output;
 }
 
 }  // namespace
