@@ -89,9 +89,11 @@ bool write_video(const std::string& png_dir, const std::string& video, double fp
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App app{"fluidcast-headless: renders a fluidcast stream (or synthetic frames) off-screen as "
-               "metaballs (marching cubes in a geometry or compute shader) and writes PNGs and stats."};
+int main(int argc, char** argv) try {
+  CLI::App app{"fluidcast-headless: renders a fluidcast stream, a recording or synthetic frames off-screen (EGL) "
+               "with either renderer (--renderer): metaballs (marching cubes in a geometry or compute shader, "
+               "or on the CPU) or screen-space (particle depth and thickness, smoothed and shaded); writes PNGs, "
+               "stats and a video."};
   std::string log_level = "info";
   fluidcast::client::FrameSourceOptions source_options;
   int frames = 10;
@@ -120,6 +122,8 @@ int main(int argc, char** argv) {
                "Draw the viewer's status panel (and a replay's timeline) into the PNGs and the video; without it they "
                "show the fluid alone");
   app.add_option("--mesh-out", mesh_out, "Directory for the emitted triangles as mesh_NNNNNN.ply");
+  app.footer("Exit status: 0 done; 2 bad options or files; 3 no usable GL (EGL); 4 the frame source failed (the "
+             "server went away, no frame in time, a recording that cannot be read); 5 an output could not be written.");
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
   if (!video.empty() && png_dir.empty()) {
@@ -290,6 +294,12 @@ int main(int argc, char** argv) {
   }
   if (stats_file != nullptr) std::fclose(stats_file);
   spdlog::info("rendered {} frames", rendered);
+  if (const auto unreadable = source->report().frames_unreadable; unreadable > 0) {
+    // The frames that read back were rendered; the damage is an error all the same.
+    spdlog::error("{}: {} frames could not be read back and were skipped (damaged chunks, named above; "
+                  "fluidcast-rec recover keeps every whole chunk)", source_options.replay, unreadable);
+    return 4;
+  }
   source.reset();  // closes a --record tap (summary and footer) before we report success
   if (!video.empty()) {
     const double fps = (scene.frame_rate > 0 ? scene.frame_rate : 30.0) / every;
@@ -300,4 +310,9 @@ int main(int argc, char** argv) {
     spdlog::info("wrote {}", video);
   }
   return 0;
+} catch (const std::exception& e) {
+  // Whatever the recording reader, the network or GL raised that nothing above handled: a clear
+  // message and exit status 4 (the frame source failed), never an abort.
+  spdlog::error("fluidcast-headless: {}", e.what());
+  return 4;
 }

@@ -34,6 +34,29 @@ render::FrameInput ReplayFrameSource::read(std::size_t index) {
   return input;
 }
 
+std::optional<render::FrameInput> ReplayFrameSource::read_readable(std::size_t index) {
+  const std::size_t count = reader_.frame_count();
+  const std::size_t first = index;
+  std::string damage;
+  for (; index < count; ++index) {
+    try {
+      auto input = read(index);
+      if (index > first)
+        spdlog::warn("{}: skipped frames {}..{} ({} frames), which do not read back: {}", name_, first, index - 1,
+                     index - first, damage);
+      return input;
+    } catch (const std::exception& e) {
+      if (damage.empty()) damage = e.what();
+      ++skipped_;
+    }
+  }
+  if (index > first)
+    spdlog::warn("{}: skipped frames {}..{} to the end ({} frames), which do not read back: {}", name_, first,
+                 count - 1, count - first, damage);
+  next_ = count;
+  return std::nullopt;
+}
+
 double ReplayFrameSource::play_time(Clock::time_point now) const {
   return anchor_time_ + speed_ * std::chrono::duration<double>(now - anchor_wall_).count();
 }
@@ -47,12 +70,12 @@ std::optional<render::FrameInput> ReplayFrameSource::poll() {
   const std::size_t count = reader_.frame_count();
   if (!paced_) {
     if (next_ >= count) return std::nullopt;
-    return read(next_);
+    return read_readable(next_);
   }
   if (forced_) {
     const std::size_t index = *forced_;
     forced_.reset();
-    return read(index);
+    return read_readable(index);
   }
   if (paused_ || next_ >= count) return std::nullopt;
   // The newest frame due by now; frames the render loop was too slow for are skipped, as a
@@ -61,7 +84,7 @@ std::optional<render::FrameInput> ReplayFrameSource::poll() {
   if (reader_.frame_time(next_) > now) return std::nullopt;
   std::size_t index = next_;
   while (index + 1 < count && reader_.frame_time(index + 1) <= now) ++index;
-  auto input = read(index);
+  auto input = read_readable(index);
   if (next_ >= count) {
     // The end: stay on the last frame, and say so as a Pause answer no request asked for (id 0).
     paused_ = true;
@@ -134,6 +157,7 @@ render::SourceReport ReplayFrameSource::report() const {
   render::SourceReport r;
   r.status = status();
   r.frames_received = delivered_;
+  r.frames_unreadable = skipped_;
   r.control_replies = replies_;
   r.last_reply = last_reply_;
   r.control_refusals = refusals_;

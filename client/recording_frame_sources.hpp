@@ -45,12 +45,18 @@ class ReplayFrameSource final : public render::FrameSource {
   [[nodiscard]] double play_time(Clock::time_point now) const;
   void anchor(double sim_time);
   [[nodiscard]] render::FrameInput read(std::size_t index);
+  /// The first frame from `index` on that reads back: a damaged chunk's frames are skipped with
+  /// one warning naming the file, the frames and the damage (the replay goes on past it, as
+  /// `fluidcast-rec recover` would keep what is whole). Nothing at the end of the recording.
+  [[nodiscard]] std::optional<render::FrameInput> read_readable(std::size_t index);
 
   std::string name_;
   mcap::RecordingReader reader_;
   SceneInfoData scene_;
   std::size_t next_ = 0;
   std::uint64_t delivered_ = 0;
+  /// Frames skipped as unreadable (damaged chunks).
+  std::uint64_t skipped_ = 0;
 
   bool paced_ = false;
   bool paused_ = false;

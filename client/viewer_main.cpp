@@ -54,9 +54,10 @@ bool save_screenshot(const std::string& path, int width, int height) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App app{"fluidcast-viewer: draws a fluidcast stream (or synthetic frames) as metaballs "
-               "(marching cubes in a geometry or compute shader) in a window."};
+int main(int argc, char** argv) try {
+  CLI::App app{"fluidcast-viewer: draws a fluidcast stream, a recording or synthetic frames in a window, with "
+               "either renderer (--renderer): metaballs (marching cubes in a geometry or compute shader, or on "
+               "the CPU) or screen-space (particle depth and thickness, smoothed and shaded)."};
   std::string log_level = "info";
   fluidcast::client::FrameSourceOptions source_options;
   fluidcast::client::RenderOptions render_options;
@@ -76,6 +77,8 @@ int main(int argc, char** argv) {
   bool no_overlay = false, start_hidden = false;
   app.add_flag("--no-overlay", no_overlay, "No on-screen status and controls (the title bar still shows the status)");
   app.add_flag("--hide-overlay", start_hidden, "Start with the overlay hidden (U shows it)");
+  app.footer("Exit status: 0 closed; 2 bad options or files; 3 no window or GL; 4 the frame source failed (a "
+             "recording that cannot be read, the network); 5 a screenshot could not be written.");
   CLI11_PARSE(app, argc, argv);
   fluidcast::app::apply_log_level(log_level);
 
@@ -238,5 +241,15 @@ int main(int argc, char** argv) {
     if (last_frame) break;
   }
   spdlog::info("viewer drew {} times; {} frames received", rendered, received);
+  if (const auto unreadable = source->report().frames_unreadable; unreadable > 0) {
+    spdlog::error("{}: {} frames could not be read back and were skipped (damaged chunks, named above; "
+                  "fluidcast-rec recover keeps every whole chunk)", source_options.replay, unreadable);
+    return 4;
+  }
   return 0;
+} catch (const std::exception& e) {
+  // Whatever the recording reader, the network or GL raised that nothing above handled: a clear
+  // message and exit status 4 (the frame source failed), never an abort.
+  spdlog::error("fluidcast-viewer: {}", e.what());
+  return 4;
 }

@@ -36,6 +36,8 @@ struct SourceReport {
   std::uint64_t frames_dropped = 0;
   /// Frames the server marked with solver repairs.
   std::uint64_t frames_with_repairs = 0;
+  /// Frames of a recording that could not be read back (damaged chunks) and were skipped.
+  std::uint64_t frames_unreadable = 0;
   /// Send-to-receive latency of the newest frame, milliseconds (0: not measured).
   double latency_ms = 0;
   /// Control answers so far, the newest of them, and refusals (ControlRefused errors).
