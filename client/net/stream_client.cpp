@@ -10,6 +10,7 @@
 #include <asio/write.hpp>
 #include <thread>
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "protocol/message_parser.hpp"
@@ -193,6 +194,7 @@ class StreamClient::Connection {
         welcomed_ = true;
         timer_.cancel();
         backoff_ = owner_.options_.reconnect.initial_delay;
+        last_said_.clear();
         {
           const std::lock_guard lock(owner_.mutex_);
           owner_.scene_ = to_scene_info_data(*welcome->scene());
@@ -313,13 +315,23 @@ class StreamClient::Connection {
     }
     const bool was_streaming = welcomed_;
     welcomed_ = false;
-    if (was_streaming) spdlog::info("disconnected from {}: {}", where(), reason);
+    const auto& policy = owner_.options_.reconnect;
+    if (was_streaming) {
+      spdlog::info("disconnected from {}: {}", where(), reason);
+    } else if (reason != last_said_) {
+      // A failed attempt says why at once ("cannot connect to HOST:PORT: Connection refused"),
+      // once per distinct reason, and that it goes on trying.
+      spdlog::warn("{}{}", reason,
+                   rejected_ || !policy.enabled
+                       ? ""
+                       : fmt::format("; retrying (every {:.1f} s at most)", std::chrono::duration<double>(policy.max_delay).count()));
+    }
+    last_said_ = reason;
     if (rejected_) {
       owner_.set_state(ClientState::rejected);
       return;
     }
     owner_.set_state(ClientState::server_gone);
-    const auto& policy = owner_.options_.reconnect;
     if (!policy.enabled) return;
     const auto generation = generation_;
     timer_.expires_after(backoff_);
@@ -348,6 +360,8 @@ class StreamClient::Connection {
   std::deque<SharedBuffer> writes_;
   std::uint64_t generation_ = 0;
   std::uint64_t last_sequence_ = 0;
+  /// The last failure reason logged (a retry that fails the same way says nothing new).
+  std::string last_said_;
   std::chrono::milliseconds backoff_{owner_.options_.reconnect.initial_delay};
   bool welcomed_ = false;
   bool rejected_ = false;

@@ -2,8 +2,12 @@
 // into PNGs that show fluid where the scene has it, and that change as the fluid moves.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <png.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -153,6 +157,29 @@ TEST(EndToEnd, HeadlessExitsWithAClearMessageWhenNoServer) {
                                   headless_env());
   EXPECT_NE(result.exit_code, 0);
   EXPECT_NE(result.output.find("127.0.0.1:1"), std::string::npos) << result.output;
+}
+
+// On a closed port the headless client says "Connection refused", with the address, at the first
+// failed attempt (within a second), then goes on retrying; before, it said nothing for 15 s.
+TEST(EndToEnd, HeadlessOnAClosedPortSaysConnectionRefusedAtOnce) {
+  // A port nothing listens on: bound, its number read, closed.
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  const std::string endpoint = "127.0.0.1:" + std::to_string(ntohs(address.sin_port));
+  ::close(fd);
+  ChildProcess headless(FLUIDCAST_HEADLESS_EXE, {"--connect", endpoint, "--frames", "1", "--timeout", "3"},
+                        headless_env());
+  const auto said = headless.wait_for_output("Connection refused", 1000ms);
+  EXPECT_TRUE(said.has_value()) << "no \"Connection refused\" within 1 s:\n" << headless.output();
+  EXPECT_NE(headless.output().find(endpoint), std::string::npos) << headless.output();
+  EXPECT_NE(headless.output().find("retrying"), std::string::npos) << headless.output();
+  EXPECT_EQ(headless.wait_exit(30s), 4) << headless.output();
 }
 
 TEST(EndToEnd, ServerRejectsAnUnknownSceneByName) {
