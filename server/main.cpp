@@ -2,10 +2,12 @@
 #include <asio/io_context.hpp>
 #include <asio/post.hpp>
 #include <asio/ip/address.hpp>
+#include <asio/ip/tcp.hpp>
 #include <asio/signal_set.hpp>
 #include <asio/steady_timer.hpp>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <string>
@@ -95,7 +97,33 @@ bool is_loopback(const std::string& bind) {
   return !ec && address.is_loopback();
 }
 
-int run(const ServerArgs& args) {
+/// The IP address --bind names: as given when it is one, else what the host name resolves to (an
+/// IPv4 address first). Says which fault holds: not an address (digits and dots, or a colon, that
+/// do not parse), or a name that cannot be resolved.
+std::string bind_address(const std::string& bind) {
+  std::error_code ec;
+  (void)asio::ip::make_address(bind, ec);
+  if (!ec) return bind;
+  const bool looks_numeric = bind.find(':') != std::string::npos ||
+                             (!bind.empty() && bind.find_first_not_of("0123456789.") == std::string::npos);
+  if (looks_numeric)
+    throw std::runtime_error(fmt::format(
+        "--bind {}: not an IP address (IPv4 is four numbers 0-255 with dots, e.g. 127.0.0.1; IPv6 e.g. ::1)", bind));
+  asio::io_context io;
+  asio::ip::tcp::resolver resolver(io);
+  const auto results = resolver.resolve(bind, "", ec);
+  if (ec || results.empty())
+    throw std::runtime_error(fmt::format("--bind {}: not an IP address, and it cannot be resolved as a host name ({})",
+                                         bind, ec ? ec.message() : "no address"));
+  for (const auto& r : results)
+    if (r.endpoint().address().is_v4()) return r.endpoint().address().to_string();
+  return results.begin()->endpoint().address().to_string();
+}
+
+int run(const ServerArgs& given) {
+  ServerArgs args = given;
+  args.bind = bind_address(given.bind);
+  if (args.bind != given.bind) spdlog::info("--bind {}: {}", given.bind, args.bind);
   if (!(args.frame_rate > 0)) throw std::runtime_error("--frame-rate must be > 0");
   if (args.max_clients == 0) throw std::runtime_error("--max-clients must be >= 1");
   if (args.queue_depth == 0) throw std::runtime_error("--queue-depth must be >= 1");
@@ -250,7 +278,16 @@ int main(int argc, char** argv) {
   app.add_option("--scene", args.scene, "Scene file or built-in name (synthetic:N = test source)")
       ->capture_default_str();
   app.add_option("--bind", args.bind, "Address to listen on (loopback by default)")->capture_default_str();
-  app.add_option("--port", args.port, "TCP port to listen on (0 = any free port)")->capture_default_str();
+  app.add_option("--port", args.port, "TCP port to listen on (0 = any free port)")
+      ->check([](const std::string& text) -> std::string {
+        // Before CLI11's conversion, whose "Could not convert" says nothing of the range.
+        char* end = nullptr;
+        const long value = std::strtol(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || value < 0 || value > 65535)
+          return "'" + text + "': port must be 0..65535 (0 = any free port)";
+        return "";
+      })
+      ->capture_default_str();
   app.add_option("--pace", args.pace, "Frame pacing: realtime or max")
       ->check(CLI::IsMember({"realtime", "max"}))
       ->capture_default_str();
