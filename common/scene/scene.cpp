@@ -475,10 +475,30 @@ InitialParticles generate_particles_from(const Scene& scene, std::string_view na
 
 Scene parse_scene(std::string_view json_text, std::string_view source_name, std::string_view base_directory) {
   json document;
+  // The keys open where the parser is (keys[d - 1]: the key read at depth d), so that an error
+  // the parser raises inside a value (a number too large for a double) names its field.
+  std::vector<std::string> keys;
+  const json::parser_callback_t track = [&keys](int depth, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::key && depth > 0) {
+      keys.resize(static_cast<std::size_t>(depth));
+      keys.back() = parsed.get<std::string>();
+    } else if (event == json::parse_event_t::object_end) {
+      keys.resize(std::min(keys.size(), static_cast<std::size_t>(std::max(depth, 0))));
+    }
+    return true;
+  };
+  const auto field = [&keys] {
+    std::string path;
+    for (const auto& k : keys) path += "/" + k;  // a JSON pointer, as SceneError's other paths
+    return path;
+  };
   try {
-    document = json::parse(json_text.begin(), json_text.end());
+    document = json::parse(json_text.begin(), json_text.end(), track);
   } catch (const json::parse_error& e) {
-    throw SceneError(source_name, "", std::string("is not valid JSON: ") + e.what());
+    throw SceneError(source_name, field(), std::string("is not valid JSON: ") + e.what());
+  } catch (const json::out_of_range& e) {
+    // nlohmann's "number overflow parsing '1e999'": a number no double holds.
+    throw SceneError(source_name, field(), std::string("holds a number out of range: ") + e.what());
   }
   Scene scene;
   ObjectReader root(document, source_name, "");

@@ -107,7 +107,11 @@ TEST(Scene, ErrorsNameTheFileAndTheJsonPath) {
               HasSubstr("/domain/max: must be greater than min"));
   EXPECT_THAT(error_of(R"({ "particle_spacing": 0.1 })"), HasSubstr("scenes/x.json: /domain: is required"));
   EXPECT_THAT(error_of(R"([1, 2])"), HasSubstr("scenes/x.json: /: must be an object"));
-  EXPECT_THAT(error_of(R"({ "domain": )"), HasSubstr("scenes/x.json: /: is not valid JSON"));
+  EXPECT_THAT(error_of(R"({ "domain": )"), HasSubstr("scenes/x.json: /domain: is not valid JSON"));
+  EXPECT_THAT(error_of(R"([1, )"), HasSubstr("scenes/x.json: /: is not valid JSON"));
+  // A number no double holds: the parser's own error, with the file and the field it was in.
+  EXPECT_THAT(error_of(R"({ "domain": { "min": [0,0,0], "max": [1,1,1] }, "physics": { "viscosity": 1e999 } })"),
+              HasSubstr("scenes/x.json: /physics/viscosity: holds a number out of range"));
   EXPECT_THAT(error_of(R"({ "domain": { "min": [0,0,0], "max": [1,1,1] },
                            "fluid": { "blocks": [ { "min": [0,0,0], "max": [0.5,0.5,0.5] },
                                                   { "min": [0.5,0,0], "max": [1.5,0.5,0.5] } ] } })"),
