@@ -96,6 +96,15 @@ int copy(const std::string& in, const std::string& out, double start, double end
   auto scene = reader.scene_info();
   fluidcast::mcap::RecordingWriter writer(out, scene, options);
   std::size_t copied = 0, lost = 0;
+  // A damaged chunk fails every frame in it the same way: one warning per run of frames that
+  // fail alike, with their range, not one per frame.
+  std::string damage;
+  std::size_t damage_first = 0, damage_last = 0;
+  const auto say_damage = [&] {
+    if (damage.empty()) return;
+    spdlog::warn("{} (frames {}..{}, {} skipped)", damage, damage_first, damage_last, damage_last - damage_first + 1);
+    damage.clear();
+  };
   const std::size_t first = reader.seek(start);
   for (std::size_t i = first; i < reader.frame_count(); ++i) {
     const double t = reader.frame_time(i);
@@ -103,15 +112,27 @@ int copy(const std::string& in, const std::string& out, double start, double end
     if (t > end) break;
     try {
       const auto frame = reader.read_frame(i);
+      say_damage();
       writer.write_frame(frame.message->bytes(), frame.sim_time, frame.wall_ns);
       ++copied;
     } catch (const McapError& e) {
       ++lost;
-      spdlog::warn("{}", e.what());
+      if (damage != e.what() || damage_last + 1 != i) {
+        say_damage();
+        damage = e.what();
+        damage_first = i;
+      }
+      damage_last = i;
     }
   }
+  say_damage();
   writer.close();
   fmt::print("{}: {} {} frames into {} ({} unreadable)\n", in, verb, copied, out, lost);
+  if (copied == 0 && lost == 0 && reader.frame_count() > 0) {
+    spdlog::error("{}: no frame between {} s and {} s: the recording holds {} .. {} s", in, start, end,
+                  reader.start_time(), reader.end_time());
+    return 1;
+  }
   return 0;
 }
 

@@ -154,6 +154,38 @@ TEST(RecCli, CutKeepsExactlyTheFramesInTheRange) {
   EXPECT_EQ(run(kRec, {"verify", cut.string()}).status, 0);
 }
 
+// `cut` of a range the recording does not reach writes nothing and fails, naming both ranges.
+TEST(RecCli, CutOutsideTheRecordingFailsNamingItsRange) {
+  const auto path = complete_recording("short.mcap", 30);  // 0 .. 0.483 s
+  const ProcessResult r = run(kRec, {"cut", path.string(), scratch("none.mcap").string(), "--start", "5", "--end", "6"});
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("no frame between 5 s and 6 s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the recording holds 0"), std::string::npos) << r.output;
+}
+
+// `recover` on one flipped byte: the damaged chunk is reported once, with the frames it held, not
+// once per frame (it said the same CRC warning 61 times).
+TEST(RecCli, RecoverReportsEachDamagedChunkOnce) {
+  const auto path = complete_recording("flip2.mcap", 40);
+  const mcap::ChunkIndex victim = mcap::McapReader(path).chunk_indexes().at(2);
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(static_cast<std::streamoff>(victim.chunk_start_offset + victim.chunk_length / 2));
+    char c = 0;
+    f.read(&c, 1);
+    c = static_cast<char>(c ^ 0x10);
+    f.seekp(static_cast<std::streamoff>(victim.chunk_start_offset + victim.chunk_length / 2));
+    f.write(&c, 1);
+  }
+  const ProcessResult r = run(kRec, {"recover", path.string(), scratch("recovered.mcap").string()});
+  EXPECT_EQ(r.status, 0) << r.output;
+  std::size_t mentions = 0;
+  for (std::size_t at = r.output.find("CRC mismatch"); at != std::string::npos; at = r.output.find("CRC mismatch", at + 1))
+    ++mentions;
+  EXPECT_EQ(mentions, 1u) << r.output;
+  EXPECT_NE(r.output.find("skipped)"), std::string::npos) << r.output;
+}
+
 TEST(RecCli, BadInputGetsAClearErrorAndExitStatus) {
   const auto missing = scratch("missing.mcap");
   const ProcessResult r = run(kRec, {"info", missing.string()});
