@@ -27,3 +27,15 @@ foreach(part common sph net render ui mcap integration e2e)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# The container images install every Debian package whose libraries the shipped programs link
+# (ldd + dpkg -S against docker/Dockerfile.*'s runtime stages): fast, no image build.
+if(TARGET fluidcast-server AND TARGET fluidcast-headless)
+  find_program(FLUIDCAST_DPKG dpkg)
+  find_program(FLUIDCAST_OBJDUMP objdump)
+  if(FLUIDCAST_DPKG AND FLUIDCAST_OBJDUMP)
+    add_test(NAME Containers.ImagesInstallWhatTheProgramsLoad
+             COMMAND python3 "${PROJECT_SOURCE_DIR}/scripts/check-image-packages" --build "${PROJECT_BINARY_DIR}")
+    set_tests_properties(Containers.ImagesInstallWhatTheProgramsLoad PROPERTIES LABELS unit)
+  endif()
+endif()
