@@ -281,11 +281,18 @@ int main(int argc, char** argv) try {
       }
     }
     if (stats_file != nullptr) {
+      // Cumulative: frames the server dropped for this client, and frames that came but were not
+      // rendered (a newer one replaced them first).
+      const auto counts = source->report();
       std::fprintf(stats_file,
-                   "{\"frame\":%d,\"sequence\":%llu,\"sim_time\":%.6f,\"particles\":%zu,\"active_cells\":%zu,\"triangles\":%zu,"
+                   "{\"frame\":%d,\"sequence\":%llu,\"frames_dropped\":%llu,\"frames_skipped\":%llu,\"sim_time\":%.6f,"
+                   "\"particles\":%zu,\"active_cells\":%zu,\"triangles\":%zu,"
                    "\"drawn_triangles\":%zu,\"occlusion_culled\":%s,\"upload_ms\":%.3f,\"field_ms\":%.3f,\"cells_ms\":%.3f,"
                    "\"marching_cubes_ms\":%.3f,\"draw_ms\":%.3f,\"renderer\":\"%s\"%s}\n",
-                   rendered, static_cast<unsigned long long>(stats.sequence), input->frame->sim_time(), stats.particles, stats.active_cells,
+                   rendered, static_cast<unsigned long long>(stats.sequence),
+                   static_cast<unsigned long long>(counts.frames_dropped),
+                   static_cast<unsigned long long>(counts.frames_skipped), input->frame->sim_time(), stats.particles,
+                   stats.active_cells,
                    stats.triangles, stats.drawn_triangles, stats.occlusion_culled ? "true" : "false", stats.upload_ms,
                    stats.field_ms, stats.cells_ms, stats.marching_cubes_ms, stats.draw_ms,
                    fluidcast::client::surface_renderer_name(frame_renderer->in_use()), overlay_json.c_str());
@@ -293,7 +300,11 @@ int main(int argc, char** argv) try {
     ++rendered;
   }
   if (stats_file != nullptr) std::fclose(stats_file);
-  spdlog::info("rendered {} frames", rendered);
+  {
+    const auto counts = source->report();
+    spdlog::info("rendered {} frames; {} received, {} dropped by the server, {} skipped here (rendering slower "
+                 "than they came)", rendered, counts.frames_received, counts.frames_dropped, counts.frames_skipped);
+  }
   if (const auto unreadable = source->report().frames_unreadable; unreadable > 0) {
     // The frames that read back were rendered; the damage is an error all the same.
     spdlog::error("{}: {} frames could not be read back and were skipped (damaged chunks, named above; "

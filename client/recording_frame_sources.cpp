@@ -84,6 +84,7 @@ std::optional<render::FrameInput> ReplayFrameSource::poll() {
   if (reader_.frame_time(next_) > now) return std::nullopt;
   std::size_t index = next_;
   while (index + 1 < count && reader_.frame_time(index + 1) <= now) ++index;
+  passed_over_ += index - next_;
   auto input = read_readable(index);
   if (next_ >= count) {
     // The end: stay on the last frame, and say so as a Pause answer no request asked for (id 0).
@@ -158,6 +159,7 @@ render::SourceReport ReplayFrameSource::report() const {
   r.status = status();
   r.frames_received = delivered_;
   r.frames_unreadable = skipped_;
+  r.frames_skipped = passed_over_;
   r.control_replies = replies_;
   r.last_reply = last_reply_;
   r.control_refusals = refusals_;

@@ -57,6 +57,8 @@ class ReplayFrameSource final : public render::FrameSource {
   std::uint64_t delivered_ = 0;
   /// Frames skipped as unreadable (damaged chunks).
   std::uint64_t skipped_ = 0;
+  /// Paced: frames past due that poll() jumped over (the render loop was too slow for them).
+  std::uint64_t passed_over_ = 0;
 
   bool paced_ = false;
   bool paused_ = false;

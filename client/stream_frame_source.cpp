@@ -77,6 +77,7 @@ render::SourceReport StreamFrameSource::report() const {
   const ClientStats stats = client_.stats();
   r.frames_received = stats.frames_received;
   r.frames_dropped = stats.sequence_gaps;
+  r.frames_skipped = stats.frames_skipped;
   r.frames_with_repairs = stats.frames_with_repairs;
   r.latency_ms = stats.latency_last_ms;
   r.control_replies = stats.control_acks;

@@ -16,6 +16,7 @@ void FrameMailbox::publish(ReceivedFrame frame) {
   const std::uint8_t previous = middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh),
                                                  std::memory_order_acq_rel);
   back_ = static_cast<std::uint8_t>(previous & kIndexMask);
+  if ((previous & kFresh) != 0) replaced_.fetch_add(1, std::memory_order_relaxed);
 }
 
 std::optional<ReceivedFrame> FrameMailbox::take() {

@@ -32,6 +32,9 @@ class FrameMailbox {
   /// Reader side (render loop): the newest frame published since the last take(), or nothing.
   /// Never blocks.
   [[nodiscard]] std::optional<ReceivedFrame> take();
+  /// Frames replaced by a newer one before the reader took them (the reader slower than the
+  /// writer): frames that arrived and were never shown. Any thread.
+  [[nodiscard]] std::uint64_t replaced() const { return replaced_.load(std::memory_order_relaxed); }
 
  private:
   static constexpr std::uint8_t kIndexMask = 0x3;
@@ -39,6 +42,7 @@ class FrameMailbox {
   std::array<ReceivedFrame, 3> slots_;
   /// Index of the hand-over slot, plus kFresh when it holds a frame not yet taken.
   std::atomic<std::uint8_t> middle_{1};
+  std::atomic<std::uint64_t> replaced_{0};
   std::uint8_t back_ = 0;   // writer's slot
   std::uint8_t front_ = 2;  // reader's slot
 };

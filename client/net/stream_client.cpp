@@ -421,6 +421,7 @@ void StreamClient::set_frame_tap(FrameTap tap) {
 ClientStats StreamClient::stats() const {
   const std::lock_guard lock(mutex_);
   ClientStats s = stats_;
+  s.frames_skipped = mailbox_.replaced();
   // Oldest first.
   if (s.recent_latency_ms.size() == std::max<std::size_t>(1, options_.latency_samples))
     std::rotate(s.recent_latency_ms.begin(),

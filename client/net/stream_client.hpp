@@ -74,6 +74,9 @@ struct ClientStats {
   std::uint64_t frames_received = 0;
   /// Frames missing between consecutive received sequence numbers (dropped by the server).
   std::uint64_t sequence_gaps = 0;
+  /// Frames received but replaced by a newer one before the render loop took one (this client
+  /// draws slower than frames arrive): skipped here, apart from the server's drops.
+  std::uint64_t frames_skipped = 0;
   std::uint64_t bytes_received = 0;
   /// Successful handshakes (1 + reconnections).
   std::uint64_t connections = 0;

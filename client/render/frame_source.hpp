@@ -34,6 +34,9 @@ struct SourceReport {
   std::uint64_t frames_received = 0;
   /// Frames the server dropped for us (gaps in the sequence numbers).
   std::uint64_t frames_dropped = 0;
+  /// Frames that came but were never drawn: a newer one replaced them before the render loop
+  /// was ready (a paced local replay: frames past due that it jumped over).
+  std::uint64_t frames_skipped = 0;
   /// Frames the server marked with solver repairs.
   std::uint64_t frames_with_repairs = 0;
   /// Frames of a recording that could not be read back (damaged chunks) and were skipped.

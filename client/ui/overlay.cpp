@@ -175,7 +175,8 @@ void Overlay::build(ViewerModel& model, int width, int height, double now) {
         text(fmt::format("received {} | drawn {} | frame {}", f.frames_received, f.frames_drawn, f.sequence));
       }
       const std::string latency = f.latency_ms > 0 ? fmt::format("{:.1f} ms", f.latency_ms) : std::string("-");
-      text(fmt::format("latency {} | dropped {} | repaired {}", latency, f.frames_dropped, f.frames_with_repairs));
+      text(fmt::format("latency {} | dropped {} | skipped {} | repaired {}", latency, f.frames_dropped,
+                       f.frames_skipped, f.frames_with_repairs));
     }
     if (!f.renderer.empty()) text("renderer " + f.renderer);
     ImGui::PopTextWrapPos();

@@ -65,6 +65,7 @@ void ViewerModel::on_report(const render::SourceReport& report) {
   figures_.address = report.address;
   figures_.connected = report.connected;
   figures_.frames_dropped = report.frames_dropped;
+  figures_.frames_skipped = report.frames_skipped;
   figures_.frames_with_repairs = report.frames_with_repairs;
   if (report.latency_ms > 0) figures_.latency_ms = report.latency_ms;
   figures_.frames_received = std::max(figures_.frames_received, report.frames_received);

@@ -78,6 +78,9 @@ struct StatusFigures {
   std::uint64_t frames_received = 0;
   std::uint64_t frames_drawn = 0;
   std::uint64_t frames_dropped = 0;
+  /// Frames that came but were not drawn (this client slower than the stream), apart from the
+  /// server's drops.
+  std::uint64_t frames_skipped = 0;
   std::uint64_t frames_with_repairs = 0;
   double latency_ms = 0;
   std::uint64_t sequence = 0;

@@ -36,6 +36,22 @@ TEST(FrameMailbox, ReaderGetsTheNewestOfSeveral) {
   EXPECT_FALSE(mailbox.take().has_value());
 }
 
+// Every frame replaced before the reader took it is counted, and only those: what a client that
+// draws slower than frames arrive never showed.
+TEST(FrameMailbox, CountsTheFramesReplacedBeforeTheyWereTaken) {
+  FrameMailbox mailbox;
+  EXPECT_EQ(mailbox.replaced(), 0u);
+  for (std::uint64_t s = 1; s <= 5; ++s) mailbox.publish(frame_with(s));
+  EXPECT_EQ(mailbox.replaced(), 4u);  // 1..4 never taken
+  ASSERT_TRUE(mailbox.take().has_value());
+  mailbox.publish(frame_with(6));
+  EXPECT_EQ(mailbox.replaced(), 4u);  // 5 was taken; 6 waits
+  ASSERT_EQ(mailbox.take()->sequence, 6u);
+  mailbox.publish(frame_with(7));
+  mailbox.publish(frame_with(8));
+  EXPECT_EQ(mailbox.replaced(), 5u);  // 7
+}
+
 TEST(FrameMailbox, ConcurrentWriterAndReaderSeeIncreasingIntactFrames) {
   FrameMailbox mailbox;
   constexpr std::uint64_t kFrames = 20000;

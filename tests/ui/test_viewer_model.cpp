@@ -227,11 +227,13 @@ TEST(ViewerModel, CountersFollowFramesDrawsAndReports) {
 
   server.report.frames_received = 41;  // the stream's own count: the mailbox skipped some
   server.report.frames_dropped = 3;
+  server.report.frames_skipped = 7;
   server.report.frames_with_repairs = 2;
   server.report.latency_ms = 4.5;
   model.on_report(server.report);
   EXPECT_EQ(f.frames_received, 41u);
   EXPECT_EQ(f.frames_dropped, 3u);
+  EXPECT_EQ(f.frames_skipped, 7u) << "skipped here, apart from the server's drops";
   EXPECT_EQ(f.frames_with_repairs, 2u);
   EXPECT_DOUBLE_EQ(f.latency_ms, 4.5);
   EXPECT_EQ(f.address, "127.0.0.1:7878");
