@@ -80,6 +80,16 @@ void FrameLoop::produce_frame() {
   counters_.busy_seconds += busy;
 }
 
+bool FrameLoop::publish_initial_frame() {
+  auto initial = source_.initial_frame({next_sequence_, broadcaster_.any_wants_speed()});
+  if (!initial) return false;
+  initial->stream_index = next_sequence_++;
+  broadcaster_.publish_preview(*initial);
+  const std::lock_guard lock(mutex_);
+  counters_.sim_time = initial->sim_time;
+  return true;
+}
+
 void FrameLoop::apply(const ControlRequest& request, const ControlDone& done) {
   ControlResult result;
   switch (request.action) {
@@ -95,6 +105,10 @@ void FrameLoop::apply(const ControlRequest& request, const ControlDone& done) {
       break;
     case wire::ControlAction::Reset:
       source_.reset();
+      // Paused, the clients see the state it went back to at once, not at the next step (the
+      // panel said t 0 while the picture kept the old state). A source without an initial frame
+      // shows it at the next step, as before.
+      if (paused_) publish_initial_frame();
       break;
     case wire::ControlAction::Seek:
       if (!source_.seek(request.seek_time)) {
@@ -130,10 +144,7 @@ void FrameLoop::apply(const ControlRequest& request, const ControlDone& done) {
 void FrameLoop::run() {
   // The state before the first step, at once: the first step of a large scene takes seconds.
   try {
-    if (auto initial = source_.initial_frame({next_sequence_, broadcaster_.any_wants_speed()})) {
-      initial->stream_index = next_sequence_++;
-      broadcaster_.publish_preview(*initial);
-    }
+    publish_initial_frame();
   } catch (const std::exception& e) {
     spdlog::warn("the initial frame could not be encoded: {}", e.what());
   }

@@ -81,6 +81,9 @@ class FrameLoop {
  private:
   void run();
   void produce_frame();
+  /// Publishes the source's initial frame to the clients (a preview), when it has one; true if
+  /// it did.
+  bool publish_initial_frame();
   void apply(const ControlRequest& request, const ControlDone& done);
 
   FrameSource& source_;

@@ -14,8 +14,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <thread>
 
 #include "e2e_support.hpp"
+#include "net/stream_client.hpp"
 
 namespace fluidcast::testing {
 
@@ -157,6 +160,48 @@ TEST(EndToEnd, HeadlessExitsWithAClearMessageWhenNoServer) {
                                   headless_env());
   EXPECT_NE(result.exit_code, 0);
   EXPECT_NE(result.output.find("127.0.0.1:1"), std::string::npos) << result.output;
+}
+
+// Reset while paused: the clients get the state the server went back to (t = 0) at once, with no
+// step (the panel said t 0 while the picture kept the old state until a Step).
+TEST(EndToEnd, ResetWhilePausedShowsTheInitialStateAtOnce) {
+  std::uint16_t port = 0;
+  auto server = start_server({"--scene", "seed_box", "--paused", "--allow-control"}, port);
+  ASSERT_NE(port, 0) << server->output();
+  client::ClientOptions options;
+  options.port = port;
+  options.client_name = "reset-check";
+  options.reconnect.enabled = false;
+  client::StreamClient client(options);
+  client.start();
+  ASSERT_TRUE(client.wait_for_state(client::ClientState::streaming, 10s));
+  const auto next_frame = [&](std::chrono::milliseconds within) -> std::optional<double> {
+    const auto deadline = std::chrono::steady_clock::now() + within;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (auto f = client.latest_frame()) return f->frame()->sim_time();
+      std::this_thread::sleep_for(2ms);
+    }
+    return std::nullopt;
+  };
+  ASSERT_EQ(next_frame(5s), 0.0) << "the initial state first";
+  for (int k = 0; k < 3; ++k) {
+    const auto id = client.send_control(wire::ControlAction::Step);
+    ASSERT_TRUE(client.wait_for_control_ack(id, 5s).has_value());
+  }
+  std::this_thread::sleep_for(200ms);
+  const auto stepped = next_frame(2s);
+  ASSERT_TRUE(stepped.has_value());
+  EXPECT_NEAR(*stepped, 3.0 / 60, 1e-6);
+  const auto id = client.send_control(wire::ControlAction::Reset);
+  const auto ack = client.wait_for_control_ack(id, 5s);
+  ASSERT_TRUE(ack.has_value());
+  EXPECT_TRUE(ack->paused);
+  const auto shown = next_frame(1s);
+  ASSERT_TRUE(shown.has_value()) << "no frame after Reset while paused";
+  EXPECT_EQ(*shown, 0.0);
+  client.stop();
+  server->signal(SIGTERM);
+  EXPECT_EQ(server->wait_exit(5s), 0);
 }
 
 // On a closed port the headless client says "Connection refused", with the address, at the first
