@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -530,6 +532,87 @@ TEST(RecordReplay, BothClientsOnADamagedRecordingSkipTheDamageAndExitWithTheFile
   EXPECT_EQ(viewer.exit_code, 4) << viewer.output;
   EXPECT_EQ(viewer.output.find("terminate called"), std::string::npos) << viewer.output;
   EXPECT_NE(viewer.output.find(path), std::string::npos) << "the file is named\n" << viewer.output;
+}
+
+/// Resident memory of process `pid` in kB (VmRSS), 0 when unreadable.
+long resident_kb(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10);
+  return 0;
+}
+
+// The soak (a measurement, run by hand; docs/performance/record.md): a looping replay server,
+// four clients, a seek every 5 s, one client not taking frames for 30 s; every client that takes
+// frames gets them throughout, and the server's resident memory at the end is within 10 % of its
+// figure after the first minute. FLUIDCAST_SOAK_SECONDS sets the length (default 600).
+TEST(RecordReplay, DISABLED_SoakLoopingReplayWithSeeksFourClients) {
+  const char* env = std::getenv("FLUIDCAST_SOAK_SECONDS");
+  const double seconds = env != nullptr ? std::atof(env) : 600.0;
+  const std::string dir = scratch_dir();
+  const std::string path = record_run(dir, "2");
+  ChildProcess server(FLUIDCAST_SERVER_EXE, {"--replay", path, "--loop", "--allow-control", "--port", "0",
+                                             "--stats-interval", "3600"});
+  const auto found = server.wait_for_output("listening on 127.0.0.1:", 30s);
+  ASSERT_TRUE(found.has_value()) << server.output();
+  const auto port = static_cast<std::uint16_t>(std::strtoul(found->c_str(), nullptr, 10));
+  std::vector<std::unique_ptr<client::StreamClient>> clients;
+  std::vector<std::unique_ptr<FrameLog>> logs;
+  for (int i = 0; i < 4; ++i) {
+    client::ClientOptions options;
+    options.port = port;
+    options.client_name = "soak-" + std::to_string(i);
+    options.reconnect.enabled = false;
+    clients.push_back(std::make_unique<client::StreamClient>(options));
+    logs.push_back(std::make_unique<FrameLog>());
+    logs.back()->attach(*clients.back());
+    clients.back()->start();
+  }
+  for (auto& c : clients) ASSERT_TRUE(c->wait_for_state(client::ClientState::streaming, 10s));
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> when(0.0, 1.9);
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  long rss_minute = 0, rss_max = 0;
+  std::size_t taken[4] = {};
+  double worst_gap[4] = {};
+  double next_seek = 5;
+  std::size_t seeks = 0;
+  while (elapsed() < seconds) {
+    const double t = elapsed();
+    // Client 3 takes no frames from 60 s to 90 s (a viewer paused on its own), the others poll.
+    for (int i = 0; i < 4; ++i)
+      if (i != 3 || t < 60 || t > 90)
+        while (clients[static_cast<std::size_t>(i)]->latest_frame()) ++taken[i];
+    if (t >= next_seek) {
+      (void)clients[0]->send_control(wire::ControlAction::Seek, when(random));
+      ++seeks;
+      next_seek += 5;
+    }
+    const long rss = resident_kb(server.pid());
+    rss_max = std::max(rss_max, rss);
+    if (rss_minute == 0 && t >= 60) rss_minute = rss;
+    std::this_thread::sleep_for(20ms);
+  }
+  const long rss_end = resident_kb(server.pid());
+  for (int i = 0; i < 4; ++i) {
+    const auto frames = logs[static_cast<std::size_t>(i)]->snapshot();
+    for (std::size_t k = 1; k < frames.size(); ++k)
+      worst_gap[i] = std::max(worst_gap[i], static_cast<double>(frames[k].first - frames[k - 1].first) / 1e9);
+    std::printf("client %d: %zu frames received, %zu taken, longest gap %.3f s\n", i, frames.size(), taken[i],
+                worst_gap[i]);
+    EXPECT_LT(worst_gap[i], 1.0) << "client " << i << " went without frames";
+  }
+  std::printf("server RSS: %ld kB after the first minute, %ld kB at the end (%.2f %%), %ld kB at most; %zu seeks "
+              "over %.0f s\n", rss_minute, rss_end, rss_minute > 0 ? 100.0 * static_cast<double>(rss_end - rss_minute) / static_cast<double>(rss_minute) : 0.0,
+              rss_max, seeks, seconds);
+  if (seconds >= 120) {
+    EXPECT_LE(std::abs(rss_end - rss_minute), rss_minute / 10);
+  }
+  for (auto& c : clients) c->stop();
+  server.signal(SIGTERM);
+  EXPECT_EQ(server.wait_exit(5s), 0);
 }
 
 }  // namespace

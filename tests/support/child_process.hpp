@@ -29,6 +29,8 @@ class ChildProcess {
   std::optional<int> wait_exit(std::chrono::milliseconds timeout);
   /// Everything read so far.
   [[nodiscard]] const std::string& output() const { return output_; }
+  /// The process id (for /proc figures such as its resident memory).
+  [[nodiscard]] pid_t pid() const { return pid_; }
 
  private:
   void drain(int timeout_ms);
