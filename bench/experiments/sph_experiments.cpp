@@ -21,7 +21,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kGravity = 9.81;
 
 /// Martin & Moyce (1952), column n^2 = 2, a = 2.25 in: (T = t sqrt(2g/a), Z = x_front/a), the
-/// points of /work/shared/reference/dam_break_martin_moyce_1952.csv (PySPH's comparison set).
+/// points of tests/data/reference/dam_break_martin_moyce_1952.csv (PySPH's comparison set).
 constexpr std::array<std::array<double, 2>, 15> kMartinMoyce{{
     {0.832, 1.217}, {1.219, 1.474}, {1.997, 2.292}, {2.547, 2.995}, {3.345, 4.134},
     {4.034, 4.944}, {4.418, 5.881}, {5.091, 6.980}, {5.685, 7.945}, {6.306, 8.966},

@@ -1,4 +1,4 @@
-// A lone compact ball against its exact sphere (shared/reference/README.md): second-order
+// A lone compact ball against its exact sphere (tests/data/reference/README.md): second-order
 // convergence of vertex distance, area and volume; two balls merge closer than 1.608 R.
 #include <gtest/gtest.h>
 
