@@ -1,5 +1,7 @@
 #include "frame_source_options.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include "app/token_file.hpp"
 #include "render/synthetic_frame_source.hpp"
 #include "recording_frame_sources.hpp"
@@ -85,6 +87,13 @@ std::unique_ptr<render::FrameSource> open_frame_source(const FrameSourceOptions&
     return nullptr;
   }
   return std::make_unique<RecordingTap>(std::move(input), options.record);
+}
+
+bool all_frames_readable(const render::SourceReport& report, const FrameSourceOptions& options) {
+  if (report.frames_unreadable == 0) return true;
+  spdlog::error("{}: {} frames could not be read back and were skipped (damaged chunks, named above; "
+                "fluidcast-rec recover keeps every whole chunk)", options.replay, report.frames_unreadable);
+  return false;
 }
 
 }  // namespace fluidcast::client

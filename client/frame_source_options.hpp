@@ -43,4 +43,9 @@ void add_frame_source_options(CLI::App& app, FrameSourceOptions& options);
 [[nodiscard]] std::unique_ptr<render::FrameSource> open_frame_source(const FrameSourceOptions& options,
                                                                      std::string& error);
 
+/// At the end of a run: false, with an error naming the recording, when `report` counts frames of
+/// it that could not be read back (damaged chunks, each warned about when skipped). The clients
+/// then exit with status 4.
+[[nodiscard]] bool all_frames_readable(const render::SourceReport& report, const FrameSourceOptions& options);
+
 }  // namespace fluidcast::client

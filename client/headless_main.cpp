@@ -300,17 +300,11 @@ int main(int argc, char** argv) try {
     ++rendered;
   }
   if (stats_file != nullptr) std::fclose(stats_file);
-  {
-    const auto counts = source->report();
-    spdlog::info("rendered {} frames; {} received, {} dropped by the server, {} skipped here (rendering slower "
-                 "than they came)", rendered, counts.frames_received, counts.frames_dropped, counts.frames_skipped);
-  }
-  if (const auto unreadable = source->report().frames_unreadable; unreadable > 0) {
-    // The frames that read back were rendered; the damage is an error all the same.
-    spdlog::error("{}: {} frames could not be read back and were skipped (damaged chunks, named above; "
-                  "fluidcast-rec recover keeps every whole chunk)", source_options.replay, unreadable);
-    return 4;
-  }
+  const auto counts = source->report();
+  spdlog::info("rendered {} frames; {} received, {} dropped by the server, {} skipped here (rendering slower "
+               "than they came)", rendered, counts.frames_received, counts.frames_dropped, counts.frames_skipped);
+  // The frames that read back were rendered; the damage is an error all the same.
+  if (!fluidcast::client::all_frames_readable(counts, source_options)) return 4;
   source.reset();  // closes a --record tap (summary and footer) before we report success
   if (!video.empty()) {
     const double fps = (scene.frame_rate > 0 ? scene.frame_rate : 30.0) / every;

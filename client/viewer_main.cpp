@@ -241,11 +241,7 @@ int main(int argc, char** argv) try {
     if (last_frame) break;
   }
   spdlog::info("viewer drew {} times; {} frames received", rendered, received);
-  if (const auto unreadable = source->report().frames_unreadable; unreadable > 0) {
-    spdlog::error("{}: {} frames could not be read back and were skipped (damaged chunks, named above; "
-                  "fluidcast-rec recover keeps every whole chunk)", source_options.replay, unreadable);
-    return 4;
-  }
+  if (!fluidcast::client::all_frames_readable(source->report(), source_options)) return 4;
   return 0;
 } catch (const std::exception& e) {
   // Whatever the recording reader, the network or GL raised that nothing above handled: a clear

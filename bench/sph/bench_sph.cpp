@@ -74,7 +74,7 @@ Result run_grid(std::size_t n, int threads, int steps) {
     const double c0 = thread_cpu_seconds();
     const auto t0 = Clock::now();
     const auto e = step.extremes(particles);
-    (void)step.integrate(particles, static_cast<float>(step.time_step(e, 1.0)));
+    (void)step.integrate(particles, static_cast<float>(step.time_step(e)));
     const auto t1 = Clock::now();
     step.sort_by_cell(particles, grid);
     const auto t2 = Clock::now();

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -25,10 +24,6 @@ std::vector<FrontPoint> read_front_reference(const std::string& path) {
 }
 
 std::string reference_dir(const std::string& source_dir) { return source_dir + "/tests/data/reference"; }
-
-std::string find_martin_moyce_reference(const std::string& source_dir) {
-  return reference_dir(source_dir) + "/dam_break_martin_moyce_1952.csv";
-}
 
 std::vector<ReferenceSeries> read_dam_break_references(const std::string& source_dir) {
   std::vector<ReferenceSeries> series{

@@ -24,9 +24,6 @@ std::vector<FrontPoint> read_front_reference(const std::string& path);
 /// The reference data's folder in the source tree: source_dir/tests/data/reference.
 std::string reference_dir(const std::string& source_dir);
 
-/// Martin & Moyce 1952, a = 2.25 in, in the source tree's reference folder (tests/data/reference).
-std::string find_martin_moyce_reference(const std::string& source_dir);
-
 /// One experiment's front series.
 struct ReferenceSeries {
   std::string name;  ///< e.g. "Martin & Moyce 1952, a = 2.25 in"

@@ -391,7 +391,7 @@ void DfsphStep::update_walls(std::size_t n) {
   }
 }
 
-double DfsphStep::time_step(const ParticleSet& particles, double remaining) const {
+double DfsphStep::time_step(const ParticleSet& particles) const {
   float max_v2 = 0.0f;
   const Index n = static_cast<Index>(particles.size());
 #pragma omp parallel for schedule(static) reduction(max : max_v2) if (n > kParallelStreamingLoop)
@@ -416,12 +416,7 @@ double DfsphStep::time_step(const ParticleSet& particles, double remaining) cons
     const double h = parameters_.smoothing_length;
     dt = std::min(dt, 0.125 * h * h / artificial_nu);
   }
-  dt = std::max(dt, static_cast<double>(parameters_.dfsph_min_time_step));
-  // A step limit stored as a float (the frame interval) falls a rounding short of the double
-  // remainder: within that, it is the whole remainder, not two halves.
-  if (dt >= remaining * (1.0 - 1e-6)) return remaining;
-  if (2.0 * dt > remaining) return 0.5 * remaining;
-  return dt;
+  return std::max(dt, static_cast<double>(parameters_.dfsph_min_time_step));
 }
 
 namespace {

@@ -59,9 +59,9 @@ class DfsphStep {
   /// Neighbour lists with V grad W_ij, the boundary sums, density and alpha at the current
   /// positions; `particles` must be sorted by cell in `grid` (WcsphStep::sort_by_cell).
   void update_neighbours(ParticleSet& particles, const NeighbourGrid& grid);
-  /// The CFL step dfsph_cfl dx / max |v| within [min, max] step, at most `remaining` and cut so
-  /// that no sliver of a step is left before the output time.
-  [[nodiscard]] double time_step(const ParticleSet& particles, double remaining) const;
+  /// The CFL step dfsph_cfl dx / max |v| within [min, max] step and the viscosities' limits.
+  /// (Solver::choose_dt fits it to the output time.)
+  [[nodiscard]] double time_step(const ParticleSet& particles) const;
   /// v += dt (gravity + viscosity + surface tension + adhesion), then the XSPH correction, at the
   /// current neighbours.
   void apply_non_pressure_forces(ParticleSet& particles, float dt);

@@ -103,8 +103,13 @@ void Solver::evaluate() {
 }
 
 double Solver::choose_dt(double remaining) const {
-  if (dfsph_) return dfsph_->time_step(particles_, remaining);
-  return step_.time_step(step_.extremes(particles_), remaining);
+  const double dt = dfsph_ ? dfsph_->time_step(particles_) : step_.time_step(step_.extremes(particles_));
+  // End exactly on the output time, without leaving a sliver of a step. A step limit stored as a
+  // float (a fixed step, the frame interval) falls a rounding short of the double remainder:
+  // within that it is the whole remainder, not two halves.
+  if (dt >= remaining * (1.0 - 1e-6)) return remaining;
+  if (2.0 * dt > remaining) return 0.5 * remaining;
+  return dt;
 }
 
 Repairs Solver::dfsph_substep(float dt, FrameStats& stats) {

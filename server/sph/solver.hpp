@@ -120,6 +120,7 @@ class Solver {
   /// DFSPH's substep: non-pressure forces, density solve, advection, neighbours, divergence solve;
   /// returns what the advection's guards repaired.
   [[nodiscard]] Repairs dfsph_substep(float dt, FrameStats& stats);
+  /// The solver's stable step, fitted to the `remaining` time to the next output.
   [[nodiscard]] double choose_dt(double remaining) const;
 
   scene::InitialParticles initial_;

@@ -407,7 +407,7 @@ MotionExtremes WcsphStep::extremes(const ParticleSet& particles) const {
   return {std::sqrt(max_v2), std::sqrt(max_a2)};
 }
 
-double WcsphStep::time_step(const MotionExtremes& e, double remaining) const {
+double WcsphStep::time_step(const MotionExtremes& e) const {
   const double length = parameters_.smoothing_length;
   const double c = parameters_.speed_of_sound;
   const double cfl = parameters_.cfl_number;
@@ -420,11 +420,6 @@ double WcsphStep::time_step(const MotionExtremes& e, double remaining) const {
   // The laminar viscosity's own limit, dt <= 0.125 h^2 / nu (Morris et al. 1997).
   if (parameters_.kinematic_viscosity > 0.0f)
     dt = std::min(dt, 0.125 * length * length / parameters_.kinematic_viscosity);
-  // End exactly on the output time, without leaving a sliver of a step. A step limit stored as a
-  // float (a fixed step, the frame interval) falls a rounding short of the double remainder:
-  // within that it is the whole remainder, not two halves.
-  if (dt >= remaining * (1.0 - 1e-6)) return remaining;
-  if (2.0 * dt > remaining) return 0.5 * remaining;
   return dt;
 }
 

@@ -40,8 +40,9 @@ class WcsphStep {
   /// max |v| and max |a|; exact (max is order independent).
   [[nodiscard]] MotionExtremes extremes(const ParticleSet& particles) const;
   /// The stable substep: min(CFL, force criterion, max_time_step), never below the CFL step at
-  /// the speed limit (the clamp keeps such steps stable), and at most `remaining`.
-  [[nodiscard]] double time_step(const MotionExtremes& extremes, double remaining) const;
+  /// the speed limit (the clamp keeps such steps stable) and within the viscosity's limit.
+  /// (Solver::choose_dt fits it to the output time.)
+  [[nodiscard]] double time_step(const MotionExtremes& extremes) const;
   /// Symplectic Euler, the speed limit, then the walls; returns what the last two had to repair.
   [[nodiscard]] Repairs integrate(ParticleSet& particles, float dt) const;
 

@@ -13,12 +13,18 @@
 
 namespace fluidcast::testing {
 
-/// Environment for the headless client: EGL without a display. Under ASan, leak checking is off
-/// for the GL process only: Mesa keeps allocations for the process lifetime whose stacks end in
-/// libasan, so no suppression matches them (tests/render/CMakeLists.txt does the same).
+/// Environment for a GL client process (the viewer under xvfb-run). Under ASan, leak checking is
+/// off for the GL process only: Mesa keeps allocations for the process lifetime whose stacks end
+/// in libasan, so no suppression matches them (tests/render/CMakeLists.txt does the same).
+inline std::vector<std::string> viewer_env() {
+  return {"ASAN_OPTIONS=detect_leaks=0:abort_on_error=1", std::string("LSAN_OPTIONS=suppressions=") + FLUIDCAST_LSAN_SUPP};
+}
+
+/// Environment for the headless client: the same, with EGL and no display.
 inline std::vector<std::string> headless_env() {
-  return {"EGL_PLATFORM=surfaceless", "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1",
-          std::string("LSAN_OPTIONS=suppressions=") + FLUIDCAST_LSAN_SUPP};
+  std::vector<std::string> env = viewer_env();
+  env.insert(env.begin(), "EGL_PLATFORM=surfaceless");
+  return env;
 }
 
 /// Starts fluidcast-server on a free port and returns it with its port (0 when it failed).

@@ -126,9 +126,7 @@ TEST(EndToEnd, ViewerFramesCountsFramesReceivedFromASlowServer) {
   std::uint16_t port = 0;
   auto server = start_server({"--scene", "synthetic:60", "--frame-rate", "4"}, port);
   ASSERT_NE(port, 0) << server->output();
-  std::vector<std::string> env = headless_env();
-  env.erase(std::remove_if(env.begin(), env.end(), [](const std::string& e) { return e.rfind("EGL_PLATFORM", 0) == 0; }),
-            env.end());
+  const std::vector<std::string> env = viewer_env();
   const auto t0 = std::chrono::steady_clock::now();
   const auto result = run_program("/usr/bin/xvfb-run",
                                   {"-a", "-s", "-screen 0 1024x768x24", FLUIDCAST_VIEWER_EXE, "--connect",

@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "damage.hpp"
 #include "e2e_support.hpp"
 #include "mcap/mcap_reader.hpp"
 #include "mcap/recording_reader.hpp"
@@ -498,17 +499,7 @@ TEST(RecordReplay, BothClientsOnADamagedRecordingSkipTheDamageAndExitWithTheFile
   const std::string path = record_run(dir, "1");  // 16 KiB chunks: several
   const auto chunks = mcap::McapReader(path).chunk_indexes();
   ASSERT_GE(chunks.size(), 4u);
-  {
-    const auto& victim = chunks.at(chunks.size() / 2);
-    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
-    const auto at = static_cast<std::streamoff>(victim.chunk_start_offset + victim.chunk_length / 2);
-    char c = 0;
-    f.seekg(at);
-    f.read(&c, 1);
-    c = static_cast<char>(c ^ 0x10);
-    f.seekp(at);
-    f.write(&c, 1);
-  }
+  flip_byte_in(path, chunks.at(chunks.size() / 2));
   const auto headless = run_program(FLUIDCAST_HEADLESS_EXE,
                                     {"--replay", path, "--frames", "1000", "--every", "20", "--png-dir", dir + "/png",
                                      "--width", "160", "--height", "120", "--grid", "32"},
@@ -521,9 +512,7 @@ TEST(RecordReplay, BothClientsOnADamagedRecordingSkipTheDamageAndExitWithTheFile
   for (const auto& entry : std::filesystem::directory_iterator(dir + "/png")) pngs += entry.path().extension() == ".png";
   EXPECT_GE(pngs, 2u) << "the frames before and after the damage are rendered";
 
-  std::vector<std::string> env = headless_env();
-  env.erase(std::remove_if(env.begin(), env.end(), [](const std::string& e) { return e.rfind("EGL_PLATFORM", 0) == 0; }),
-            env.end());
+  const std::vector<std::string> env = viewer_env();
   const auto viewer = run_program("/usr/bin/xvfb-run",
                                   {"-a", "-s", "-screen 0 1024x768x24", FLUIDCAST_VIEWER_EXE, "--replay", path,
                                    "--frames", "100000", "--grid", "32", "--width", "320", "--height", "240",

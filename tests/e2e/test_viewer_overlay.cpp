@@ -119,9 +119,7 @@ TEST(ViewerOverlay, ViewerFirstScreenshotOfASlowSceneShowsItsFluid) {
   const double reference = fluid_fraction(read_png(dir + "/known/frame_000000.png"));
   ASSERT_GT(reference, 0.01) << "the headless render of frame 0 shows no fluid";
 
-  std::vector<std::string> env = headless_env();
-  env.erase(std::remove_if(env.begin(), env.end(), [](const std::string& e) { return e.rfind("EGL_PLATFORM", 0) == 0; }),
-            env.end());
+  const std::vector<std::string> env = viewer_env();
   const auto viewer = run_program("/usr/bin/xvfb-run",
                                   {"-a", "-s", "-screen 0 1024x768x24", FLUIDCAST_VIEWER_EXE, "--connect", endpoint,
                                    "--frames", "1", "--grid", "48", "--width", "320", "--height", "240",
@@ -139,9 +137,7 @@ TEST(ViewerOverlay, ViewerFirstScreenshotOfASlowSceneShowsItsFluid) {
 TEST(ViewerOverlay, ViewerFramesEndsAtTheEndOfALocalReplay) {
   const std::string dir = scratch_dir();
   const std::string recording = record_synthetic(dir);  // 2 s, 120 frames
-  std::vector<std::string> env = headless_env();
-  env.erase(std::remove_if(env.begin(), env.end(), [](const std::string& e) { return e.rfind("EGL_PLATFORM", 0) == 0; }),
-            env.end());
+  const std::vector<std::string> env = viewer_env();
   const auto t0 = std::chrono::steady_clock::now();
   const auto viewer = run_program("/usr/bin/xvfb-run",
                                   {"-a", "-s", "-screen 0 1024x768x24", FLUIDCAST_VIEWER_EXE, "--replay", recording,

@@ -20,6 +20,7 @@
 #include "mcap/recording_reader.hpp"
 #include "protocol/message_parser.hpp"
 #include "child_process.hpp"
+#include "damage.hpp"
 
 namespace fluidcast {
 namespace {
@@ -119,23 +120,11 @@ std::filesystem::path complete_recording(const std::string& name, std::size_t fr
   return path;
 }
 
-/// Flips one bit of the byte in the middle of `chunk` in the file at `path`.
-void flip_byte_in(const std::filesystem::path& path, const mcap::ChunkIndex& chunk) {
-  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
-  const auto at = static_cast<std::streamoff>(chunk.chunk_start_offset + chunk.chunk_length / 2);
-  char c = 0;
-  f.seekg(at);
-  f.read(&c, 1);
-  c = static_cast<char>(c ^ 0x10);
-  f.seekp(at);
-  f.write(&c, 1);
-}
-
 TEST(RecCli, FlippedByteIsLocatedByVerifyAndInfoStillWorks) {
   const auto path = complete_recording("flip.mcap", 20);
   EXPECT_EQ(run(kRec, {"verify", path.string()}).status, 0);
   const mcap::ChunkIndex victim = mcap::McapReader(path).chunk_indexes().at(2);
-  flip_byte_in(path, victim);
+  fluidcast::testing::flip_byte_in(path, victim);
   const ProcessResult verify = run(kRec, {"verify", path.string()});
   EXPECT_EQ(verify.status, 1);
   EXPECT_NE(verify.output.find("Chunk at offset " + std::to_string(victim.chunk_start_offset)), std::string::npos) << verify.output;
@@ -172,7 +161,7 @@ TEST(RecCli, CutOutsideTheRecordingFailsNamingItsRange) {
 TEST(RecCli, RecoverReportsEachDamagedChunkOnce) {
   const auto path = complete_recording("flip2.mcap", 40);
   const mcap::ChunkIndex victim = mcap::McapReader(path).chunk_indexes().at(2);
-  flip_byte_in(path, victim);
+  fluidcast::testing::flip_byte_in(path, victim);
   const ProcessResult r = run(kRec, {"recover", path.string(), scratch("recovered.mcap").string()});
   EXPECT_EQ(r.status, 0) << r.output;
   std::size_t mentions = 0;
