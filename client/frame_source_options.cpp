@@ -69,6 +69,7 @@ std::unique_ptr<render::FrameSource> open_input(const FrameSourceOptions& option
   }
   client.client_name = options.client_name;
   client.reconnect.enabled = options.reconnect;
+  client.pick_every = options.pick_every;
   try {
     return std::make_unique<StreamFrameSource>(std::move(client), options.exit_when_gone);
   } catch (const std::exception& e) {  // a TLS file that does not load

@@ -33,6 +33,9 @@ struct FrameSourceOptions {
   std::string client_name = "fluidcast";
   bool reconnect = true;
   bool exit_when_gone = false;
+  /// Stream client: 0 hands the render loop the newest frame; K hands it every K-th frame
+  /// received from the first, queued (ClientOptions::pick_every; the headless --every).
+  std::uint32_t pick_every = 0;
 };
 
 /// Adds --connect, --token-file, the TLS flags (--tls, --tls-ca, --tls-insecure, --tls-cert,

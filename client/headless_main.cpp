@@ -107,9 +107,15 @@ int main(int argc, char** argv) try {
   std::string video;
   fluidcast::app::add_log_level_option(app, log_level);
   fluidcast::client::add_frame_source_options(app, source_options);
-  app.add_option("--frames", frames, "Frames received from the source to render, then exit")->check(CLI::Range(1, 1'000'000));
+  app.add_option("--frames", frames,
+                 "Frames to take from the source, counting from the first one received (a recording: from its "
+                 "start), then exit")
+      ->check(CLI::Range(1, 1'000'000));
   app.add_option("--png-dir", png_dir, "Directory for frame_NNNNNN.png");
-  app.add_option("--every", every, "Write every K-th frame")->check(CLI::Range(1, 1'000'000));
+  app.add_option("--every", every,
+                 "Render (and write) every K-th of those frames: the 1st, the K+1-th, ...; the others are not drawn. "
+                 "From a server they are queued, so a run that draws slower than frames arrive still gets each one")
+      ->check(CLI::Range(1, 1'000'000));
   app.add_option("--width", width, "Image width")->check(CLI::Range(16, 8192));
   app.add_option("--height", height, "Image height")->check(CLI::Range(16, 8192));
   fluidcast::client::add_render_options(app, render_options, /*with_iso=*/true);
@@ -145,6 +151,9 @@ int main(int argc, char** argv) try {
   std::string error;
   source_options.client_name = "fluidcast-headless";
   source_options.exit_when_gone = true;
+  // Connected before GL is up (which takes seconds on llvmpipe): the frames that arrive meanwhile
+  // wait in the queue, and the run starts at the first one received.
+  source_options.pick_every = static_cast<std::uint32_t>(every);
   auto source = fluidcast::client::open_frame_source(source_options, error);
   if (!source) {
     spdlog::error("{}", error);
@@ -201,17 +210,21 @@ int main(int argc, char** argv) try {
   bool have_scene = false;
   fluidcast::SceneInfoData scene;
   int rendered = 0;
+  // The frames of the run are the source's indices 0 .. frames-1; those picked are 0, every, ...
+  const auto total = static_cast<std::uint64_t>(frames);
+  const auto step = static_cast<std::uint64_t>(every);
+  std::uint64_t next_index = 0;
   auto last_frame_at = std::chrono::steady_clock::now();
-  while (rendered < frames) {
+  while (next_index < total) {
     auto input = source->poll();
     if (!input) {
       if (!source->alive()) {
         if (!source_options.replay.empty()) break;  // the whole recording is rendered
-        spdlog::error("frame source ended after {} of {} frames: {}", rendered, frames, source->status());
+        spdlog::error("frame source ended after {} of {} frames: {}", next_index, frames, source->status());
         return 4;
       }
       if (std::chrono::steady_clock::now() - last_frame_at > std::chrono::duration<double>(frame_timeout)) {
-        spdlog::error("no frame for {} s after {} of {} frames: {}", frame_timeout, rendered, frames,
+        spdlog::error("no frame for {} s after {} of {} frames: {}", frame_timeout, next_index, frames,
                       source->status());
         return 4;
       }
@@ -219,8 +232,11 @@ int main(int argc, char** argv) try {
       continue;
     }
     last_frame_at = std::chrono::steady_clock::now();
+    if (input->index >= total) break;         // a recording's or synthetic frame past the run
+    if (input->index % step != 0) continue;   // not picked: not drawn
+    const std::uint64_t index = input->index;
     if (input->frame == nullptr) {
-      spdlog::error("frame {} failed verification", rendered);
+      spdlog::error("frame {} failed verification", index);
       return 4;
     }
     if (!have_scene || !(input->scene == scene)) {
@@ -232,7 +248,8 @@ int main(int argc, char** argv) try {
       have_scene = true;
     }
     frame_renderer->update(input->bytes, *input->frame);
-    const double frame_step = 1.0 / static_cast<double>(scene.frame_rate > 0 ? scene.frame_rate : 30.0f);
+    // The simulated (and the video's) time between two rendered frames.
+    const double frame_step = static_cast<double>(every) / static_cast<double>(scene.frame_rate > 0 ? scene.frame_rate : 30.0f);
     camera.advance(frame_step);
     target.bind();
     frame_renderer->draw(camera, width, height);
@@ -262,18 +279,18 @@ int main(int argc, char** argv) try {
       }
       overlay_json += "]";
     }
-    if (!png_dir.empty() && rendered % every == 0) {
+    if (!png_dir.empty()) {
       const auto pixels = target.read_rgba();
       char name[64];
-      std::snprintf(name, sizeof name, "frame_%06d.png", rendered);
+      std::snprintf(name, sizeof name, "frame_%06llu.png", static_cast<unsigned long long>(index));
       if (!fluidcast::render::write_png((std::filesystem::path(png_dir) / name).string(), width, height, pixels, error)) {
         spdlog::error("{}", error);
         return 5;
       }
     }
-    if (!mesh_out.empty() && rendered % every == 0) {
+    if (!mesh_out.empty()) {
       char name[64];
-      std::snprintf(name, sizeof name, "mesh_%06d.ply", rendered);
+      std::snprintf(name, sizeof name, "mesh_%06llu.ply", static_cast<unsigned long long>(index));
       const std::string path = (std::filesystem::path(mesh_out) / name).string();
       if (!write_ply(path, frame_renderer->metaballs().capture_triangles())) {
         spdlog::error("{}: cannot write PLY", path);
@@ -285,11 +302,11 @@ int main(int argc, char** argv) try {
       // rendered (a newer one replaced them first).
       const auto counts = source->report();
       std::fprintf(stats_file,
-                   "{\"frame\":%d,\"sequence\":%llu,\"frames_dropped\":%llu,\"frames_skipped\":%llu,\"sim_time\":%.6f,"
+                   "{\"frame\":%llu,\"sequence\":%llu,\"frames_dropped\":%llu,\"frames_skipped\":%llu,\"sim_time\":%.6f,"
                    "\"particles\":%zu,\"active_cells\":%zu,\"triangles\":%zu,"
                    "\"drawn_triangles\":%zu,\"occlusion_culled\":%s,\"upload_ms\":%.3f,\"field_ms\":%.3f,\"cells_ms\":%.3f,"
                    "\"marching_cubes_ms\":%.3f,\"draw_ms\":%.3f,\"renderer\":\"%s\"%s}\n",
-                   rendered, static_cast<unsigned long long>(stats.sequence),
+                   static_cast<unsigned long long>(index), static_cast<unsigned long long>(stats.sequence),
                    static_cast<unsigned long long>(counts.frames_dropped),
                    static_cast<unsigned long long>(counts.frames_skipped), input->frame->sim_time(), stats.particles,
                    stats.active_cells,
@@ -298,11 +315,13 @@ int main(int argc, char** argv) try {
                    fluidcast::client::surface_renderer_name(frame_renderer->in_use()), overlay_json.c_str());
     }
     ++rendered;
+    next_index = index + step;
   }
   if (stats_file != nullptr) std::fclose(stats_file);
   const auto counts = source->report();
-  spdlog::info("rendered {} frames; {} received, {} dropped by the server, {} skipped here (rendering slower "
-               "than they came)", rendered, counts.frames_received, counts.frames_dropped, counts.frames_skipped);
+  spdlog::info("rendered {} frames (every {}, from the first); {} received, {} dropped by the server, {} skipped here "
+               "(rendering slower than they came)", rendered, every, counts.frames_received, counts.frames_dropped,
+               counts.frames_skipped);
   // The frames that read back were rendered; the damage is an error all the same.
   if (!fluidcast::client::all_frames_readable(counts, source_options)) return 4;
   source.reset();  // closes a --record tap (summary and footer) before we report success

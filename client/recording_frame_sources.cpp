@@ -28,6 +28,7 @@ render::FrameInput ReplayFrameSource::read(std::size_t index) {
   input.scene = scene_;
   input.frame = message_root(recorded.message->bytes())->payload_as_Frame();
   input.bytes = std::move(recorded.message);
+  input.index = index;
   next_ = index + 1;
   ++delivered_;
   shown_time_ = recorded.sim_time;

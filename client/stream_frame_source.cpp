@@ -53,6 +53,7 @@ std::optional<render::FrameInput> StreamFrameSource::poll() {
   input.scene = std::move(*scene);
   input.frame = received->frame();
   input.bytes = std::move(received->buffer);
+  input.index = received->index;
   return input;
 }
 

@@ -66,6 +66,7 @@ struct ServerArgs {
   double speed = 1.0;
   double start = 0;
   bool paused = false;
+  std::size_t wait_for_clients = 0;
 };
 
 // The frame source for --scene: a scene file or built-in scene name runs the SPH simulation;
@@ -126,6 +127,9 @@ int run(const ServerArgs& given) {
   if (args.bind != given.bind) spdlog::info("--bind {}: {}", given.bind, args.bind);
   if (!(args.frame_rate > 0)) throw std::runtime_error("--frame-rate must be > 0");
   if (args.max_clients == 0) throw std::runtime_error("--max-clients must be >= 1");
+  if (args.wait_for_clients > args.max_clients)
+    throw std::runtime_error(fmt::format("--wait-for-clients {} can never be met with --max-clients {}",
+                                         args.wait_for_clients, args.max_clients));
   if (args.queue_depth == 0) throw std::runtime_error("--queue-depth must be >= 1");
   std::string token;
   if (!args.token_file.empty()) token = app::read_token_file(args.token_file);
@@ -167,6 +171,7 @@ int run(const ServerArgs& given) {
   loop_options.pacing = args.pace == "max" ? net::Pacing::max : net::Pacing::realtime;
   loop_options.duration = args.duration;
   loop_options.loop = args.loop;
+  loop_options.wait_for_clients = args.wait_for_clients;
   net::FrameLoop loop(*source, broadcaster, loop_options);
 
   asio::io_context io(1);
@@ -340,6 +345,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--start", args.start, "Replays: simulated time to start at, s")->check(CLI::NonNegativeNumber);
   app.add_flag("--paused", args.paused, "Start paused (a Control step or resume starts it)");
+  app.add_option("--wait-for-clients", args.wait_for_clients,
+                 "Hold the first step until N clients have joined (each gets the initial frame), so that what they "
+                 "render or record starts at t = 0; 0 = start at once")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{1024}))
+      ->capture_default_str();
   app.add_flag("--strict", args.strict,
                "Stop with an error at the first frame where the solver had to repair something (a speed "
                "cut to the limit, a NaN, a position put back into the domain) or a DFSPH solve stopped at its "

@@ -20,6 +20,8 @@ struct ReceivedFrame {
   /// Client wall clock when the message was complete, ns since the Unix epoch.
   std::int64_t receive_time_ns = 0;
   std::uint64_t sequence = 0;
+  /// Frames this client received before this one (since start(), reconnections included).
+  std::uint64_t index = 0;
   /// The Frame table inside `buffer`.
   [[nodiscard]] const wire::Frame* frame() const;
 };

@@ -221,7 +221,7 @@ class StreamClient::Connection {
         {
           const std::lock_guard lock(owner_.mutex_);
           auto& s = owner_.stats_;
-          ++s.frames_received;
+          received.index = s.frames_received++;
           if (last_sequence_ != 0 && received.sequence > last_sequence_ + 1)
             s.sequence_gaps += received.sequence - last_sequence_ - 1;
           s.last_sequence = received.sequence;
@@ -256,7 +256,16 @@ class StreamClient::Connection {
             if (scene) owner_.tap_(received, *scene);
           }
         }
-        owner_.mailbox_.publish(std::move(received));
+        if (const std::uint32_t every = owner_.options_.pick_every; every == 0) {
+          owner_.mailbox_.publish(std::move(received));
+        } else if (received.index % every == 0) {
+          const std::lock_guard lock(owner_.mutex_);
+          owner_.picked_.push_back(std::move(received));
+          if (owner_.picked_.size() > std::max<std::size_t>(1, owner_.options_.pick_queue_frames)) {
+            owner_.picked_.pop_front();
+            ++owner_.picked_dropped_;
+          }
+        }
         return true;
       }
       case wire::Payload::ControlAck: {
@@ -411,7 +420,14 @@ std::optional<SceneInfoData> StreamClient::scene_info() const {
   return scene_;
 }
 
-std::optional<ReceivedFrame> StreamClient::latest_frame() { return mailbox_.take(); }
+std::optional<ReceivedFrame> StreamClient::latest_frame() {
+  if (options_.pick_every == 0) return mailbox_.take();
+  const std::lock_guard lock(mutex_);
+  if (picked_.empty()) return std::nullopt;
+  ReceivedFrame oldest = std::move(picked_.front());
+  picked_.pop_front();
+  return oldest;
+}
 
 void StreamClient::set_frame_tap(FrameTap tap) {
   const std::lock_guard lock(tap_mutex_);
@@ -421,7 +437,7 @@ void StreamClient::set_frame_tap(FrameTap tap) {
 ClientStats StreamClient::stats() const {
   const std::lock_guard lock(mutex_);
   ClientStats s = stats_;
-  s.frames_skipped = mailbox_.replaced();
+  s.frames_skipped = options_.pick_every == 0 ? mailbox_.replaced() : picked_dropped_;
   // Oldest first.
   if (s.recent_latency_ms.size() == std::max<std::size_t>(1, options_.latency_samples))
     std::rotate(s.recent_latency_ms.begin(),

@@ -56,6 +56,12 @@ struct ClientOptions {
   std::chrono::milliseconds connect_timeout{3000};
   /// Latency samples kept for stats().recent_latency_ms.
   std::size_t latency_samples = 1024;
+  /// 0: the render loop gets the newest frame (the mailbox; frames it was too slow for are
+  /// skipped). K >= 1: it gets every K-th frame received, counting from the first (index 0, K,
+  /// 2K, ...), in order, none skipped while fewer than `pick_queue_frames` wait (the headless
+  /// client's --every: a run starts at the first frame it received, whatever its draw rate).
+  std::uint32_t pick_every = 0;
+  std::size_t pick_queue_frames = 512;
   /// TLS on every connection when enabled: the server's certificate is verified against
   /// tls.ca_file (or the system store) and must carry `host`.
   transport::TlsClientConfig tls;
@@ -75,7 +81,8 @@ struct ClientStats {
   /// Frames missing between consecutive received sequence numbers (dropped by the server).
   std::uint64_t sequence_gaps = 0;
   /// Frames received but replaced by a newer one before the render loop took one (this client
-  /// draws slower than frames arrive): skipped here, apart from the server's drops.
+  /// draws slower than frames arrive): skipped here, apart from the server's drops. With
+  /// pick_every, picked frames dropped from a full queue (the oldest first).
   std::uint64_t frames_skipped = 0;
   std::uint64_t bytes_received = 0;
   /// Successful handshakes (1 + reconnections).
@@ -114,7 +121,8 @@ class StreamClient {
   bool wait_for_state(ClientState state, std::chrono::milliseconds timeout) const;
   /// The scene of the current (or last) connection, once Welcome arrived.
   [[nodiscard]] std::optional<SceneInfoData> scene_info() const;
-  /// The newest frame not returned before, or nothing. Never blocks.
+  /// The newest frame not returned before (with pick_every: the oldest picked frame not returned
+  /// before), or nothing. Never blocks.
   [[nodiscard]] std::optional<ReceivedFrame> latest_frame();
   /// Called on the I/O thread with every frame received (verified, before the mailbox that
   /// keeps only the newest) and the connection's scene; for a recording tap that must see them
@@ -144,6 +152,9 @@ class StreamClient {
   ClientOptions options_;
   std::shared_ptr<asio::ssl::context> tls_context_;
   FrameMailbox mailbox_;
+  /// pick_every's frames, oldest first, and those dropped from the front when full (mutex_).
+  std::deque<ReceivedFrame> picked_;
+  std::uint64_t picked_dropped_ = 0;
   std::mutex tap_mutex_;
   FrameTap tap_;
   std::unique_ptr<Connection> connection_;

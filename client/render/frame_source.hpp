@@ -17,6 +17,10 @@ struct FrameInput {
   /// Keeps the bytes `frame` points into alive.
   SharedBuffer bytes;
   const wire::Frame* frame = nullptr;
+  /// The frame's place in what the source has: among the frames a stream client received, counting
+  /// from the first (0); a recording's frame number; a synthetic frame's number. A client that
+  /// keeps every K-th frame (the headless --every) picks by it.
+  std::uint64_t index = 0;
 };
 
 /// A producer's answer to a control request (protocol/messages.hpp).

@@ -44,6 +44,7 @@ FrameInput SyntheticFrameSource::frame_at(std::uint64_t sequence) const {
   encoding.q16_box = scene_.domain;
   FrameInput input;
   input.scene = scene_;
+  input.index = sequence;
   input.bytes = encode_frame(FrameHeader{sequence, t, 0}, particles, encoding);
   const VerifyResult verified = verify_message(input.bytes->bytes(), ParserLimits{kMaxServerMessageBytes, 64, 1u << 20});
   if (verified.status == ParseStatus::good) {

@@ -153,21 +153,35 @@ void FrameLoop::run() {
   };
   auto interval = interval_at();
   auto deadline = Clock::now();
+  bool waiting = options_.wait_for_clients > 0;
+  if (waiting) spdlog::info("waiting for {} client(s) before the first step", options_.wait_for_clients);
   for (;;) {
+    if (waiting && broadcaster_.subscriber_count() >= options_.wait_for_clients) {
+      waiting = false;
+      deadline = Clock::now();
+      spdlog::info("{} client(s) joined: starting", broadcaster_.subscriber_count());
+    }
     std::deque<std::pair<ControlRequest, ControlDone>> commands;
     {
       std::unique_lock lock(mutex_);
-      const auto ready = [&] {
-        if (stop_requested_ || !commands_.empty()) return true;
-        if (paused_) return false;
-        return options_.pacing == Pacing::max || Clock::now() >= deadline;
-      };
-      if (paused_ || options_.pacing == Pacing::max)
-        wake_.wait(lock, ready);
-      else
-        wake_.wait_until(lock, deadline, ready);
-      if (stop_requested_) return;
-      commands.swap(commands_);
+      if (waiting) {
+        // Joins are not signalled here: look again every 10 ms.
+        wake_.wait_for(lock, std::chrono::milliseconds(10), [&] { return stop_requested_ || !commands_.empty(); });
+        if (stop_requested_) return;
+        commands.swap(commands_);
+      } else {
+        const auto ready = [&] {
+          if (stop_requested_ || !commands_.empty()) return true;
+          if (paused_) return false;
+          return options_.pacing == Pacing::max || Clock::now() >= deadline;
+        };
+        if (paused_ || options_.pacing == Pacing::max)
+          wake_.wait(lock, ready);
+        else
+          wake_.wait_until(lock, deadline, ready);
+        if (stop_requested_) return;
+        commands.swap(commands_);
+      }
     }
     if (!commands.empty()) {
       const bool was_paused = paused_;
@@ -182,6 +196,7 @@ void FrameLoop::run() {
       }
       continue;
     }
+    if (waiting) continue;
     if (paused_ || (options_.pacing == Pacing::realtime && Clock::now() < deadline)) continue;
 
     const bool duration_over =

@@ -36,6 +36,9 @@ struct FrameLoopOptions {
   bool start_paused = false;
   /// Wall-clock pacing speed-up: 2 plays a frame every half interval (replays' --speed).
   double speed = 1.0;
+  /// Hold the first step until this many clients have subscribed (they get the initial frame
+  /// when they join), so that a run they record or render starts at its beginning; 0: start at once.
+  std::size_t wait_for_clients = 0;
 };
 
 /// Cumulative counters of the loop; rates are differences of two snapshots.

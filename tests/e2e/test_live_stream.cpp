@@ -55,8 +55,9 @@ std::size_t pixels_changed(const Image& a, const Image& b) {
 TEST(EndToEnd, LiveServerToHeadlessPngs) {
   const std::string dir = scratch_dir();
   std::uint16_t port = 0;
-  // The report's demo scene, physics corrected: ~100 metaballs that keep moving.
-  auto server = start_server({"--scene", "seed_box"}, port);
+  // The report's demo scene, physics corrected: ~100 metaballs that keep moving. The server holds
+  // its first step until the client joins, so the run starts at t = 0.
+  auto server = start_server({"--scene", "seed_box", "--wait-for-clients", "1"}, port);
   ASSERT_NE(port, 0) << server->output();
 
   const auto result = run_program(
@@ -80,15 +81,25 @@ TEST(EndToEnd, LiveServerToHeadlessPngs) {
   }
   EXPECT_GT(pixels_changed(images[0], images[2]), 500u) << "the picture must change as the fluid moves";
 
-  // Per-frame stats: one JSON line per rendered frame with triangles.
+  // Per-frame stats: one JSON line per rendered frame, the 1st, 9th and 17th received, though
+  // GL came up (seconds on llvmpipe) after the stream began: none of them lost to a newer one.
   std::ifstream stats(dir + "/stats.jsonl");
   std::string line;
-  int lines = 0;
+  std::vector<std::string> lines;
   while (std::getline(stats, line)) {
-    ++lines;
     EXPECT_NE(line.find("\"triangles\":"), std::string::npos);
+    lines.push_back(line);
   }
-  EXPECT_EQ(lines, 24);
+  ASSERT_EQ(lines.size(), 3u) << "24 frames, every 8th drawn";
+  const double frame_interval = 1.0 / 60;  // seed_box's frame rate
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    EXPECT_NE(lines[k].find("\"frame\":" + std::to_string(8 * k) + ","), std::string::npos) << lines[k];
+    EXPECT_NE(lines[k].find("\"frames_skipped\":0,"), std::string::npos) << lines[k];
+    const auto at = lines[k].find("\"sim_time\":");
+    ASSERT_NE(at, std::string::npos) << lines[k];
+    EXPECT_NEAR(std::stod(lines[k].substr(at + 11)), 8.0 * static_cast<double>(k) * frame_interval, 1e-4)
+        << "the run starts at t = 0 and every 8th frame is 8 intervals on: " << lines[k];
+  }
 
   server->signal(SIGINT);
   EXPECT_EQ(server->wait_exit(5s), 0) << server->output();

@@ -113,5 +113,34 @@ TEST(FrameLoop, PauseStepResumeReset) {
   loop.stop();
 }
 
+// --wait-for-clients: no step until enough clients subscribe; the first frame they get is the
+// initial state, and the steps then follow from it. The recorder (lossless) does not count.
+TEST(FrameLoop, WaitsForClientsBeforeTheFirstStep) {
+  SyntheticSource source({16, 100.0f, 0.02f, wire::Encoding::F32});
+  Broadcaster broadcaster(source.scene_info());
+  auto recorder = std::make_shared<CountingSink>();
+  broadcaster.add_lossless(recorder);
+  FrameLoopOptions options;
+  options.pacing = Pacing::max;
+  options.duration = 0.1;
+  options.wait_for_clients = 2;
+  FrameLoop loop(source, broadcaster, options);
+  std::promise<void> finished;
+  loop.on_finished([&] { finished.set_value(); });
+  loop.start();
+  auto first = std::make_shared<CountingSink>();
+  broadcaster.subscribe(first);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(loop.counters().frames, 0u) << "one client of two: still waiting";
+  EXPECT_TRUE(recorder->sequences.empty()) << "the recorder got a step before the clients came";
+  auto second = std::make_shared<CountingSink>();
+  broadcaster.subscribe(second);
+  ASSERT_EQ(finished.get_future().wait_for(std::chrono::seconds(10)), std::future_status::ready);
+  loop.stop();
+  EXPECT_EQ(loop.counters().frames, 10u);
+  ASSERT_EQ(recorder->times.size(), 10u);
+  EXPECT_DOUBLE_EQ(recorder->times.front(), 0.01) << "the first step is the first after t = 0";
+}
+
 }  // namespace
 }  // namespace fluidcast::net

@@ -31,6 +31,8 @@ TEST(HeadlessProgram, WritesPngsStatsAndMeshesForSyntheticFrames) {
   std::string line;
   int lines = 0;
   while (std::getline(stats, line)) {
+    // Frames 0 and 2 of the four, the others not drawn.
+    EXPECT_NE(line.find("\"frame\":" + std::to_string(2 * lines) + ","), std::string::npos) << line;
     EXPECT_NE(line.find("\"triangles\":"), std::string::npos);
     EXPECT_NE(line.find("\"drawn_triangles\":"), std::string::npos);
     EXPECT_TRUE(line.find("\"occlusion_culled\":true") != std::string::npos ||
@@ -38,7 +40,7 @@ TEST(HeadlessProgram, WritesPngsStatsAndMeshesForSyntheticFrames) {
         << line;
     ++lines;
   }
-  EXPECT_EQ(lines, 4);
+  EXPECT_EQ(lines, 2);
 }
 
 std::string file_bytes(const std::filesystem::path& path) {
