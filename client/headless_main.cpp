@@ -20,6 +20,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
+#include "app/stop_signal.hpp"
 #include "frame_renderer.hpp"
 #include "frame_source_options.hpp"
 #include "render_options.hpp"
@@ -215,7 +216,13 @@ int main(int argc, char** argv) try {
   const auto step = static_cast<std::uint64_t>(every);
   std::uint64_t next_index = 0;
   auto last_frame_at = std::chrono::steady_clock::now();
+  fluidcast::app::install_stop_signals();
   while (next_index < total) {
+    // Ctrl-C or SIGTERM: what was written so far is closed as at a normal end (the tap's footer).
+    if (const int sig = fluidcast::app::stop_signal(); sig != 0) {
+      spdlog::info("stopping on signal {} after {} of {} frames", sig, next_index, frames);
+      break;
+    }
     auto input = source->poll();
     if (!input) {
       if (!source->alive()) {

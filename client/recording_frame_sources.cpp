@@ -108,9 +108,11 @@ std::uint32_t ReplayFrameSource::control(wire::ControlAction action, double valu
       anchor(shown_time_);
       break;
     case wire::ControlAction::Resume:
-      if (next_ >= count && count > 0) forced_ = 0;  // resumed at the end: from the start
+      // Resumed at the end: from the start, unless a seek (not shown yet) chose where.
+      if (!forced_ && next_ >= count && count > 0) forced_ = 0;
       paused_ = false;
-      anchor(next_ >= count ? scene_.start_time : shown_time_);
+      // From the frame a seek chose, else from the one on screen.
+      anchor(forced_ ? reader_.frame_time(*forced_) : shown_time_);
       break;
     case wire::ControlAction::Step:
       paused_ = true;

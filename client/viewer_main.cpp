@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/logging.hpp"
+#include "app/stop_signal.hpp"
 #include "frame_renderer.hpp"
 #include "frame_source_options.hpp"
 #include "render_options.hpp"
@@ -169,7 +170,12 @@ int main(int argc, char** argv) try {
   auto title_time = last;
   int rendered = 0, received = 0;
   double last_report = -1;
+  fluidcast::app::install_stop_signals();
   while (!window->should_close()) {
+    if (const int sig = fluidcast::app::stop_signal(); sig != 0) {
+      spdlog::info("stopping on signal {} after {} frames", sig, received);
+      break;
+    }
     window->poll_events();
     const double now_s = seconds_now();
     if (now_s - last_report >= 0.1) {

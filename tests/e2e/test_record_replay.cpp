@@ -23,6 +23,7 @@
 #include "damage.hpp"
 #include "e2e_support.hpp"
 #include "mcap/mcap_reader.hpp"
+#include "mcap/mcap_verifier.hpp"
 #include "mcap/recording_reader.hpp"
 #include "net/stream_client.hpp"
 #include "protocol/message_parser.hpp"
@@ -454,6 +455,93 @@ TEST(RecordReplay, SeeksBothWaysKeepEveryClientFed) {
   EXPECT_GE(backward, 5) << "the seeks must go back as well as forth";
   control.stop();
   other.stop();
+  server->signal(SIGTERM);
+  EXPECT_EQ(server->wait_exit(5s), 0);
+}
+
+/// The child of `parent` running `program` (xvfb-run's children: Xvfb and the viewer), or -1.
+pid_t child_of(pid_t parent, const std::string& program) {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    // pid (comm) state ppid ...: the command may hold spaces, so read from its closing ')'.
+    const auto close = text.rfind(')');
+    if (close == std::string::npos) continue;
+    char state = 0;
+    int ppid = 0;
+    if (std::sscanf(text.c_str() + close + 1, " %c %d", &state, &ppid) != 2 || ppid != parent) continue;
+    std::error_code ec;
+    if (std::filesystem::read_symlink(entry.path() / "exe", ec).filename() == program)
+      return static_cast<pid_t>(std::stoi(name));
+  }
+  return -1;
+}
+
+// The seeks of the test above under the real client programs: a viewer window (under xvfb-run)
+// and a headless process, each recording what it receives (--record), while a third client seeks
+// 20 times at random, back and forth. Their recordings then show, for every seek, a frame near
+// its target that arrived within 0.5 s of the request.
+TEST(RecordReplay, SeeksUnderARealViewerAndHeadlessClientFeedBoth) {
+  const std::string dir = scratch_dir();
+  const std::string path = record_run(dir, "2");
+  std::uint16_t port = 0;
+  auto server = start_server({"--replay", path, "--allow-control", "--loop"}, port);
+  ASSERT_NE(port, 0) << server->output();
+  const std::string endpoint = "127.0.0.1:" + std::to_string(port);
+  ChildProcess viewer("/usr/bin/xvfb-run",
+                      {"-a", "-s", "-screen 0 1024x768x24", FLUIDCAST_VIEWER_EXE, "--connect", endpoint, "--record",
+                       dir + "/viewer.mcap", "--width", "320", "--height", "240", "--grid", "32"},
+                      viewer_env());
+  ChildProcess headless(FLUIDCAST_HEADLESS_EXE,
+                        {"--connect", endpoint, "--frames", "1000000", "--record", dir + "/headless.mcap", "--width",
+                         "160", "--height", "120", "--grid", "32", "--timeout", "120"},
+                        headless_env());
+  ASSERT_TRUE(viewer.wait_for_output("connected to", 60s)) << viewer.output();
+  ASSERT_TRUE(headless.wait_for_output("connected to", 60s)) << headless.output();
+  auto control = make_client(port, "seeker");
+  control.start();
+  ASSERT_TRUE(control.wait_for_state(client::ClientState::streaming, 10s));
+  std::mt19937 random(20261225);
+  std::uniform_real_distribution<double> when(0.0, 0.8);  // + 0.6 s of play < the 2 s recording
+  std::vector<std::pair<std::int64_t, double>> seeks;     // asked at (ns), target
+  int backward = 0;
+  for (int k = 0; k < 20; ++k) {
+    const double target = when(random);
+    backward += !seeks.empty() && target < seeks.back().second ? 1 : 0;
+    seeks.emplace_back(wall_clock_ns(), target);
+    const auto id = control.send_control(wire::ControlAction::Seek, target);
+    ASSERT_TRUE(control.wait_for_control_ack(id, 5s).has_value()) << "seek " << k;
+    std::this_thread::sleep_for(600ms);
+  }
+  EXPECT_GE(backward, 5) << "the seeks must go back as well as forth";
+  control.stop();
+
+  // SIGTERM ends both at their next turn, the taps closed as at a normal end.
+  const pid_t viewer_pid = child_of(viewer.pid(), std::filesystem::path(FLUIDCAST_VIEWER_EXE).filename());
+  ASSERT_GT(viewer_pid, 0) << "no viewer under xvfb-run";
+  ASSERT_EQ(::kill(viewer_pid, SIGTERM), 0);
+  EXPECT_EQ(viewer.wait_exit(30s), 0) << viewer.output();
+  headless.signal(SIGTERM);
+  EXPECT_EQ(headless.wait_exit(30s), 0) << headless.output();
+  for (const char* name : {"viewer", "headless"}) {
+    const auto verified = mcap::verify_mcap(dir + "/" + name + ".mcap");
+    EXPECT_TRUE(verified.ok() && verified.closed) << name << ": the tap was not closed cleanly";
+    mcap::RecordingReader reader(dir + "/" + name + ".mcap");
+    std::vector<std::pair<std::int64_t, double>> received;
+    for (std::size_t i = 0; i < reader.frame_count(); ++i) {
+      const auto frame = reader.read_frame(i);
+      received.emplace_back(frame.wall_ns, frame.sim_time);
+    }
+    for (std::size_t k = 0; k < seeks.size(); ++k) {
+      const auto [asked_ns, target] = seeks[k];
+      const bool fed = std::any_of(received.begin(), received.end(), [&](const auto& f) {
+        return f.first > asked_ns && f.first < asked_ns + 500'000'000 && std::abs(f.second - target) < 0.1;
+      });
+      EXPECT_TRUE(fed) << name << ", seek " << k << " to " << target << ": no frame near it within 0.5 s";
+    }
+  }
   server->signal(SIGTERM);
   EXPECT_EQ(server->wait_exit(5s), 0);
 }

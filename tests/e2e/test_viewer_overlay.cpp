@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "e2e_support.hpp"
+#include "mcap/recording_reader.hpp"
 #include "recording_frame_sources.hpp"
 #include "stream_frame_source.hpp"
 #include "ui/viewer_model.hpp"
@@ -256,6 +257,61 @@ TEST(ViewerOverlay, LocalReplayPlaysAtItsPaceAndAnswersTheTimeline) {
   pump(20ms);
   EXPECT_FALSE(model.timeline_enabled()) << "an impossible speed is refused";
   EXPECT_NE(model.refusal().find("speed 1000"), std::string::npos) << model.refusal();
+}
+
+// The status line's "frame N of M" names the frame on screen, whose time the panel and the
+// timeline show: after a seek while playing, after play from a seek while paused, and after play
+// from the end (#32: they disagreed after seek and play).
+TEST(ViewerOverlay, LocalReplayFrameNumberAgreesWithTheShownTime) {
+  const std::string dir = scratch_dir();
+  const std::string recording = record_synthetic(dir);  // 2 s at 60 frames/s
+  const mcap::RecordingReader reader(recording);
+  client::ReplayFrameSource source(recording, /*paced=*/true);
+  ui::ViewerModel model([&](wire::ControlAction action, double value) { return source.control(action, value); });
+  const auto pump = [&](std::chrono::milliseconds how_long) {
+    const auto deadline = std::chrono::steady_clock::now() + how_long;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (auto input = source.poll(); input && input->frame != nullptr) {
+        model.on_scene(input->scene);
+        model.on_frame(input->frame->sim_time(), input->frame->sequence(), 60);
+      }
+      model.on_report(source.report());
+      std::this_thread::sleep_for(1ms);
+    }
+  };
+  // The time of the frame the status names (it counts from 1); log times are whole ns.
+  const auto named_time = [&]() -> double {
+    const std::string status = source.status();
+    const auto at = status.find("(frame ");
+    if (at == std::string::npos) return -1;
+    const std::size_t n = std::stoul(status.substr(at + 7));
+    return n >= 1 && n <= reader.frame_count() ? reader.frame_time(n - 1) : -1;
+  };
+  pump(200ms);
+  EXPECT_NEAR(named_time(), model.shown_time(), 1e-6) << source.status();
+  model.seek(1.0);  // playing
+  pump(100ms);
+  EXPECT_NEAR(model.shown_time(), 1.1, 0.08);
+  EXPECT_NEAR(named_time(), model.shown_time(), 1e-6) << source.status();
+  model.toggle_pause();
+  pump(20ms);
+  model.seek(0.5);  // paused: seek and step
+  pump(20ms);
+  EXPECT_NEAR(model.shown_time(), 0.5, 1.0 / 60 + 1e-6);
+  EXPECT_NEAR(named_time(), model.shown_time(), 1e-6) << source.status();
+  model.toggle_pause();  // play from the seek
+  pump(100ms);
+  EXPECT_NEAR(model.shown_time(), 0.6, 0.08);
+  EXPECT_NEAR(named_time(), model.shown_time(), 1e-6) << source.status();
+  model.set_speed(8);
+  pump(300ms);  // to the end, where it pauses
+  ASSERT_TRUE(model.server_paused());
+  EXPECT_NEAR(named_time(), model.shown_time(), 1e-6) << source.status();
+  model.seek(1.0);  // at the end, paused: seek (and step), then play at once
+  model.toggle_pause();
+  pump(40ms);
+  EXPECT_NEAR(model.shown_time(), 1.0, 0.5) << "play after a seek from the end starts at the seek";
+  EXPECT_NEAR(named_time(), model.shown_time(), 1e-6) << source.status();
 }
 
 }  // namespace
