@@ -1,7 +1,12 @@
 #include "frame_renderer.hpp"
 
+#include <algorithm>
 #include <chrono>
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "render/radius_check.hpp"
 #include "render/render_util.hpp"
 
 namespace fluidcast::client {
@@ -33,6 +38,8 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(SurfaceRenderer choice, std
 }
 
 void FrameRenderer::set_scene(const SceneInfoData& scene) {
+  scene_ = scene;
+  radius_checked_.clear();
   metaballs_->set_scene(scene);
   screen_space_->set_scene(scene);
   chooser_.reset();
@@ -71,7 +78,43 @@ void FrameRenderer::set_choice(SurfaceRenderer choice) {
   hand_over();
 }
 
+void FrameRenderer::check_radius(const render::OrbitCamera& camera, int height) {
+  const float radius = scene_.particle_radius;
+  if (!(radius > 0) || frame_ == nullptr) return;
+  const bool metaballs = in_use_ == SurfaceRenderer::metaballs;
+  const int grid = std::max(2, metaballs_->settings().grid);
+  const std::string key = metaballs ? fmt::format("metaballs {}", grid) : fmt::format("screen-space {}", height);
+  if (key == radius_checked_) return;
+  radius_checked_ = key;
+  const auto& d = scene_.domain;
+  if (metaballs) {
+    const float cell = std::max({d.max.x - d.min.x, d.max.y - d.min.y, d.max.z - d.min.z}) / static_cast<float>(grid);
+    const auto check = render::check_metaball_radius(metaballs_->settings().field, metaballs_->settings().iso_level,
+                                                     radius, cell);
+    if (!check.draws) {
+      // --grid takes up to 1024 cells.
+      const double needed = std::ceil(static_cast<double>(grid) * check.smallest / radius);
+      const std::string finer = needed <= 1024 ? fmt::format(", or raise --grid to {}", needed)
+                                               : std::string(" (no --grid up to 1024 is fine enough)");
+      spdlog::warn("the scene's ball radius {:.3g} m is too small for the metaball renderer at grid {} (cells of "
+                   "{:.3g} m): a lone ball (spray, a drop) can fall between the lattice points and not show, and "
+                   "far below that nothing shows; the smallest radius that always draws is {:.3g} m "
+                   "(render.particle_radius){}",
+                   radius, grid, cell, check.smallest, finer);
+    }
+  } else {
+    const auto check = render::check_screen_space_radius(screen_space_->drawn_radius(1.0f), radius, camera.distance,
+                                                         render::OrbitCamera::kFieldOfViewDegrees, height);
+    if (!check.draws)
+      spdlog::warn("the scene's ball radius {:.3g} m is too small for the screen-space renderer at {} pixels high "
+                   "and this view: a sphere is under a pixel across; the smallest radius that draws here is "
+                   "{:.3g} m (render.particle_radius), or zoom in",
+                   radius, height, check.smallest);
+  }
+}
+
 void FrameRenderer::draw(const render::OrbitCamera& camera, int width, int height) {
+  check_radius(camera, height);
   const auto start = std::chrono::steady_clock::now();
   if (in_use_ == SurfaceRenderer::screen_space)
     screen_space_->draw(camera, width, height);

@@ -43,6 +43,9 @@ class FrameRenderer {
   FrameRenderer() = default;
   [[nodiscard]] SurfaceRenderer resolve() const;
   void hand_over();
+  /// Warns (once per scene, renderer, grid and image height) when the scene's ball radius is
+  /// too small for the renderer in use to draw every ball, naming the smallest that does.
+  void check_radius(const render::OrbitCamera& camera, int height);
 
   std::unique_ptr<render::MetaballRenderer> metaballs_;
   std::unique_ptr<render::ScreenSpaceRenderer> screen_space_;
@@ -51,6 +54,8 @@ class FrameRenderer {
   render::RendererChooser chooser_;
   /// Wall time of the current frame's update in the renderer in use (added to its draw).
   double update_ms_ = 0;
+  SceneInfoData scene_;
+  std::string radius_checked_;
   SharedBuffer bytes_;
   const wire::Frame* frame_ = nullptr;
   /// Which renderer holds frame_ (the other needs it handed over before it draws).

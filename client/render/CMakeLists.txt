@@ -1,6 +1,6 @@
 # fluidcast::mesher — the client's CPU marching cubes (TriangleSoupBuilder) and its occlusion
 # culler, on the shared lattice and tables; no GL, so its tests run with leak detection on.
-add_library(fluidcast_mesher STATIC triangle_soup.cpp occlusion.cpp)
+add_library(fluidcast_mesher STATIC triangle_soup.cpp occlusion.cpp radius_check.cpp)
 add_library(fluidcast::mesher ALIAS fluidcast_mesher)
 target_include_directories(fluidcast_mesher PUBLIC "${PROJECT_SOURCE_DIR}/client")
 target_link_libraries(fluidcast_mesher PUBLIC fluidcast::surface PRIVATE fluidcast::warnings OpenMP::OpenMP_CXX)

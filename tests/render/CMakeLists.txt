@@ -1,6 +1,6 @@
 # The client's CPU mesher and occlusion culler: no GL, leak detection on.
 fluidcast_test(test_mesher
-  SOURCES test_triangle_soup.cpp test_occlusion.cpp
+  SOURCES test_triangle_soup.cpp test_occlusion.cpp test_radius_check.cpp
   LIBS fluidcast::mesher
   LABELS unit)
 

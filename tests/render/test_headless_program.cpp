@@ -2,6 +2,7 @@
 // failures for unusable input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -98,6 +99,50 @@ TEST(HeadlessProgram, RendererChoiceIsHonouredAndReported) {
   EXPECT_EQ(run("--synthetic 30 --renderer screen-space --mesh-out " + (dir / "mesh").string()), 2);
   EXPECT_NE(run("--synthetic 30 --renderer raytraced"), 0);
   EXPECT_NE(run("--synthetic 30 --renderer screen-space --depth-filter gaussian"), 0);
+}
+
+// A ball radius too small to draw (#32: render.particle_radius 1e-5 drew an empty box in silence)
+// is warned about with the smallest radius that draws; at that radius the warning is gone and
+// the metaballs have triangles.
+TEST(HeadlessProgram, WarnsOfABallRadiusTooSmallToDrawAndNamesTheSmallestThatDraws) {
+  const auto dir = std::filesystem::path(FLUIDCAST_BINARY_DIR) / "test-output" / "headless-radius";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto log_of = [&](const std::string& name, const std::string& args) {
+    const std::string command = std::string(FLUIDCAST_HEADLESS) + " --frames 1 --width 320 --height 240 --grid 32 " +
+                                args + " --stats-json " + (dir / (name + ".jsonl")).string() + " > " +
+                                (dir / (name + ".log")).string() + " 2>&1";
+    const int status = std::system(command.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
+    return file_bytes(dir / (name + ".log"));
+  };
+  const auto smallest_in = [](const std::string& log, const std::string& marker) {
+    const auto at = log.find(marker);
+    return at == std::string::npos ? 0.0 : std::stod(log.substr(at + marker.size()));
+  };
+  const auto triangles_in = [&](const std::string& name) {
+    const std::string line = file_bytes(dir / (name + ".jsonl"));
+    const auto at = line.find("\"triangles\":");
+    return at == std::string::npos ? -1L : std::stol(line.substr(at + 12));
+  };
+  const std::string tiny = log_of("tiny", "--synthetic 30 --synthetic-radius 0.00001");
+  EXPECT_NE(tiny.find("too small for the metaball renderer at grid 32"), std::string::npos) << tiny;
+  // A lone ball shows as at least 8 triangles: at most a ball that sits on a lattice point shows.
+  const long tiny_triangles = triangles_in("tiny");
+  EXPECT_LT(tiny_triangles, 30 * 8) << "the warning is about a picture missing balls";
+  const double smallest = smallest_in(tiny, "the smallest radius that always draws is ");
+  ASSERT_GT(smallest, 0.0) << tiny;
+  const std::string enough = log_of("enough", "--synthetic 30 --synthetic-radius " + std::to_string(smallest * 1.01));
+  EXPECT_EQ(enough.find("too small"), std::string::npos) << enough;
+  EXPECT_GT(triangles_in("enough"), 10 * std::max(tiny_triangles, 8L));
+
+  const std::string tiny_ss = log_of("tiny-ss", "--synthetic 30 --synthetic-radius 0.00001 --renderer screen-space");
+  EXPECT_NE(tiny_ss.find("too small for the screen-space renderer at 240 pixels high"), std::string::npos) << tiny_ss;
+  const double smallest_ss = smallest_in(tiny_ss, "the smallest radius that draws here is ");
+  ASSERT_GT(smallest_ss, 0.0) << tiny_ss;
+  const std::string enough_ss = log_of(
+      "enough-ss", "--synthetic 30 --renderer screen-space --synthetic-radius " + std::to_string(smallest_ss * 1.01));
+  EXPECT_EQ(enough_ss.find("too small"), std::string::npos) << enough_ss;
 }
 
 TEST(HeadlessProgram, FailsClearlyWithoutAFrameSourceOrWithBadFlags) {
