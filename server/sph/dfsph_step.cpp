@@ -337,9 +337,11 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
     copy_at(wall_w_, wall_first, lists.wall_w, wall_length);
   }
   if (boundary_ != nullptr) update_walls(n);
-  // The particles' pressure p = k rho^2 / rho0 from the last density solve.
+  // The particles' pressure p = k rho^2 / rho0 of the last step: both solves' k, as both pushed
+  // the velocities with the same operator (the density solve's alone understates it).
   for (std::size_t i = 0; i < n; ++i)
-    particles.pressure[i] = particles.kappa_density[i] * density_[i] * density_[i] * parameters_.rest_density;
+    particles.pressure[i] = (particles.kappa_density[i] + particles.kappa_divergence[i]) * density_[i] * density_[i] *
+                            parameters_.rest_density;
 }
 
 void DfsphStep::update_walls(std::size_t n) {

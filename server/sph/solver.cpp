@@ -166,7 +166,9 @@ void Solver::advance_substep(double max_dt) {
   });
 }
 
-void Solver::advance_frame() {
+void Solver::advance_frame() { advance_frame({}); }
+
+void Solver::advance_frame(const std::function<void(double dt)>& after_substep) {
   ++frame_index_;
   const double frame_end = static_cast<double>(frame_index_) / step_.parameters().frame_rate;
   FrameStats stats;
@@ -179,6 +181,7 @@ void Solver::advance_frame() {
       ++stats.substeps;
       stats.min_dt = std::min(stats.min_dt, dt);
       stats.max_dt = std::max(stats.max_dt, dt);
+      if (after_substep) after_substep(dt);
     }
     const MotionExtremes e = step_.extremes(particles_);
     stats.max_speed = e.max_speed;

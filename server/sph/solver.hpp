@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -32,6 +33,10 @@ class Solver {
 
   /// Advances one output interval 1/frame_rate in as many substeps as stability needs.
   void advance_frame();
+  /// The same, calling `after_substep(dt)` after each substep: for observables that must be time
+  /// means over the substeps rather than samples at output times (a pressure that oscillates
+  /// from substep to substep aliases with the frame rate when sampled once a frame).
+  void advance_frame(const std::function<void(double dt)>& after_substep);
   /// One adaptive substep of at most `max_dt` seconds (tests count steps with it).
   void advance_substep(double max_dt);
   /// Simulated seconds since the start.
