@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/scene.hpp"
+#include "sph/column_at_rest.hpp"
 #include "sph/dam_break_front.hpp"
 #include "sph/solver.hpp"
 
@@ -58,8 +59,8 @@ struct Row {
 
 const char* name_of(SolverKind k) { return k == SolverKind::Dfsph ? "dfsph" : "wcsph"; }
 
-Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
-        const std::vector<sph::ReferenceSeries>& references, const std::string& front_csv) {
+/// The scene with the case's solver and sweep settings.
+fluidcast::scene::Scene with_case(const fluidcast::scene::Scene& base, const Case& c) {
   auto scene = base;
   scene.solver = c.solver;
   if (c.solver == SolverKind::Dfsph) {
@@ -68,6 +69,53 @@ Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
   } else if (c.speed_of_sound > 0) {
     scene.physics.speed_of_sound = c.speed_of_sound;
   }
+  return scene;
+}
+
+/// --resting-column: the dam break's column held at rest (sph::column_at_rest) through the fixed
+/// observables; its cost is the solver's wall time per simulated second, the observables' own
+/// time taken out.
+nlohmann::json run_column(const fluidcast::scene::Scene& base, const Case& c, int per_width, bool json_output) {
+  const auto scene = sph::column_at_rest(with_case(base, c), per_width);
+  const auto column = scene.blocks.at(0).box;
+  sph::Solver solver(scene, c.threads);
+  const auto t0 = std::chrono::steady_clock::now();
+  const sph::ColumnRun r =
+      sph::run_column_at_rest(solver, column.max.x - column.min.x, column.max.y - column.min.y);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - r.measuring_seconds;
+  const auto& t = solver.totals();
+  const double per_second = solver.time() > 0 ? wall / solver.time() : 0;
+  const double iterations = t.substeps ? double(t.density_iterations) / double(t.substeps) : 0;
+  const auto repairs = r.repairs.positions_clamped + r.repairs.speed_limited + r.repairs.non_finite;
+  const auto settling = r.settling_repairs.positions_clamped + r.settling_repairs.speed_limited +
+                        r.settling_repairs.non_finite;
+  if (!json_output) {
+    std::printf("%-6s %3d %7zu a/%-3d %9.3f %7llu %8.1f %9.3f %10.4f %7.4f..%-7.4f %8llu %8llu %6llu\n",
+                name_of(c.solver), c.threads, solver.size(), per_width, per_second,
+                static_cast<unsigned long long>(t.substeps), iterations, 100 * r.worst_height, 100 * r.worst_density,
+                r.min_slope, r.max_slope, static_cast<unsigned long long>(settling),
+                static_cast<unsigned long long>(repairs), static_cast<unsigned long long>(t.unconverged_solves));
+    std::fflush(stdout);
+  }
+  return {{"scene", scene.name}, {"solver", name_of(c.solver)}, {"threads", c.threads},
+          {"particles", solver.size()}, {"particles_per_width", per_width},
+          {"setting", "a/" + std::to_string(per_width)},
+          {"max_density_error_target_percent", c.solver == SolverKind::Dfsph ? scene.dfsph.max_density_error : 0.0f},
+          {"simulated_seconds", solver.time()}, {"wall_seconds", wall}, {"wall_per_simulated_second", per_second},
+          {"steps", t.substeps}, {"mean_density_iterations", iterations},
+          {"column_frames", r.frames}, {"column_windows", r.windows}, {"column_thin_frames", r.thin_frames},
+          {"column_worst_height_percent", 100 * r.worst_height},
+          {"column_worst_density_error_percent", 100 * r.worst_density},
+          {"column_slope_min", r.min_slope}, {"column_slope_max", r.max_slope},
+          {"column_worst_slope_percent", 100 * r.worst_slope},
+          {"repairs_while_settling", settling}, {"repairs", repairs},
+          {"positions_clamped", r.repairs.positions_clamped}, {"speeds_limited", r.repairs.speed_limited},
+          {"non_finite_repaired", r.repairs.non_finite}, {"unconverged_solves", t.unconverged_solves}};
+}
+
+Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
+        const std::vector<sph::ReferenceSeries>& references, const std::string& front_csv) {
+  const auto scene = with_case(base, c);
   sph::Solver solver(scene, c.threads);
   const auto width = sph::dam_break_width(scene);
   const double g = std::abs(scene.physics.gravity.y);
@@ -160,7 +208,7 @@ int main(int argc, char** argv) {
   std::vector<float> density_errors, cfls, sound_speeds;
   bool json_output = false;
   std::string reference_path;
-  int validation_per_width = 0, validation_layers = 10;
+  int validation_per_width = 0, validation_layers = 10, column_per_width = 0;
   std::string front_csv;
   app.add_option("--scene", scene_name, "Built-in scene name or scene file")->capture_default_str();
   app.add_option("--solver", solvers, "Solvers to run: dfsph, wcsph")->delimiter(',')->capture_default_str();
@@ -188,6 +236,12 @@ int main(int argc, char** argv) {
   app.add_option("--front-csv", front_csv,
                  "Write the front's samples (T, Z of the leading edge, farthest particle, 98th percentile) "
                  "of the last run to this CSV");
+  app.add_option("--resting-column", column_per_width,
+                 "Instead of running the scene, hold the dam break's column at rest (walls on all four sides) at "
+                 "N particles per width for 1 s and measure it (tests/data/reference/README.md): the worst height "
+                 "and mean density error of any frame after 0.5 s, the pressure slope's 15-frame window means "
+                 "(rho0 g), what the guards repaired while it settled and after; --seconds does not apply")
+      ->check(CLI::Range(2, 200));
   app.add_flag("--json", json_output, "Print machine-readable figures instead of the table");
   CLI11_PARSE(app, argc, argv);
 
@@ -198,12 +252,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fluidcast-bench-scene: %s\n", e.what());
     return 2;
   }
+  if ((validation_per_width > 0 || column_per_width > 0) && !sph::dam_break_width(scene)) {
+    std::fprintf(stderr, "fluidcast-bench-scene: --%s: scene '%s' is not a dam break (one block at the domain's "
+                 "low corner, twice as high as wide)\n", validation_per_width > 0 ? "validation-tank" : "resting-column",
+                 scene.name.c_str());
+    return 2;
+  }
+  if (validation_per_width > 0 && column_per_width > 0) {
+    std::fprintf(stderr, "fluidcast-bench-scene: choose --validation-tank or --resting-column\n");
+    return 2;
+  }
   if (validation_per_width > 0) {
-    if (!sph::dam_break_width(scene)) {
-      std::fprintf(stderr, "fluidcast-bench-scene: --validation-tank: scene '%s' is not a dam break (one block "
-                   "at the domain's low corner, twice as high as wide)\n", scene.name.c_str());
-      return 2;
-    }
     scene = sph::validation_tank(scene, validation_per_width, 3.0, validation_layers);
   }
   if (spacing > 0) scene.particle_spacing = spacing;
@@ -241,6 +300,17 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (column_per_width > 0) {
+    if (!json_output)
+      std::printf("column of %s at rest, a/%d, 1 s (gates from 0.5 s)\n%-6s %3s %7s %-5s %9s %7s %8s %9s %10s %-16s "
+                  "%8s %8s %6s\n",
+                  scene.name.c_str(), column_per_width, "solver", "thr", "N", "dx", "wall/sim", "steps", "it dens",
+                  "height %", "rho err %", "slope windows", "settling", "repairs", "unconv");
+    nlohmann::json rows = nlohmann::json::array();
+    for (const Case& c : cases) rows.push_back(run_column(scene, c, column_per_width, json_output));
+    if (json_output) std::printf("%s\n", rows.dump(2).c_str());
+    return 0;
+  }
   if (!json_output) {
     std::printf("scene %s, %.3g simulated s%s\n", scene.name.c_str(), seconds,
                 no_reference ? " (no Martin & Moyce reference found: no front error)" : "");

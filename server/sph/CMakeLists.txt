@@ -1,6 +1,6 @@
 # fluidcast::sph — the SPH simulation core: a pure library (no sockets, no logging, no I/O).
 add_library(fluidcast_sph STATIC
-  boundary_particles.cpp brute_force_search.cpp dam_break_front.cpp dfsph_step.cpp fluid_parameters.cpp mesh_sampling.cpp
+  boundary_particles.cpp brute_force_search.cpp column_at_rest.cpp dam_break_front.cpp dfsph_step.cpp fluid_parameters.cpp mesh_sampling.cpp
   neighbour_grid.cpp
   particle_set.cpp simd_dispatch.cpp solver.cpp wcsph_step.cpp)
 add_library(fluidcast::sph ALIAS fluidcast_sph)
