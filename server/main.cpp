@@ -89,7 +89,7 @@ std::unique_ptr<net::FrameSource> make_source(const ServerArgs& args) {
                  "error, a million wall clamps per simulated second); use \"boundary\": {{ \"model\": "
                  "\"boundary_particles\" }}",
                  scene.name);
-  return std::make_unique<sources::LiveSource>(std::move(scene), sources::LiveSourceOptions{encoding, args.threads, args.strict});
+  return std::make_unique<sources::LiveSource>(std::move(scene), sources::LiveSourceOptions{encoding, args.threads == 0 ? sph::Solver::kAdaptiveThreads : args.threads, args.strict});
 }
 
 bool is_loopback(const std::string& bind) {
@@ -299,7 +299,11 @@ int main(int argc, char** argv) {
   app.add_option("--duration", args.duration, "Simulated seconds to run, 0 = forever")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--loop", args.loop, "Restart the scene when --duration is over, or a replay at its end");
-  app.add_option("--threads", args.threads, "Solver threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", args.threads,
+                 "Solver threads; 0 (the default) adapts: it starts with all cores, compares with fewer every "
+                 "10 s of frames and keeps the faster (a busy machine, or a viewer rendering on the same cores, "
+                 "makes fewer faster), and the stats line says which")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--max-clients", args.max_clients, "Most clients at once")->capture_default_str();
   app.add_option("--queue-depth", args.queue_depth, "Frames queued per client before the oldest is dropped")
       ->capture_default_str();

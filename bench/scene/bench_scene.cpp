@@ -55,6 +55,10 @@ struct Row {
   /// The speed of sound the WCSPH run used (derived when the scene gives 0).
   double speed_of_sound_used = 0;
   int front_points = 0;
+  /// Adaptive threads (--threads 0): the count chosen at the end, and how often it changed.
+  int threads_final = 0;
+  std::uint64_t thread_switches = 0;
+  std::string thread_comparison;
 };
 
 const char* name_of(SolverKind k) { return k == SolverKind::Dfsph ? "dfsph" : "wcsph"; }
@@ -78,7 +82,7 @@ fluidcast::scene::Scene with_case(const fluidcast::scene::Scene& base, const Cas
 nlohmann::json run_column(const fluidcast::scene::Scene& base, const Case& c, int per_width, bool json_output) {
   const auto scene = sph::column_at_rest(with_case(base, c), per_width);
   const auto column = scene.blocks.at(0).box;
-  sph::Solver solver(scene, c.threads);
+  sph::Solver solver(scene, c.threads == 0 ? sph::Solver::kAdaptiveThreads : c.threads);
   const auto t0 = std::chrono::steady_clock::now();
   const sph::ColumnRun r =
       sph::run_column_at_rest(solver, column.max.x - column.min.x, column.max.y - column.min.y);
@@ -116,7 +120,7 @@ nlohmann::json run_column(const fluidcast::scene::Scene& base, const Case& c, in
 Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
         const std::vector<sph::ReferenceSeries>& references, const std::string& front_csv) {
   const auto scene = with_case(base, c);
-  sph::Solver solver(scene, c.threads);
+  sph::Solver solver(scene, c.threads == 0 ? sph::Solver::kAdaptiveThreads : c.threads);
   const auto width = sph::dam_break_width(scene);
   const double g = std::abs(scene.physics.gravity.y);
   std::vector<sph::FrontPoint> front{{0.0, 1.0}}, farthest{{0.0, 1.0}}, p98{{0.0, 1.0}};
@@ -144,6 +148,11 @@ Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
       farthest.push_back({T, (m.farthest + half - x0) / *width});
       p98.push_back({T, (m.p98 + half - x0) / *width});
     }
+  }
+  if (const auto* tuner = solver.thread_tuner()) {
+    row.threads_final = tuner->chosen();
+    row.thread_switches = tuner->switches();
+    row.thread_comparison = tuner->last_comparison();
   }
   row.seconds = solver.time();
   row.wall = wall;
@@ -212,7 +221,8 @@ int main(int argc, char** argv) {
   std::string front_csv;
   app.add_option("--scene", scene_name, "Built-in scene name or scene file")->capture_default_str();
   app.add_option("--solver", solvers, "Solvers to run: dfsph, wcsph")->delimiter(',')->capture_default_str();
-  app.add_option("--threads", thread_counts, "Thread counts")->delimiter(',')->capture_default_str();
+  app.add_option("--threads", thread_counts, "Thread counts (0: adaptive, as the server's default)")
+      ->delimiter(',')->capture_default_str();
   app.add_option("--seconds", seconds, "Simulated seconds per run")->check(CLI::Range(1e-3, 1e4))->capture_default_str();
   app.add_option("--spacing", spacing, "Particle spacing (m) instead of the scene's")->check(CLI::PositiveNumber);
   app.add_option("--max-density-error", density_errors,
@@ -285,8 +295,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     for (const int threads : thread_counts) {
-      if (threads < 1) {
-        std::fprintf(stderr, "fluidcast-bench-scene: --threads: %d is not a thread count\n", threads);
+      if (threads < 0) {
+        std::fprintf(stderr, "fluidcast-bench-scene: --threads: %d is not a thread count (0: adaptive)\n", threads);
         return 2;
       }
       if (name == "dfsph") {
@@ -352,7 +362,9 @@ int main(int argc, char** argv) {
                      {"front_error_farthest", optional(r.front_error_farthest)},
                      {"front_error_p98", optional(r.front_error_p98)},
                      {"front_points", r.front_points}, {"ritter_excess", r.ritter_excess},
-                     {"front_errors", series_json(r)}});
+                     {"front_errors", series_json(r)},
+                     {"threads_adaptive", c.threads == 0}, {"threads_final", r.threads_final},
+                     {"thread_switches", r.thread_switches}, {"thread_comparison", r.thread_comparison}});
     } else {
       const auto percent = [](double e) {
         char text[16] = "-";

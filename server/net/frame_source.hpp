@@ -54,6 +54,12 @@ struct SolverCounters {
   std::uint64_t speed_limited = 0, non_finite = 0, positions_clamped = 0;
   /// Sum over frames of the frame's mean max(rho / rho0 - 1, 0).
   double compression_sum = 0;
+  /// The solver's thread count now; adaptive: of at most `max_threads`, with the last
+  /// comparison ("1 thread 1.2 ms a step, 2 threads 3.4 ms a step") and the switches so far.
+  int threads = 0, max_threads = 0;
+  bool threads_adaptive = false;
+  std::string thread_comparison;
+  std::uint64_t thread_switches = 0;
 };
 
 /// Produces the frames of one scene. Called from the simulation thread only.

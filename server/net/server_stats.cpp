@@ -45,6 +45,10 @@ StatsInterval ServerStats::sample() {
   if (source_ != nullptr) {
     if (const auto c = source_->solver_counters()) {
       s.solver = c->solver;
+      s.threads = c->threads;
+      s.max_threads = c->max_threads;
+      s.threads_adaptive = c->threads_adaptive;
+      s.thread_comparison = c->thread_comparison;
       const auto frames_run = static_cast<double>(c->frames - last_solver_.frames);
       const auto substeps = static_cast<double>(c->substeps - last_solver_.substeps);
       s.steps_per_frame = frames_run > 0 ? substeps / frames_run : 0;
@@ -85,6 +89,11 @@ std::string ServerStats::format_line(const StatsInterval& s) {
   if (!s.solver.empty())
     solver += fmt::format(", repairs: speed-limited {}, NaN {}, wall clamps {}", s.speed_limited, s.non_finite,
                           s.positions_clamped);
+  if (s.threads_adaptive)
+    solver += fmt::format(", threads {} of {} (adaptive{})", s.threads, s.max_threads,
+                          s.thread_comparison.empty() ? "" : "; measured " + s.thread_comparison);
+  else if (s.threads > 0)
+    solver += fmt::format(", threads {}", s.threads);
   return fmt::format(
       "sim t={:.2f}s{}, steps/s {:.1f}, real-time x{:.2f}{}, encode {:.2f} ms/frame, frames out/s "
       "{:.1f}, clients {}, {:.2f} MB/s, drops {} (total {}){}",
@@ -123,6 +132,9 @@ std::string ServerStats::to_json_line(const StatsInterval& s) {
     j["non_finite_total"] = s.non_finite_total;
     j["wall_clamps"] = s.positions_clamped;
     j["wall_clamps_total"] = s.positions_clamped_total;
+    j["threads"] = s.threads;
+    j["max_threads"] = s.max_threads;
+    j["threads_adaptive"] = s.threads_adaptive;
   }
   return j.dump();
 }

@@ -39,6 +39,10 @@ struct StatsInterval {
   /// bouncing-box clamps; and since the start.
   std::uint64_t speed_limited = 0, non_finite = 0, positions_clamped = 0;
   std::uint64_t speed_limited_total = 0, non_finite_total = 0, positions_clamped_total = 0;
+  /// The solver's threads now (of at most max_threads when adaptive) and the last comparison.
+  int threads = 0, max_threads = 0;
+  bool threads_adaptive = false;
+  std::string thread_comparison;
 };
 
 /// Samples the counters and reports each interval.

@@ -1,6 +1,7 @@
 #include "sources/live_source.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <fmt/ranges.h>
 
 #include <algorithm>
@@ -33,6 +34,9 @@ LiveSource::LiveSource(scene::Scene scene, LiveSourceOptions options)
   info_.encoding = options_.encoding;
   info_.source = wire::Source::Live;
   counters_.solver = solver_.solver_kind() == scene::SolverKind::Dfsph ? "dfsph" : "wcsph";
+  counters_.threads = solver_.threads_in_use();
+  counters_.max_threads = solver_.thread_tuner() ? solver_.thread_tuner()->max_threads() : counters_.threads;
+  counters_.threads_adaptive = solver_.thread_tuner() != nullptr;
 }
 
 std::optional<net::SolverCounters> LiveSource::solver_counters() const {
@@ -56,6 +60,14 @@ net::EncodedFrame LiveSource::next_frame(const net::FrameRequest& request) {
     counters_.non_finite += s.repairs.non_finite;
     counters_.positions_clamped += s.repairs.positions_clamped;
     counters_.compression_sum += s.mean_compression;
+    if (const auto* tuner = solver_.thread_tuner()) {
+      if (tuner->switches() != counters_.thread_switches)
+        spdlog::info("solver threads: now {} of {} (measured {})", tuner->chosen(), tuner->max_threads(),
+                     tuner->last_comparison());
+      counters_.thread_switches = tuner->switches();
+      counters_.thread_comparison = tuner->last_comparison();
+    }
+    counters_.threads = solver_.threads_in_use();
   }
   const auto& stats = solver_.last_frame_stats();
   if (options_.strict && stats.eventful())

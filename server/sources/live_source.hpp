@@ -16,7 +16,8 @@ namespace fluidcast::sources {
 /// Options of the live source that are not part of the scene.
 struct LiveSourceOptions {
   wire::Encoding encoding = wire::Encoding::F32;
-  /// OpenMP threads for the solver (0 = default).
+  /// Solver threads: sph::Solver::kAdaptiveThreads adapts (the server's default), 0 is the
+  /// OpenMP default, N exactly N.
   int threads = 0;
   /// Stop at the first frame with a stability event (a repair or an unconverged solve):
   /// next_frame throws std::runtime_error naming the frame and the events.

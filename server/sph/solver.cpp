@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace fluidcast::sph {
@@ -63,8 +64,14 @@ Solver::Solver(const scene::Scene& scene, int threads)
                  : nullptr),
       grid_(grid_bounds(step_.parameters()), step_.parameters().support_radius),
       threads_(threads) {
+  if (threads == kAdaptiveThreads) {
+    tuner_ = std::make_unique<ThreadTuner>(omp_get_max_threads());
+    threads_ = tuner_->threads();
+  }
   load_initial_state();
 }
+
+int Solver::threads_in_use() const { return threads_ > 0 ? threads_ : omp_get_max_threads(); }
 
 void Solver::load_initial_state() {
   const std::size_t n = initial_.positions.size();
@@ -169,6 +176,7 @@ void Solver::advance_substep(double max_dt) {
 void Solver::advance_frame() { advance_frame({}); }
 
 void Solver::advance_frame(const std::function<void(double dt)>& after_substep) {
+  const auto started = std::chrono::steady_clock::now();
   ++frame_index_;
   const double frame_end = static_cast<double>(frame_index_) / step_.parameters().frame_rate;
   FrameStats stats;
@@ -203,6 +211,10 @@ void Solver::advance_frame(const std::function<void(double dt)>& after_substep) 
   }
   if (stats.substeps == 0) stats.min_dt = 0;
   stats_ = stats;
+  if (tuner_) {
+    tuner_->record(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), stats.substeps);
+    threads_ = tuner_->threads();
+  }
 }
 
 void Solver::speeds(std::span<float> out) const {

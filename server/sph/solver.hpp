@@ -17,6 +17,7 @@
 #include "sph/dfsph_step.hpp"
 #include "sph/repairs.hpp"
 #include "sph/fluid_parameters.hpp"
+#include "sph/thread_tuner.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particle_set.hpp"
 #include "sph/wcsph_step.hpp"
@@ -28,8 +29,11 @@ namespace fluidcast::sph {
 class Solver {
  public:
   /// Builds the fluid (and the boundary particles when the scene asks for them).
-  /// `threads` = 0 uses the OpenMP default. Throws scene::SceneError for impossible scenes.
+  /// `threads` = 0 uses the OpenMP default, kAdaptiveThreads adapts the count from 1 to the
+  /// OpenMP default by measuring the frames (ThreadTuner). Throws scene::SceneError for
+  /// impossible scenes.
   explicit Solver(const scene::Scene& scene, int threads = 0);
+  static constexpr int kAdaptiveThreads = -1;
 
   /// Advances one output interval 1/frame_rate in as many substeps as stability needs.
   void advance_frame();
@@ -101,6 +105,10 @@ class Solver {
   [[nodiscard]] const Totals& totals() const { return totals_; }
   /// Which solver steps this scene.
   [[nodiscard]] scene::SolverKind solver_kind() const { return step_.parameters().solver; }
+  /// The thread count the next frame runs with.
+  [[nodiscard]] int threads_in_use() const;
+  /// The adaptive count's tuner (nullptr unless built with kAdaptiveThreads).
+  [[nodiscard]] const ThreadTuner* thread_tuner() const { return tuner_.get(); }
 
   /// The derived numbers (mass, speed of sound, ...).
   [[nodiscard]] const FluidParameters& parameters() const { return step_.parameters(); }
@@ -135,6 +143,7 @@ class Solver {
   NeighbourGrid grid_;
   ParticleSet particles_;
   int threads_;
+  std::unique_ptr<ThreadTuner> tuner_;
   double time_ = 0;
   std::uint64_t frame_index_ = 0;
   bool evaluated_ = false;

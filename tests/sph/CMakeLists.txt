@@ -8,3 +8,4 @@ fluidcast_test(test_sph_obstacle_accuracy SOURCES test_obstacle_accuracy.cpp LIB
 fluidcast_test(test_sph_obstacles SOURCES test_obstacles.cpp LIBS fluidcast::sph fluidcast::test_support)
 fluidcast_test(test_sph_surface_tension SOURCES test_surface_tension.cpp test_viscosity.cpp LIBS fluidcast::sph fluidcast::surface)
 fluidcast_test(test_sph_simd_dispatch SOURCES test_simd_dispatch.cpp LIBS fluidcast::sph)
+fluidcast_test(test_sph_thread_tuner SOURCES test_thread_tuner.cpp LIBS fluidcast::sph)

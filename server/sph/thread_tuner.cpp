@@ -1,0 +1,95 @@
+#include "sph/thread_tuner.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace fluidcast::sph {
+
+ThreadTuner::ThreadTuner(int max_threads) : ThreadTuner(max_threads, Options{}) {}
+
+ThreadTuner::ThreadTuner(int max_threads, Options options)
+    : max_(std::max(1, max_threads)), options_(options), current_(max_), chosen_(max_) {
+  options_.window = std::max(1, options_.window);
+  options_.warmup = std::max(0, options_.warmup);
+  warming_ = options_.warmup > 0;
+  options_.period = std::max(options_.window, options_.period);
+  next_trial_ = options_.period;
+}
+
+int ThreadTuner::neighbour(int count) {
+  // Between 1 and max the trials alternate down and up, so that a count that lost under load
+  // is tried again once the load is gone.
+  const bool up = count == 1 || (count < max_ && (up_next_ = !up_next_));
+  return up ? std::min(max_, 2 * count) : std::max(1, count / 2);
+}
+
+
+bool ThreadTuner::record(double wall_seconds, int substeps) {
+  if (max_ == 1 || substeps <= 0 || !(wall_seconds >= 0)) return false;
+  // The first window warms up (threads started, memory first touched) and is not compared.
+  if (warming_) {
+    if (++warm_frames_ >= options_.warmup) warming_ = false;
+    return false;
+  }
+  window_seconds_ += wall_seconds;
+  window_substeps_ += substeps;
+  ++window_frames_;
+  ++frames_since_trial_;
+  // A trial that is already far behind after one frame is given up: on a busy machine a window
+  // at the wrong count costs seconds (2 threads ran 36 ms a step against 1 thread's 5, and once
+  // 338 ms).
+  const bool hopeless = trial_ &&
+                        window_seconds_ / static_cast<double>(window_substeps_) > kGiveUp * chosen_median_;
+  // The first comparison uses a third of the window: a fresh server on a busy machine must not
+  // spend seconds at the wrong count before it first compares.
+  const int window = comparison_.empty() ? std::max(1, options_.window / 3) : options_.window;
+  if (window_frames_ < window && !hopeless) return false;
+  // The window's wall time over its substeps: the stalls of a thread that lost its core are the
+  // cost of a busy machine, so they count (a median hid them: 2 threads read 3.1 ms a step
+  // against 1 thread's 5.5 while running 3x slower overall).
+  const double measured = window_seconds_ / static_cast<double>(window_substeps_);
+  window_seconds_ = 0;
+  window_substeps_ = 0;
+  window_frames_ = 0;
+  if (!trial_) {
+    // The chosen count's window: remember it, and start a trial when one is due (the first
+    // right after the first window: a busy machine is found within seconds).
+    chosen_median_ = measured;
+    if (frames_since_trial_ >= next_trial_ || comparison_.empty()) {
+      trial_ = true;
+      current_ = neighbour(chosen_);
+    }
+    return false;
+  }
+  // The trial's window against the chosen count's last one.
+  trial_ = false;
+  frames_since_trial_ = 0;
+  // Trials that keep losing come less often (up to 8 periods apart); a switch resets that.
+  lost_trials_ = std::min(lost_trials_ + 1, 3);
+  next_trial_ = options_.period << lost_trials_;
+  const int tried = current_;
+  const auto label = [](int n, double seconds) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%d thread%s %.3g ms a step", n, n == 1 ? "" : "s", 1e3 * seconds);
+    return std::string(text);
+  };
+  comparison_ = label(tried, measured) + ", " + label(chosen_, chosen_median_);
+  if (measured < chosen_median_ * (1.0 - options_.margin)) {
+    // A narrow win is checked again soon (three windows on): one noisy window must not keep the
+    // wrong count for a whole period. A clear one (the other count kGiveUp times slower) is not:
+    // the check would cost a hopeless trial.
+    const bool clear = chosen_median_ > kGiveUp * measured;
+    const int previous = chosen_;
+    chosen_ = tried;
+    chosen_median_ = measured;
+    ++switches_;
+    lost_trials_ = 0;
+    next_trial_ = clear ? options_.period : 3 * options_.window;
+    up_next_ = !(previous > tried);  // neighbour() flips it: the check goes back the way it came
+    return true;
+  }
+  current_ = chosen_;
+  return false;
+}
+
+}  // namespace fluidcast::sph

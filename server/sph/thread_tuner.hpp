@@ -1,0 +1,77 @@
+#pragma once
+/// The solver's adaptive thread count (#31: two threads ran up to 30x slower than one on a busy
+/// machine, and the server's default was all cores). The DFSPH step runs thousands of parallel
+/// regions per simulated second, each ending in a barrier that waits for the slowest thread, so a
+/// thread that loses its core stalls them all; how many threads pay depends on the machine's load
+/// right now, which only a measurement tells.
+///
+/// The tuner measures the wall time per substep (the work of a substep changes slowly) and
+/// compares thread counts by its mean over a window of frames, stalls included: it runs `window`
+/// frames at its count, then a trial window at a neighbouring count (half of it, or twice it: from
+/// all cores down, from 1 up, in between alternately), and keeps whichever was faster by more than
+/// `margin`; it tries again every `period` frames (up to eight periods apart while trials keep
+/// losing), as the load changes, and three windows after a narrow switch (a switch made on one
+/// noisy window is undone soon). A trial whose first frame is 1.5x slower is given up at once.
+/// The first frames are a warm-up, and the first comparison's windows are a third as long. Results do not depend on the count (the solver's sums are in a
+/// fixed order), so switching is free of side effects. Pure: it only sees the times it is given.
+
+#include <cstdint>
+#include <string>
+
+namespace fluidcast::sph {
+
+class ThreadTuner {
+ public:
+  struct Options {
+    /// Frames per measurement window (half a second at 60 frames/s).
+    int window = 30;
+    /// Frames at the start that are not measured (threads start, memory is first touched).
+    int warmup = 10;
+    /// Frames between trials of the other count.
+    int period = 600;
+    /// A trial count is kept when its median step is faster by more than this fraction.
+    double margin = 0.05;
+  };
+
+  /// Counts from 1 to `max_threads` (at least 1); starts at `max_threads`.
+  explicit ThreadTuner(int max_threads);
+  ThreadTuner(int max_threads, Options options);
+
+  /// The count the next frame runs with.
+  [[nodiscard]] int threads() const { return current_; }
+  [[nodiscard]] int max_threads() const { return max_; }
+  /// After each frame: its wall seconds and substeps, run at threads(). Returns true when a
+  /// finished comparison changed the chosen count (a trial that lost, and the count restored,
+  /// returns false).
+  bool record(double wall_seconds, int substeps);
+  /// The count chosen by the last comparison (threads() may be a trial just now).
+  [[nodiscard]] int chosen() const { return chosen_; }
+  /// The last comparison, for the stats line: "1 thread 1.21 ms a step, 2 threads 3.40 ms".
+  [[nodiscard]] const std::string& last_comparison() const { return comparison_; }
+  /// Comparisons that changed the chosen count.
+  [[nodiscard]] std::uint64_t switches() const { return switches_; }
+
+ private:
+  [[nodiscard]] int neighbour(int count);
+
+  int max_;
+  Options options_;
+  int current_, chosen_;
+  bool trial_ = false;
+  bool up_next_ = false;
+  bool warming_ = true;
+  int warm_frames_ = 0;
+  int next_trial_ = 0;
+  int lost_trials_ = 0;
+  /// A trial whose mean step passes this multiple of the chosen count's is given up.
+  static constexpr double kGiveUp = 1.5;
+  int frames_since_trial_ = 0;
+  double chosen_median_ = 0;
+  double window_seconds_ = 0;
+  std::int64_t window_substeps_ = 0;
+  int window_frames_ = 0;
+  std::string comparison_;
+  std::uint64_t switches_ = 0;
+};
+
+}  // namespace fluidcast::sph
