@@ -203,6 +203,23 @@ TEST(ViewerOverlay, TimelineSeekThroughAReplayServerShowsWhereTheServerWent) {
   EXPECT_EQ(server->wait_exit(5s), 0) << server->output();
 }
 
+/// Runs a viewer's loop over a local paced replay for `how_long`: polls, hands the model each
+/// frame and the source's report, as the viewer does. Returns the frames shown.
+int pump_local_replay(client::ReplayFrameSource& source, ui::ViewerModel& model, std::chrono::milliseconds how_long) {
+  int frames = 0;
+  const auto deadline = std::chrono::steady_clock::now() + how_long;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (auto input = source.poll(); input && input->frame != nullptr) {
+      model.on_scene(input->scene);
+      model.on_frame(input->frame->sim_time(), input->frame->sequence(), 60);
+      ++frames;
+    }
+    model.on_report(source.report());
+    std::this_thread::sleep_for(1ms);
+  }
+  return frames;
+}
+
 // The viewer's --replay without a server: the file plays at its own pace and answers the
 // timeline's controls itself, as a replay server would.
 TEST(ViewerOverlay, LocalReplayPlaysAtItsPaceAndAnswersTheTimeline) {
@@ -211,18 +228,7 @@ TEST(ViewerOverlay, LocalReplayPlaysAtItsPaceAndAnswersTheTimeline) {
   client::ReplayFrameSource source(recording, /*paced=*/true);
   ui::ViewerModel model([&](wire::ControlAction action, double value) { return source.control(action, value); });
   int frames = 0;
-  const auto pump = [&](std::chrono::milliseconds how_long) {
-    const auto deadline = std::chrono::steady_clock::now() + how_long;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (auto input = source.poll(); input && input->frame != nullptr) {
-        model.on_scene(input->scene);
-        model.on_frame(input->frame->sim_time(), input->frame->sequence(), 60);
-        ++frames;
-      }
-      model.on_report(source.report());
-      std::this_thread::sleep_for(1ms);
-    }
-  };
+  const auto pump = [&](std::chrono::milliseconds how_long) { frames += pump_local_replay(source, model, how_long); };
   const auto t0 = std::chrono::steady_clock::now();
   pump(300ms);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -268,17 +274,7 @@ TEST(ViewerOverlay, LocalReplayFrameNumberAgreesWithTheShownTime) {
   const mcap::RecordingReader reader(recording);
   client::ReplayFrameSource source(recording, /*paced=*/true);
   ui::ViewerModel model([&](wire::ControlAction action, double value) { return source.control(action, value); });
-  const auto pump = [&](std::chrono::milliseconds how_long) {
-    const auto deadline = std::chrono::steady_clock::now() + how_long;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (auto input = source.poll(); input && input->frame != nullptr) {
-        model.on_scene(input->scene);
-        model.on_frame(input->frame->sim_time(), input->frame->sequence(), 60);
-      }
-      model.on_report(source.report());
-      std::this_thread::sleep_for(1ms);
-    }
-  };
+  const auto pump = [&](std::chrono::milliseconds how_long) { pump_local_replay(source, model, how_long); };
   // The time of the frame the status names (it counts from 1); log times are whole ns.
   const auto named_time = [&]() -> double {
     const std::string status = source.status();
