@@ -8,8 +8,9 @@ namespace fluidcast::sph {
 ThreadTuner::ThreadTuner(int max_threads) : ThreadTuner(max_threads, Options{}) {}
 
 ThreadTuner::ThreadTuner(int max_threads, Options options)
-    : max_(std::max(1, max_threads)), options_(options), current_(max_), chosen_(max_) {
+    : max_(std::max(1, max_threads)), options_(options), current_(1), chosen_(1) {
   options_.window = std::max(1, options_.window);
+  options_.first_window = std::clamp(options_.first_window, 1, options_.window);
   options_.warmup = std::max(0, options_.warmup);
   warming_ = options_.warmup > 0;
   options_.period = std::max(options_.window, options_.period);
@@ -40,9 +41,7 @@ bool ThreadTuner::record(double wall_seconds, int substeps) {
   // 338 ms).
   const bool hopeless = trial_ &&
                         window_seconds_ / static_cast<double>(window_substeps_) > kGiveUp * chosen_median_;
-  // The first comparison uses a third of the window: a fresh server on a busy machine must not
-  // spend seconds at the wrong count before it first compares.
-  const int window = comparison_.empty() ? std::max(1, options_.window / 3) : options_.window;
+  const int window = comparison_.empty() ? options_.first_window : options_.window;
   if (window_frames_ < window && !hopeless) return false;
   // The window's wall time over its substeps: the stalls of a thread that lost its core are the
   // cost of a busy machine, so they count (a median hid them: 2 threads read 3.1 ms a step
@@ -73,22 +72,26 @@ bool ThreadTuner::record(double wall_seconds, int substeps) {
     std::snprintf(text, sizeof text, "%d thread%s %.3g ms a step", n, n == 1 ? "" : "s", 1e3 * seconds);
     return std::string(text);
   };
+  const bool first = comparison_.empty();
   comparison_ = label(tried, measured) + ", " + label(chosen_, chosen_median_);
   if (measured < chosen_median_ * (1.0 - options_.margin)) {
-    // A narrow win is checked again soon (three windows on): one noisy window must not keep the
-    // wrong count for a whole period. A clear one (the other count kGiveUp times slower) is not:
-    // the check would cost a hopeless trial.
-    const bool clear = chosen_median_ > kGiveUp * measured;
-    const int previous = chosen_;
+    // After a switch the next trial comes soon (three windows on) and goes up: further up while
+    // more cores keep paying, back down from all cores as a check.
     chosen_ = tried;
     chosen_median_ = measured;
     ++switches_;
     lost_trials_ = 0;
-    next_trial_ = clear ? options_.period : 3 * options_.window;
-    up_next_ = !(previous > tried);  // neighbour() flips it: the check goes back the way it came
+    next_trial_ = 3 * options_.window;
+    up_next_ = false;  // neighbour() flips it to up
     return true;
   }
   current_ = chosen_;
+  if (first) {
+    // The first comparison's windows are short and a fresh process's first frames at more
+    // threads run slower than later ones: it is checked again soon, and is not a lost trial.
+    lost_trials_ = 0;
+    next_trial_ = 3 * options_.window;
+  }
   return false;
 }
 

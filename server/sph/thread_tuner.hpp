@@ -6,13 +6,15 @@
 /// right now, which only a measurement tells.
 ///
 /// The tuner measures the wall time per substep (the work of a substep changes slowly) and
-/// compares thread counts by its mean over a window of frames, stalls included: it runs `window`
-/// frames at its count, then a trial window at a neighbouring count (half of it, or twice it: from
-/// all cores down, from 1 up, in between alternately), and keeps whichever was faster by more than
-/// `margin`; it tries again every `period` frames (up to eight periods apart while trials keep
-/// losing), as the load changes, and three windows after a narrow switch (a switch made on one
-/// noisy window is undone soon). A trial whose first frame is 1.5x slower is given up at once.
-/// The first frames are a warm-up, and the first comparison's windows are a third as long. Results do not depend on the count (the solver's sums are in a
+/// compares thread counts by its mean over a window of frames, stalls included. It starts at one
+/// thread (on a busy machine a single frame at two can take a second, so it risks one frame
+/// there rather than a window), runs a window at its count, then a trial window at a neighbouring
+/// count (twice it, or half: from 1 up, from all cores down, in between alternately), and keeps
+/// whichever was faster by more than `margin`. After a switch, and after the first comparison,
+/// the next trial comes three windows on (a switch goes on climbing while more cores pay, a
+/// decision made on short or noisy windows is checked); then every `period` frames, up to eight
+/// periods apart while trials keep losing. A trial whose first frame is 1.5x slower is given up at
+/// once. The first frames are a warm-up, and the first comparison's windows are short. Results do not depend on the count (the solver's sums are in a
 /// fixed order), so switching is free of side effects. Pure: it only sees the times it is given.
 
 #include <cstdint>
@@ -25,15 +27,19 @@ class ThreadTuner {
   struct Options {
     /// Frames per measurement window (half a second at 60 frames/s).
     int window = 30;
+    /// Frames per window of the first comparison: a fresh server on a busy machine must not
+    /// spend seconds at the wrong count before it first compares.
+    int first_window = 5;
     /// Frames at the start that are not measured (threads start, memory is first touched).
-    int warmup = 10;
-    /// Frames between trials of the other count.
-    int period = 600;
+    int warmup = 5;
+    /// Frames between trials of the other count (30 s at 60 frames/s): on a busy machine one
+    /// frame at the wrong count can take a second, so trials must be rare to be cheap.
+    int period = 1800;
     /// A trial count is kept when its median step is faster by more than this fraction.
     double margin = 0.05;
   };
 
-  /// Counts from 1 to `max_threads` (at least 1); starts at `max_threads`.
+  /// Counts from 1 to `max_threads` (at least 1); starts at 1.
   explicit ThreadTuner(int max_threads);
   ThreadTuner(int max_threads, Options options);
 

@@ -26,62 +26,60 @@ std::vector<int> feed(ThreadTuner& tuner, int frames, Cost&& cost) {
 
 ThreadTuner::Options small() {
   ThreadTuner::Options o;
-  o.window = 15;  // the first comparison's windows: 5 frames
+  o.window = 15;
+  o.first_window = 5;
   o.warmup = 5;
   o.period = 50;
   o.margin = 0.05;
   return o;
 }
 
-TEST(ThreadTuner, DropsToOneThreadWhenTwoAreSlower) {
+TEST(ThreadTuner, StaysAtOneThreadWhenTwoAreSlower) {
   ThreadTuner tuner(2, small());
-  EXPECT_EQ(tuner.threads(), 2) << "starts with all cores";
-  // A busy machine: 2 threads 2.5 ms a step, 1 thread 1.9 ms (a narrow win: checked soon).
-  const auto used = feed(tuner, 15, [](int n, int) { return n == 2 ? 2.5e-3 : 1.9e-3; });
-  EXPECT_EQ(used[0], 2);
-  EXPECT_EQ(used[9], 2) << "a warm-up window, then the first measured one";
-  EXPECT_EQ(used[10], 1) << "the trial window follows the first measured one";
+  EXPECT_EQ(tuner.threads(), 1) << "starts with one thread";
+  // A busy machine: 2 threads 2.5 ms a step, 1 thread 1.9 ms.
+  const auto cost = [](int n, int) { return n == 2 ? 2.5e-3 : 1.9e-3; };
+  const auto used = feed(tuner, 15, cost);
+  EXPECT_EQ(used[9], 1) << "a warm-up, then the first measured window";
+  EXPECT_EQ(used[10], 2) << "the trial follows the first measured window";
   EXPECT_EQ(tuner.threads(), 1);
-  EXPECT_EQ(tuner.chosen(), 1);
-  EXPECT_EQ(tuner.switches(), 1u);
-  EXPECT_EQ(tuner.last_comparison(), "1 thread 1.9 ms a step, 2 threads 2.5 ms a step");
-  // It checks the switch once, three windows on, and stays (the period is 50 frames).
-  const auto after = feed(tuner, 75, [](int n, int) { return n == 2 ? 2.5e-3 : 1.9e-3; });
+  EXPECT_EQ(tuner.switches(), 0u);
+  EXPECT_EQ(tuner.last_comparison(), "2 threads 2.5 ms a step, 1 thread 1.9 ms a step");
+  // The first decision is checked once, three windows on (a whole window: 2.5 is not 1.5x 1.9),
+  // then the period (50 frames) doubles while trials lose.
+  const auto after = feed(tuner, 90, cost);
   EXPECT_EQ(std::count(after.begin(), after.end(), 2), 15) << "one check window at 2 threads";
-  EXPECT_EQ(after.front(), 1);
-  EXPECT_EQ(after.back(), 1);
   EXPECT_EQ(tuner.chosen(), 1);
-  EXPECT_EQ(tuner.switches(), 1u);
 }
 
-TEST(ThreadTuner, AClearWinIsNotCheckedAndAHopelessTrialIsCutShort) {
+TEST(ThreadTuner, AHopelessTrialIsCutShortAfterOneFrame) {
   ThreadTuner tuner(2, small());
   // Heavily loaded: 2 threads 36 ms a step, 1 thread 5 ms (measured on a busy 2-core machine).
   const auto cost = [](int n, int) { return n == 2 ? 36e-3 : 5e-3; };
-  feed(tuner, 15, cost);
-  ASSERT_EQ(tuner.chosen(), 1);
-  // No check three windows on; the periodic trial (50 frames on) is given up after one frame.
+  const auto first = feed(tuner, 15, cost);
+  EXPECT_EQ(std::count(first.begin(), first.end(), 2), 1);
+  EXPECT_EQ(tuner.chosen(), 1);
   const auto after = feed(tuner, 75, cost);
-  EXPECT_EQ(std::count(after.begin(), after.end(), 2), 1);
+  EXPECT_EQ(std::count(after.begin(), after.end(), 2), 1) << "the check, given up after one frame";
   EXPECT_EQ(tuner.chosen(), 1);
 }
 
-TEST(ThreadTuner, KeepsAllCoresWhenTheyAreFasterOrBarelySlower) {
+TEST(ThreadTuner, ClimbsToAllCoresWhenTheyAreFasterButNotForNoise) {
   ThreadTuner tuner(2, small());
   feed(tuner, 15, [](int n, int) { return n == 2 ? 1.0e-3 : 1.5e-3; });  // quiet: 2 threads win
   EXPECT_EQ(tuner.threads(), 2);
-  EXPECT_EQ(tuner.switches(), 0u);
+  EXPECT_EQ(tuner.switches(), 1u);
   ThreadTuner close(2, small());
-  feed(close, 15, [](int n, int) { return n == 2 ? 1.00e-3 : 0.98e-3; });  // 2 % faster: within the margin
-  EXPECT_EQ(close.threads(), 2) << "a 2 % gain is noise, not a reason to switch";
+  feed(close, 15, [](int n, int) { return n == 2 ? 0.98e-3 : 1.00e-3; });  // 2 % faster: within the margin
+  EXPECT_EQ(close.threads(), 1) << "a 2 % gain is noise, not a reason to switch";
 }
 
-TEST(ThreadTuner, TheWarmUpWindowDoesNotDecide) {
+TEST(ThreadTuner, TheWarmUpDoesNotDecide) {
   ThreadTuner tuner(2, small());
-  // A fresh process: the first frames at 2 threads are slow (threads started, memory first
-  // touched), then 2 threads are the faster.
-  feed(tuner, 15, [](int n, int k) { return k < 5 ? 9e-3 : (n == 2 ? 1.0e-3 : 1.5e-3); });
-  EXPECT_EQ(tuner.chosen(), 2);
+  // A fresh process: its first frames are slow (threads start, memory is first touched); then,
+  // busy, 1 thread is the faster. Measured from the first frame, 1 thread would look slower.
+  feed(tuner, 15, [](int n, int k) { return k < 5 ? 9e-3 : (n == 1 ? 1.5e-3 : 2.0e-3); });
+  EXPECT_EQ(tuner.chosen(), 1);
   EXPECT_EQ(tuner.switches(), 0u);
 }
 
@@ -93,7 +91,7 @@ TEST(ThreadTuner, StallsCountAgainstACount) {
   EXPECT_EQ(tuner.chosen(), 1) << "the window's mean, stalls included (a median would pick 2)";
 }
 
-TEST(ThreadTuner, TriesAgainAfterItsPeriodAndFollowsTheLoad) {
+TEST(ThreadTuner, TriesAgainAndFollowsTheLoad) {
   ThreadTuner tuner(2, small());
   // Busy for the first 60 frames (1 thread wins), then quiet (2 threads win).
   const auto cost = [](int n, int k) { return k < 60 ? (n == 2 ? 3e-3 : 2e-3) : (n == 2 ? 1e-3 : 2e-3); };
@@ -105,45 +103,45 @@ TEST(ThreadTuner, TriesAgainAfterItsPeriodAndFollowsTheLoad) {
   };
   run(15);
   ASSERT_EQ(tuner.chosen(), 1);
-  run(185);  // past the load change and the next trial (two periods on: the check trial lost)
-  EXPECT_EQ(tuner.chosen(), 2) << "quiet again: back to all cores at the next trial";
-  EXPECT_EQ(tuner.switches(), 2u);
+  run(185);
+  EXPECT_EQ(tuner.chosen(), 2) << "quiet now: the check found 2 threads faster";
+  EXPECT_EQ(tuner.switches(), 1u);
 }
 
-TEST(ThreadTuner, StaysWithinOneToMaxAndIgnoresEmptyFrames) {
+TEST(ThreadTuner, StaysWithinOneToMaxAndClimbsBothWays) {
   ThreadTuner one(1, small());
   EXPECT_FALSE(one.record(1.0, 4));
   EXPECT_EQ(one.threads(), 1);
   ThreadTuner four(4, small());
-  const auto used = feed(four, 300, [](int n, int) { return 1e-3 * n; });  // fewer is always faster
+  // More is always faster: 1 -> 2 -> 4, each switch followed by a trial further up.
+  const auto used = feed(four, 200, [](int n, int) { return 1e-3 / n; });
   for (const int n : used) {
     EXPECT_GE(n, 1);
     EXPECT_LE(n, 4);
   }
-  EXPECT_EQ(four.chosen(), 1) << "halving twice: 4 -> 2 -> 1";
-  // From 2 of 4 the trials go both ways: when 4 become the fastest, 2 climbs back to them.
-  ThreadTuner back(4, small());
-  feed(back, 60, [](int n, int) { return n == 2 ? 1e-3 : 3e-3; });  // 2 is best
-  ASSERT_EQ(back.chosen(), 2);
-  feed(back, 800, [](int n, int) { return n == 4 ? 0.5e-3 : n == 2 ? 1e-3 : 3e-3; });
-  EXPECT_EQ(back.chosen(), 4);
+  EXPECT_EQ(four.chosen(), 4);
+  EXPECT_EQ(four.switches(), 2u);
+  // Then 2 becomes the best (a load that leaves two cores): 4 steps down to it at a trial.
+  feed(four, 800, [](int n, int) { return n == 2 ? 1e-3 : 3e-3; });
+  EXPECT_EQ(four.chosen(), 2);
   EXPECT_FALSE(four.record(1.0, 0)) << "a frame without substeps (paused) measures nothing";
 }
 
 // The solver with kAdaptiveThreads gives the same particles as with a fixed count: the sums are
 // in a fixed order, so switching counts changes nothing but the time.
 TEST(ThreadTuner, AdaptiveSolverMatchesAFixedCountBitForBit) {
+  // The defaults: a 5-frame warm-up and first windows of 5, so 60 frames see the first trial.
   const auto scene = scene::load_scene("dam_break");
   Solver adaptive(scene, Solver::kAdaptiveThreads), fixed(scene, 1);
   ASSERT_NE(adaptive.thread_tuner(), nullptr);
   EXPECT_EQ(fixed.thread_tuner(), nullptr);
   std::set<int> counts;
-  for (int frame = 0; frame < 90; ++frame) {
+  for (int frame = 0; frame < 60; ++frame) {
     counts.insert(adaptive.threads_in_use());
     adaptive.advance_frame();
     fixed.advance_frame();
   }
-  // Its first trial (frames 20-29, after a warm-up and a first measured window) ran at another count.
+  // Its first trial (from frame 10, after a warm-up and a first measured window) ran at another count.
   if (adaptive.thread_tuner()->max_threads() > 1) {
     EXPECT_GE(counts.size(), 2u);
   }
