@@ -301,7 +301,7 @@ int main(int argc, char** argv) {
   app.add_flag("--loop", args.loop, "Restart the scene when --duration is over, or a replay at its end");
   app.add_option("--threads", args.threads,
                  "Solver threads; 0 (the default) adapts: it starts with one thread, tries more within its first "
-                 "second and again every 30 s of frames (more rarely while they lose), and keeps the faster (a "
+                 "second and again every 10 s of frames (more rarely while they lose), and keeps the faster (a "
                  "busy machine, or a viewer rendering on the same cores, makes fewer faster); the stats line says "
                  "which")
       ->check(CLI::NonNegativeNumber);

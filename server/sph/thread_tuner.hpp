@@ -12,8 +12,8 @@
 /// count (twice it, or half: from 1 up, from all cores down, in between alternately), and keeps
 /// whichever was faster by more than `margin`. After a switch, and after the first comparison,
 /// the next trial comes three windows on (a switch goes on climbing while more cores pay, a
-/// decision made on short or noisy windows is checked); then every `period` frames, up to eight
-/// periods apart while trials keep losing. A trial whose first frame is 1.5x slower is given up at
+/// decision made on short or noisy windows is checked); then every `period` frames (10 s), up to
+/// eight periods apart while trials keep losing. A trial whose first frame is 1.5x slower is given up at
 /// once. The first frames are a warm-up, and the first comparison's windows are short. Results do not depend on the count (the solver's sums are in a
 /// fixed order), so switching is free of side effects. Pure: it only sees the times it is given.
 
@@ -32,9 +32,10 @@ class ThreadTuner {
     int first_window = 5;
     /// Frames at the start that are not measured (threads start, memory is first touched).
     int warmup = 5;
-    /// Frames between trials of the other count (30 s at 60 frames/s): on a busy machine one
-    /// frame at the wrong count can take a second, so trials must be rare to be cheap.
-    int period = 1800;
+    /// Frames between trials of the other count (10 s at 60 frames/s), doubling up to 8x while
+    /// trials lose: on a busy machine one frame at the wrong count can take a second, and a load
+    /// that comes later (a viewer started beside the server) must be found within seconds.
+    int period = 600;
     /// A trial count is kept when its median step is faster by more than this fraction.
     double margin = 0.05;
   };
