@@ -58,6 +58,28 @@ std::optional<render::FrameInput> ReplayFrameSource::read_readable(std::size_t i
   return std::nullopt;
 }
 
+std::uint64_t ReplayFrameSource::check_passed_over(std::size_t first, std::size_t end) {
+  std::uint64_t unreadable = 0;
+  const std::size_t shown_chunk = reader_.chunk_of(end);
+  for (std::size_t k = first; k < end;) {
+    const std::size_t chunk = reader_.chunk_of(k);
+    std::size_t last = k;
+    while (last + 1 < end && reader_.chunk_of(last + 1) == chunk) ++last;
+    if (chunk != shown_chunk) {
+      try {
+        (void)reader_.read_frame(k);
+      } catch (const std::exception& e) {
+        unreadable += last - k + 1;
+        skipped_ += last - k + 1;
+        spdlog::warn("{}: skipped frames {}..{} ({} frames), which do not read back: {}", name_, k, last,
+                     last - k + 1, e.what());
+      }
+    }
+    k = last + 1;
+  }
+  return unreadable;
+}
+
 double ReplayFrameSource::play_time(Clock::time_point now) const {
   return anchor_time_ + speed_ * std::chrono::duration<double>(now - anchor_wall_).count();
 }
@@ -85,7 +107,7 @@ std::optional<render::FrameInput> ReplayFrameSource::poll() {
   if (reader_.frame_time(next_) > now) return std::nullopt;
   std::size_t index = next_;
   while (index + 1 < count && reader_.frame_time(index + 1) <= now) ++index;
-  passed_over_ += index - next_;
+  passed_over_ += index - next_ - check_passed_over(next_, index);
   auto input = read_readable(index);
   if (next_ >= count) {
     // The end: stay on the last frame, and say so as a Pause answer no request asked for (id 0).

@@ -49,6 +49,11 @@ class ReplayFrameSource final : public render::FrameSource {
   /// one warning naming the file, the frames and the damage (the replay goes on past it, as
   /// `fluidcast-rec recover` would keep what is whole). Nothing at the end of the recording.
   [[nodiscard]] std::optional<render::FrameInput> read_readable(std::size_t index);
+  /// Paced: the frames [first, end) the clock jumped over before frame `end` is shown. Each chunk
+  /// among them that `end`'s own read does not load is read once, so that damage the replay
+  /// passes over is found and said as it is where the replay reads (a viewer too slow for the
+  /// frames skipped a damaged chunk in silence). Returns the frames found unreadable.
+  std::uint64_t check_passed_over(std::size_t first, std::size_t end);
 
   std::string name_;
   mcap::RecordingReader reader_;

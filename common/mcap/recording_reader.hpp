@@ -39,6 +39,9 @@ class RecordingReader {
   [[nodiscard]] double end_time() const;
   /// Simulated time of frame `index` without reading it.
   [[nodiscard]] double frame_time(std::size_t index) const;
+  /// The chunk that holds frame `index` (< frame_count()): frames of one chunk read back or fail
+  /// together.
+  [[nodiscard]] std::size_t chunk_of(std::size_t index) const { return frames_.at(index).chunk; }
   /// Reads and verifies frame `index` (< frame_count()). Throws McapError naming the chunk.
   [[nodiscard]] RecordedFrame read_frame(std::size_t index);
   /// Index of the frame whose time is nearest `sim_time` (earlier one on a tie); 0 if empty.

@@ -25,7 +25,9 @@
 #include "mcap/mcap_reader.hpp"
 #include "mcap/mcap_verifier.hpp"
 #include "mcap/recording_reader.hpp"
+#include "frame_source_options.hpp"
 #include "net/stream_client.hpp"
+#include "recording_frame_sources.hpp"
 #include "protocol/message_parser.hpp"
 #include "protocol/messages.hpp"
 
@@ -609,6 +611,30 @@ TEST(RecordReplay, BothClientsOnADamagedRecordingSkipTheDamageAndExitWithTheFile
   EXPECT_EQ(viewer.exit_code, 4) << viewer.output;
   EXPECT_EQ(viewer.output.find("terminate called"), std::string::npos) << viewer.output;
   EXPECT_NE(viewer.output.find(path), std::string::npos) << "the file is named\n" << viewer.output;
+}
+
+// A paced replay (the viewer's) that is too slow for its frames jumps over those past due; when
+// it jumps over a damaged chunk it still reads that chunk once and says the frames are lost, as
+// it does where it reads (a viewer under load skipped a damaged chunk in silence and exited 0).
+TEST(RecordReplay, APacedReplayThatJumpsOverADamagedChunkSaysSo) {
+  const std::string dir = scratch_dir();
+  const std::string path = record_run(dir, "1");  // 16 KiB chunks: several
+  const auto chunks = mcap::McapReader(path).chunk_indexes();
+  ASSERT_GE(chunks.size(), 4u);
+  flip_byte_in(path, chunks.at(chunks.size() / 2));
+  client::ReplayFrameSource source(path, /*paced=*/true);
+  auto first = source.poll();
+  ASSERT_TRUE(first && first->frame != nullptr);
+  std::this_thread::sleep_for(1200ms);  // the whole 1 s recording is past due now
+  auto last = source.poll();
+  ASSERT_TRUE(last && last->frame != nullptr);
+  EXPECT_EQ(last->index, mcap::RecordingReader(path).frame_count() - 1) << "it jumped to the newest frame due";
+  const auto report = source.report();
+  EXPECT_GT(report.frames_unreadable, 0u) << "the damaged chunk it jumped over";
+  EXPECT_GT(report.frames_skipped, 0u) << "the readable frames it jumped over";
+  client::FrameSourceOptions options;
+  options.replay = path;
+  EXPECT_FALSE(client::all_frames_readable(report, options)) << "the client's exit status 4";
 }
 
 /// Resident memory of process `pid` in kB (VmRSS), 0 when unreadable.
