@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -39,7 +40,7 @@ std::unique_ptr<FrameRenderer> FrameRenderer::create(SurfaceRenderer choice, std
 
 void FrameRenderer::set_scene(const SceneInfoData& scene) {
   scene_ = scene;
-  radius_checked_.clear();
+  radius_checked_.reset();
   metaballs_->set_scene(scene);
   screen_space_->set_scene(scene);
   chooser_.reset();
@@ -83,12 +84,12 @@ void FrameRenderer::check_radius(const render::OrbitCamera& camera, int height) 
   if (!(radius > 0) || frame_ == nullptr) return;
   const bool metaballs = in_use_ == SurfaceRenderer::metaballs;
   const int grid = std::max(2, metaballs_->settings().grid);
-  const std::string key = metaballs ? fmt::format("metaballs {}", grid) : fmt::format("screen-space {}", height);
-  if (key == radius_checked_) return;
+  // Called every draw: compared, not formatted, until something it depends on changes.
+  const RadiusChecked key{in_use_, metaballs ? grid : height};
+  if (radius_checked_ == key) return;
   radius_checked_ = key;
-  const auto& d = scene_.domain;
   if (metaballs) {
-    const float cell = std::max({d.max.x - d.min.x, d.max.y - d.min.y, d.max.z - d.min.z}) / static_cast<float>(grid);
+    const float cell = metaballs_->grid_spacing();
     const auto check = render::check_metaball_radius(metaballs_->settings().field, metaballs_->settings().iso_level,
                                                      radius, cell);
     if (!check.draws) {

@@ -5,6 +5,7 @@
 /// The frame goes only to the renderer that draws it; a switch hands it the last frame again.
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "protocol/buffer.hpp"
@@ -55,7 +56,14 @@ class FrameRenderer {
   /// Wall time of the current frame's update in the renderer in use (added to its draw).
   double update_ms_ = 0;
   SceneInfoData scene_;
-  std::string radius_checked_;
+  /// What check_radius last checked for this scene: the renderer, and its grid (metaballs) or
+  /// image height (screen-space).
+  struct RadiusChecked {
+    SurfaceRenderer renderer;
+    int size;
+    bool operator==(const RadiusChecked&) const = default;
+  };
+  std::optional<RadiusChecked> radius_checked_;
   SharedBuffer bytes_;
   const wire::Frame* frame_ = nullptr;
   /// Which renderer holds frame_ (the other needs it handed over before it draws).

@@ -495,11 +495,16 @@ void MetaballRenderer::upload_field() {
   stats_.upload_ms += ms_since(start);
 }
 
+float MetaballRenderer::grid_spacing() const {
+  const Box3f& d = scene_.domain;
+  return std::max({d.max.x - d.min.x, d.max.y - d.min.y, d.max.z - d.min.z}) /
+         static_cast<float>(std::max(2, settings_.grid));
+}
+
 std::array<int, 3> MetaballRenderer::seed_cells() const {
   const Box3f& d = scene_.domain;
   const std::array<float, 3> extent{d.max.x - d.min.x, d.max.y - d.min.y, d.max.z - d.min.z};
-  const float longest = std::max({extent[0], extent[1], extent[2]});
-  const float h = longest / static_cast<float>(std::max(2, settings_.grid));
+  const float h = grid_spacing();
   std::array<int, 3> cells{};
   for (std::size_t a = 0; a < 3; ++a) cells[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / h - 1e-4f)));
   return cells;
@@ -524,7 +529,6 @@ void MetaballRenderer::bind_common(const gl::Program& program, const glm::mat4& 
   } else {
     const auto cells = seed_cells();
     const Box3f& d = scene_.domain;
-    const float longest = std::max({d.max.x - d.min.x, d.max.y - d.min.y, d.max.z - d.min.z});
     glBindTextureUnit(2, metaball_texture_.texture());
     glUniform1i(program.uniform("metaball_texture"), 2);
     glUniform1i(program.uniform("metaball_count"), static_cast<GLint>(metaball_texture_.count()));
@@ -536,7 +540,7 @@ void MetaballRenderer::bind_common(const gl::Program& program, const glm::mat4& 
     glUniform1f(program.uniform("q16_radius_scale"), metaball_texture_.q16_radius_scale());
     glUniform3i(program.uniform("grid_cells"), cells[0], cells[1], cells[2]);
     glUniform3f(program.uniform("grid_origin"), d.min.x, d.min.y, d.min.z);
-    glUniform1f(program.uniform("grid_spacing"), longest / static_cast<float>(std::max(2, settings_.grid)));
+    glUniform1f(program.uniform("grid_spacing"), grid_spacing());
     glUniform1i(program.uniform("field_kind"), static_cast<GLint>(settings_.field.kind));
     glUniform1f(program.uniform("field_support_scale"), settings_.field.support_radius(1.0f));
   }

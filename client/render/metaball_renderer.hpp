@@ -147,6 +147,9 @@ class MetaballRenderer {
   /// Takes the domain, field function and iso level of a scene (the settings keep them).
   void set_scene(const SceneInfoData& scene);
   [[nodiscard]] RenderSettings& settings() { return settings_; }
+  /// The lattice's spacing for the scene's domain at the grid setting: its longest side over
+  /// the grid (both pipelines).
+  [[nodiscard]] float grid_spacing() const;
   [[nodiscard]] const SceneInfoData& scene() const { return scene_; }
 
   /// Uploads a frame and (accelerated) evaluates its field and active cells.

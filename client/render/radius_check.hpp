@@ -6,8 +6,6 @@
 /// across covers no pixel centre. Each check gives the smallest radius that always draws, for
 /// the warning that names it.
 
-#include <string>
-
 #include "surface/field_function.hpp"
 
 namespace fluidcast::render {

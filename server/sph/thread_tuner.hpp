@@ -36,7 +36,7 @@ class ThreadTuner {
     /// trials lose: on a busy machine one frame at the wrong count can take a second, and a load
     /// that comes later (a viewer started beside the server) must be found within seconds.
     int period = 600;
-    /// A trial count is kept when its median step is faster by more than this fraction.
+    /// A trial count is kept when its mean step is faster by more than this fraction.
     double margin = 0.05;
   };
 
@@ -64,16 +64,16 @@ class ThreadTuner {
   int max_;
   Options options_;
   int current_, chosen_;
-  bool trial_ = false;
+  /// A trial runs while current_ != chosen_.
   bool up_next_ = false;
-  bool warming_ = true;
   int warm_frames_ = 0;
   int next_trial_ = 0;
   int lost_trials_ = 0;
   /// A trial whose mean step passes this multiple of the chosen count's is given up.
   static constexpr double kGiveUp = 1.5;
   int frames_since_trial_ = 0;
-  double chosen_median_ = 0;
+  /// The chosen count's mean wall time per substep over its last window.
+  double chosen_mean_ = 0;
   double window_seconds_ = 0;
   std::int64_t window_substeps_ = 0;
   int window_frames_ = 0;
