@@ -31,6 +31,8 @@ struct Case {
   int threads = 1;
   /// DFSPH: density error target (percent) and CFL factor; WCSPH: speed of sound (0: derived).
   float density_error = 0, cfl = 0, speed_of_sound = 0;
+  /// DFSPH: Chebyshev acceleration's rho (negative: the scene's).
+  float chebyshev = -1;
 };
 
 struct Row {
@@ -70,6 +72,7 @@ fluidcast::scene::Scene with_case(const fluidcast::scene::Scene& base, const Cas
   if (c.solver == SolverKind::Dfsph) {
     if (c.density_error > 0) scene.dfsph.max_density_error = c.density_error;
     if (c.cfl > 0) scene.dfsph.cfl_number = c.cfl;
+    if (c.chebyshev >= 0) scene.dfsph.chebyshev_rho = c.chebyshev;
   } else if (c.speed_of_sound > 0) {
     scene.physics.speed_of_sound = c.speed_of_sound;
   }
@@ -90,13 +93,17 @@ nlohmann::json run_column(const fluidcast::scene::Scene& base, const Case& c, in
   const auto& t = solver.totals();
   const double per_second = solver.time() > 0 ? wall / solver.time() : 0;
   const double iterations = t.substeps ? double(t.density_iterations) / double(t.substeps) : 0;
+  const std::uint64_t later_steps = t.substeps - r.first_frame_steps;
+  const double later_iterations =
+      later_steps ? double(t.density_iterations - r.first_frame_density_iterations) / double(later_steps) : 0;
   const auto repairs = r.repairs.positions_clamped + r.repairs.speed_limited + r.repairs.non_finite;
   const auto settling = r.settling_repairs.positions_clamped + r.settling_repairs.speed_limited +
                         r.settling_repairs.non_finite;
   if (!json_output) {
-    std::printf("%-6s %3d %7zu a/%-3d %9.3f %7llu %8.1f %9.3f %10.4f %7.4f..%-7.4f %8llu %8llu %6llu\n",
-                name_of(c.solver), c.threads, solver.size(), per_width, per_second,
-                static_cast<unsigned long long>(t.substeps), iterations, 100 * r.worst_height, 100 * r.worst_density,
+    std::printf("%-6s %3d %7zu a/%-3d %5.3g %9.3f %7llu %8.1f %8.1f %9.3f %10.4f %7.4f..%-7.4f %8llu %8llu %6llu\n",
+                name_of(c.solver), c.threads, solver.size(), per_width,
+                c.solver == SolverKind::Dfsph ? scene.dfsph.chebyshev_rho : 0.0f, per_second,
+                static_cast<unsigned long long>(t.substeps), iterations, later_iterations, 100 * r.worst_height, 100 * r.worst_density,
                 r.min_slope, r.max_slope, static_cast<unsigned long long>(settling),
                 static_cast<unsigned long long>(repairs), static_cast<unsigned long long>(t.unconverged_solves));
     std::fflush(stdout);
@@ -107,6 +114,9 @@ nlohmann::json run_column(const fluidcast::scene::Scene& base, const Case& c, in
           {"max_density_error_target_percent", c.solver == SolverKind::Dfsph ? scene.dfsph.max_density_error : 0.0f},
           {"simulated_seconds", solver.time()}, {"wall_seconds", wall}, {"wall_per_simulated_second", per_second},
           {"steps", t.substeps}, {"mean_density_iterations", iterations},
+          {"mean_density_iterations_after_first_frame", later_iterations},
+          {"first_frame_density_iterations", r.first_frame_density_iterations},
+          {"chebyshev_rho", c.solver == SolverKind::Dfsph ? scene.dfsph.chebyshev_rho : 0.0f},
           {"column_frames", r.frames}, {"column_windows", r.windows}, {"column_thin_frames", r.thin_frames},
           {"column_worst_height_percent", 100 * r.worst_height},
           {"column_worst_density_error_percent", 100 * r.worst_density},
@@ -214,7 +224,7 @@ int main(int argc, char** argv) {
   std::vector<int> thread_counts{1, 2};
   double seconds = 1.0;
   float spacing = 0;
-  std::vector<float> density_errors, cfls, sound_speeds;
+  std::vector<float> density_errors, cfls, sound_speeds, chebyshevs;
   bool json_output = false;
   std::string reference_path;
   int validation_per_width = 0, validation_layers = 10, column_per_width = 0;
@@ -230,6 +240,9 @@ int main(int argc, char** argv) {
       ->delimiter(',')->check(CLI::Range(1e-6, 10.0));
   app.add_option("--cfl", cfls, "DFSPH CFL factors to sweep (default: the scene's)")
       ->delimiter(',')->check(CLI::Range(1e-3, 2.0));
+  app.add_option("--chebyshev", chebyshevs,
+                 "DFSPH Chebyshev acceleration rho values to sweep (0: plain Jacobi; default: the scene's)")
+      ->delimiter(',')->check(CLI::Range(0.0, 0.998));
   app.add_option("--speed-of-sound", sound_speeds, "WCSPH speeds of sound to sweep (m/s; default: the scene's)")
       ->delimiter(',')->check(CLI::PositiveNumber);
   app.add_option("--reference", reference_path,
@@ -302,7 +315,8 @@ int main(int argc, char** argv) {
       if (name == "dfsph") {
         for (const float e : density_errors.empty() ? std::vector<float>{0} : density_errors)
           for (const float c : cfls.empty() ? std::vector<float>{0} : cfls)
-            cases.push_back({SolverKind::Dfsph, threads, e, c, 0});
+            for (const float ch : chebyshevs.empty() ? std::vector<float>{-1} : chebyshevs)
+              cases.push_back({SolverKind::Dfsph, threads, e, c, 0, ch});
       } else {
         for (const float c : sound_speeds.empty() ? std::vector<float>{0} : sound_speeds)
           cases.push_back({SolverKind::Wcsph, threads, 0, 0, c});
@@ -312,9 +326,10 @@ int main(int argc, char** argv) {
 
   if (column_per_width > 0) {
     if (!json_output)
-      std::printf("column of %s at rest, a/%d, 1 s (gates from 0.5 s)\n%-6s %3s %7s %-5s %9s %7s %8s %9s %10s %-16s "
+      std::printf("column of %s at rest, a/%d, 1 s (gates from 0.5 s)\n%-6s %3s %7s %-5s %5s %9s %7s %8s %8s %9s %10s %-16s "
                   "%8s %8s %6s\n",
-                  scene.name.c_str(), column_per_width, "solver", "thr", "N", "dx", "wall/sim", "steps", "it dens",
+                  scene.name.c_str(), column_per_width, "solver", "thr", "N", "dx", "cheb", "wall/sim", "steps", "it dens",
+                  "it later",
                   "height %", "rho err %", "slope windows", "settling", "repairs", "unconv");
     nlohmann::json rows = nlohmann::json::array();
     for (const Case& c : cases) rows.push_back(run_column(scene, c, column_per_width, json_output));
@@ -324,7 +339,7 @@ int main(int argc, char** argv) {
   if (!json_output) {
     std::printf("scene %s, %.3g simulated s%s\n", scene.name.c_str(), seconds,
                 no_reference ? " (no Martin & Moyce reference found: no front error)" : "");
-    std::printf("%-6s %3s %7s %-14s %9s %7s %7s %7s %7s %10s %10s %6s %7s %6s %6s %8s %8s %8s\n", "solver", "thr",
+    std::printf("%-6s %3s %7s %-21s %9s %7s %7s %7s %7s %10s %10s %6s %7s %6s %6s %8s %8s %8s\n", "solver", "thr",
                 "N", "setting", "wall/sim", "steps", "it dens", "it div", "it visc", "rho err %", "max err %",
                 "unconv", "clamped", "cut", "NaN", "front", "farthest", "p98");
   }
@@ -334,9 +349,10 @@ int main(int argc, char** argv) {
     const double per_second = r.seconds > 0 ? r.wall / r.seconds : 0;
     char setting[64];
     if (c.solver == SolverKind::Dfsph)
-      std::snprintf(setting, sizeof setting, "e%.3g%% cfl%.3g",
+      std::snprintf(setting, sizeof setting, "e%.3g%% cfl%.3g ch%.3g",
                     c.density_error > 0 ? c.density_error : scene.dfsph.max_density_error,
-                    c.cfl > 0 ? c.cfl : scene.dfsph.cfl_number);
+                    c.cfl > 0 ? c.cfl : scene.dfsph.cfl_number,
+                    c.chebyshev >= 0 ? c.chebyshev : scene.dfsph.chebyshev_rho);
     else
       std::snprintf(setting, sizeof setting, "c=%s", c.speed_of_sound > 0 ? std::to_string(c.speed_of_sound).substr(0, 5).c_str() : "auto");
     if (json_output) {
@@ -345,6 +361,7 @@ int main(int argc, char** argv) {
                      {"max_density_error_target_percent", c.solver == SolverKind::Dfsph ? (c.density_error > 0 ? c.density_error : scene.dfsph.max_density_error) : 0.0f},
                      {"cfl", c.solver == SolverKind::Dfsph ? (c.cfl > 0 ? c.cfl : scene.dfsph.cfl_number) : scene.time_stepping.cfl_number},
                      {"speed_of_sound", c.speed_of_sound},
+                     {"chebyshev_rho", c.solver == SolverKind::Dfsph ? (c.chebyshev >= 0 ? c.chebyshev : scene.dfsph.chebyshev_rho) : 0.0f},
                      {"speed_of_sound_used", c.solver == SolverKind::Wcsph ? r.speed_of_sound_used : 0.0},
                      {"simulated_seconds", r.seconds}, {"wall_seconds", r.wall},
                      {"wall_per_simulated_second", per_second},
@@ -371,7 +388,7 @@ int main(int argc, char** argv) {
         if (e >= 0) std::snprintf(text, sizeof text, "%.1f%%", 100 * e);
         return std::string(text);
       };
-      std::printf("%-6s %3d %7zu %-14s %9.3f %7llu %7.2f %7.2f %7.2f %10.4f %10.4f %6llu %7llu %6llu %6llu %8s %8s %8s\n",
+      std::printf("%-6s %3d %7zu %-21s %9.3f %7llu %7.2f %7.2f %7.2f %10.4f %10.4f %6llu %7llu %6llu %6llu %8s %8s %8s\n",
                   name_of(c.solver), c.threads, r.particles, setting, per_second,
                   static_cast<unsigned long long>(r.steps), r.density_iterations, r.divergence_iterations,
                   r.viscosity_iterations,

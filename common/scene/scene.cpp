@@ -328,6 +328,8 @@ void read_dfsph(ObjectReader& root, DfsphSettings& d, std::string_view source) {
     r.fail("min_iterations", "must not exceed max_iterations (" + std::to_string(d.max_iterations) + ")");
   r.boolean("divergence_solve", d.divergence_solve);
   r.boolean("warm_start", d.warm_start);
+  r.number("chebyshev_rho", d.chebyshev_rho,
+           [](double v) { return v >= 0 && v < 0.999 ? "" : "must be in [0, 0.999)"; });
   r.finish();
   if (d.max_time_step > 0 && d.max_time_step < d.min_time_step)
     throw SceneError(source, root.child_path("dfsph") + "/max_time_step",

@@ -127,6 +127,10 @@ ColumnRun run_with(Solver& solver, double width, double height, double spacing, 
       frame_time.push_back(duration);
     }
     if (frame + 1 == kColumnSettleFrames) run.settling_repairs = solver.totals().repairs;
+    if (frame == 0) {
+      run.first_frame_density_iterations = solver.totals().density_iterations;
+      run.first_frame_steps = solver.totals().substeps;
+    }
     if (frame < kColumnSettleFrames) continue;
     double top = 0;
     for (const float y : solver.y()) top = std::max<double>(top, y);

@@ -29,6 +29,9 @@ struct ColumnRun {
   double measuring_seconds = 0;
   Repairs settling_repairs;  ///< what the guards repaired before the gates apply
   Repairs repairs;           ///< ... and after, while they apply
+  /// DFSPH: the solver's density iterations and substeps after the first frame (which builds the
+  /// hydrostatic pressure from zero), for the iterations per step after it.
+  std::uint64_t first_frame_density_iterations = 0, first_frame_steps = 0;
 };
 
 /// The dam break's column (its one block) held at rest by walls on all four sides, at

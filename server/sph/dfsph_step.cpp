@@ -31,6 +31,9 @@ constexpr float kLowering = 0.25f;
 /// iteration, then NaN); from then on that solve takes half the step, halved again at each growth.
 /// Measured: 1.5 holds the 3-particle shaft, 3 is too late; the dam break's iterations do not change.
 constexpr double kGrowth = 1.5;
+/// The correction of a solve from which Chebyshev acceleration acts (Wang 2015 delays it by a few
+/// iterations too): the shallow scenes' solves, which converge within it, run plain Jacobi.
+constexpr int kChebyshevDelay = 5;
 /// ... or by more than this factor over the smallest error since the solve began (or last halved).
 constexpr double kDiverged = 10.0;
 /// Below this share of a full interior neighbourhood a particle is taken to be at the free
@@ -715,8 +718,25 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
   // eigenvalues up to ~3 (measured: plain Jacobi at 0.7 diverges, at 0.6 converges), and the
   // quarter step keeps the pair of steps contracting for eigenvalues up to 5.
   const float omega = relaxation_;
-  const auto project = [omega](float total, float step, bool active) {
-    const float next = total + omega * (step > 0.0f ? step : kLowering * step);
+  // Chebyshev semi-iterative acceleration (Wang 2015, "A Chebyshev semi-iterative approach for
+  // accelerating projective and position-based dynamics"): from correction kChebyshevDelay on,
+  // each correction is w times the Jacobi one plus (w - 1) times the previous correction (kept in
+  // k_ from the last call), w = 2 / (2 - rho^2) and then w_k = 4 / (4 - rho^2 w_{k-1}), rho the
+  // iteration's spectral radius. A deep column's Jacobi converges like rho^k with rho close to 1
+  // (the hydrostatic pressure travels a layer per iteration); the recurrence shortens that to
+  // about sqrt of the count (docs/performance/scene.md, "2026-12-25").
+  const float rho = parameters_.chebyshev_rho;
+  const int iteration = chebyshev_iteration_++;
+  if (rho <= 0.0f || iteration < kChebyshevDelay)
+    chebyshev_omega_ = 1.0f;
+  else if (iteration == kChebyshevDelay)
+    chebyshev_omega_ = 2.0f / (2.0f - rho * rho);
+  else
+    chebyshev_omega_ = 4.0f / (4.0f - rho * rho * chebyshev_omega_);
+  const float w = chebyshev_omega_;
+  const auto project = [omega, w](float total, float step, bool active, float previous) {
+    float next = total + omega * (step > 0.0f ? step : kLowering * step);
+    if (w > 1.0f) next = total + w * (next - total) + (w - 1.0f) * previous;
     return active ? std::max(next, 0.0f) - total : -total;
   };
 #pragma omp parallel for schedule(static) if (static_cast<Index>(n) > kParallelNeighbourLoop)
@@ -739,7 +759,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
       } else {
         e = density_[i] + dt * s - 1.0f;
       }
-      k_[i] = project(kappa[i], e * alpha_[i] * k_scale, active);
+      k_[i] = project(kappa[i], e * alpha_[i] * k_scale, active, k_[i]);
       sum += active && e > 0.0f ? e * rate_to_error : over_pressure(e, kappa[i], alpha_[i]);
     }
     block_sums_[at(b)] = sum;
@@ -771,7 +791,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
       } else {
         e = wall_density_[b] + dt * s - 1.0f;
       }
-      wall_k_[b] = project(wall_kappa[b], e * wall_alpha_[b] * k_scale, active);
+      wall_k_[b] = project(wall_kappa[b], e * wall_alpha_[b] * k_scale, active, wall_k_[b]);
       sum += active && e > 0.0f ? e * rate_to_error : over_pressure(e, wall_kappa[b], wall_alpha_[b]);
     }
     wall_block_sums_[at(wb)] = sum;
@@ -853,6 +873,7 @@ SolveResult iterate(float warm_start, double target, int min_iterations, int max
 SolveResult DfsphStep::solve(ParticleSet& particles, std::vector<float>& kappa, std::vector<float>& wall_kappa,
                               float warm_start, double target, int min_iterations, float dt, bool divergence) {
   relaxation_ = 1.0f;
+  chebyshev_iteration_ = 0;
   return iterate(
       parameters_.warm_start ? warm_start : 0.0f, target, min_iterations, parameters_.max_iterations,
       [&](float share) {
@@ -868,6 +889,7 @@ SolveResult DfsphStep::solve(ParticleSet& particles, std::vector<float>& kappa, 
       },
       [&] {
         relaxation_ *= 0.5f;
+        chebyshev_iteration_ = 0;  // and plain Jacobi again until the delay has passed
         for (float& k : k_) k *= 0.5f;
         for (const std::uint32_t b : wall_active_) wall_k_[b] *= 0.5f;
       });

@@ -153,6 +153,9 @@ class DfsphStep {
   std::vector<ThreadLists> thread_lists_;
   /// The share of the Jacobi step the current solve takes (halved whenever its error grows).
   float relaxation_ = 1.0f;
+  /// Corrections the current solve has computed (since its last damping), and Chebyshev's weight.
+  int chebyshev_iteration_ = 0;
+  float chebyshev_omega_ = 1.0f;
 };
 
 }  // namespace fluidcast::sph

@@ -134,6 +134,7 @@ FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
   p.max_iterations = static_cast<int>(d.max_iterations);
   p.divergence_solve = d.divergence_solve;
   p.warm_start = d.warm_start;
+  p.chebyshev_rho = d.chebyshev_rho;
   p.kinematic_viscosity = scene.physics.kinematic_viscosity;
   p.surface_tension = scene.physics.surface_tension;
   p.adhesion = scene.physics.adhesion;

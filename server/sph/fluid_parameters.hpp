@@ -60,6 +60,8 @@ struct FluidParameters {
   int max_iterations = 100;
   bool divergence_solve = true;
   bool warm_start = true;
+  /// Chebyshev acceleration's spectral radius (scene::DfsphSettings); 0: plain Jacobi.
+  float chebyshev_rho = 0.0f;
   /// DFSPH's kinematic viscosity nu (m^2/s).
   float kinematic_viscosity = 0.0f;
   /// Akinci et al. 2013's gamma and beta (DFSPH).

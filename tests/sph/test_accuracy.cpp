@@ -55,25 +55,50 @@ ColumnRun dfsph_column(int per_width) {
   return run;
 }
 
-// The shipped hydrostatic scene as it ships (a 0.2 x 0.4 x 0.2 m column at dx = 0.01, WCSPH, wall
-// particles, water's viscosity and the one artificial viscosity). WCSPH compresses by design
-// (c = 10 v_max gives about 1 % at the floor: tests/data/reference/README.md), so its gates are
-// the weakly compressible ones: height 2 %, mean density error 1 %, slope 5 %.
+/// A column scene run through the fixed observables (tests/data/reference/README.md), printed.
+ColumnRun hydrostatic_column(const scene::Scene& scene, Solver& solver, const std::string& label) {
+  const double width = scene.blocks.at(0).box.max.x - scene.blocks.at(0).box.min.x;
+  const double height = scene.blocks.at(0).box.max.y - scene.blocks.at(0).box.min.y;
+  const ColumnRun run = run_column_at_rest(solver, width, height);
+  expect_measurable(run, label);
+  std::printf("%s: from frame %d to %d, worst height %.3f %%, worst mean density error %.4f %%, pressure slope "
+              "over %d windows %.4f..%.4f rho0 g; bouncing-box clamps %llu while settling, %llu after; %llu steps, "
+              "%llu density iterations (%llu in the first frame)\n",
+              label.c_str(), kColumnSettleFrames, kColumnEndFrames, 100 * run.worst_height, 100 * run.worst_density,
+              run.windows, run.min_slope, run.max_slope,
+              static_cast<unsigned long long>(run.settling_repairs.positions_clamped),
+              static_cast<unsigned long long>(run.repairs.positions_clamped),
+              static_cast<unsigned long long>(solver.totals().substeps),
+              static_cast<unsigned long long>(solver.totals().density_iterations),
+              static_cast<unsigned long long>(run.first_frame_density_iterations));
+  return run;
+}
+
+// The shipped hydrostatic scene as it ships (a 0.2 x 0.4 x 0.2 m column at dx = 0.01: 40 layers,
+// DFSPH with the dam break's solver block since Chebyshev acceleration made it 4x cheaper than
+// WCSPH, docs/scenes.md): the incompressible gates, height 1 %, mean density error 0.1 %, slope
+// 2 % on every window, and no repair of any kind.
 TEST(Accuracy, HydrostaticColumnAtRest) {
   const auto scene = scene::load_scene("hydrostatic");
-  ASSERT_EQ(scene.solver, scene::SolverKind::Wcsph);
+  ASSERT_EQ(scene.solver, scene::SolverKind::Dfsph);
   ASSERT_EQ(scene.blocks.size(), 1u);
-  const double width = scene.blocks[0].box.max.x - scene.blocks[0].box.min.x;
-  const double height = scene.blocks[0].box.max.y - scene.blocks[0].box.min.y;
   Solver solver(scene);
-  const ColumnRun run = run_column_at_rest(solver, width, height);
-  expect_measurable(run, "WCSPH hydrostatic column");
-  std::printf("WCSPH hydrostatic column: from frame %d to %d, worst height %.3f %%, worst mean density error "
-              "%.4f %%, pressure slope over %d windows %.4f..%.4f rho0 g; bouncing-box clamps %llu while settling, "
-              "%llu after\n",
-              kColumnSettleFrames, kColumnEndFrames, 100 * run.worst_height, 100 * run.worst_density, run.windows, run.min_slope,
-              run.max_slope, static_cast<unsigned long long>(run.settling_repairs.positions_clamped),
-              static_cast<unsigned long long>(run.repairs.positions_clamped));
+  const ColumnRun run = hydrostatic_column(scene, solver, "DFSPH hydrostatic column");
+  expect_unrepaired(solver, "DFSPH hydrostatic column");
+  EXPECT_LE(run.worst_height, 0.01);
+  EXPECT_LE(run.worst_density, 0.001);
+  EXPECT_LE(run.worst_slope, 0.02) << "window means " << run.min_slope << ".." << run.max_slope;
+}
+
+// A sweep over the solver: the same column under WCSPH (the solver it shipped with until
+// 2026-12-25). WCSPH compresses by design (c = 10 v_max gives about 1 % at the floor:
+// tests/data/reference/README.md), so its gates are the weakly compressible ones: height 2 %, mean
+// density error 1 %, slope 5 %.
+TEST(Accuracy, SolverSweepWcsphHoldsTheHydrostaticColumn) {
+  auto scene = scene::load_scene("hydrostatic");
+  scene.solver = scene::SolverKind::Wcsph;
+  Solver solver(scene);
+  const ColumnRun run = hydrostatic_column(scene, solver, "WCSPH hydrostatic column");
   // The one repair expected, and only while the column settles: WCSPH's wall particles push with
   // the fluid's pressure, which is zero in the lattice the column starts from, so the first
   // compression presses the bottom layer into the walls until pressure builds and the bouncing
@@ -87,6 +112,30 @@ TEST(Accuracy, HydrostaticColumnAtRest) {
   EXPECT_LE(run.worst_height, 0.02);
   EXPECT_LE(run.worst_density, 0.01);
   EXPECT_LE(run.worst_slope, 0.05);
+}
+
+// Chebyshev acceleration (DfsphSettings::chebyshev_rho) on the dam break's column at a/10, 20
+// layers: after the first frame the accelerated solve takes at most half the density iterations
+// per step of plain Jacobi (measured 2026-12-25: 19.1 against 50.3), and the column's gates hold
+// with it (DfsphColumnAtRestAtTheShippedSettings runs the shipped rho).
+TEST(Accuracy, ChebyshevAccelerationHalvesTheDeepColumnsIterations) {
+  const auto shipped = scene::load_scene("dam_break");
+  ASSERT_GT(shipped.dfsph.chebyshev_rho, 0.0f);
+  double per_step[2] = {0, 0};
+  for (const bool accelerated : {false, true}) {
+    auto dam_break = shipped;
+    if (!accelerated) dam_break.dfsph.chebyshev_rho = 0.0f;
+    const auto scene = column_at_rest(dam_break, 10);
+    Solver solver(scene);
+    const ColumnRun run = hydrostatic_column(scene, solver, accelerated ? "accelerated column a/10" : "plain Jacobi column a/10");
+    expect_unrepaired(solver, "column a/10");
+    const auto& t = solver.totals();
+    per_step[accelerated] = double(t.density_iterations - run.first_frame_density_iterations) /
+                            double(t.substeps - run.first_frame_steps);
+  }
+  std::printf("density iterations per step after the first frame: plain %.1f, accelerated %.1f\n", per_step[0],
+              per_step[1]);
+  EXPECT_LE(per_step[1], 0.5 * per_step[0]);
 }
 
 // The dam break's column held at rest, at the shipped scene's own settings (DFSPH, dx = a/10) and

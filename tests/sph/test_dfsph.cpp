@@ -235,7 +235,8 @@ TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
     "solver": "dfsph",
     "dfsph": { "cfl_number": 0.3, "min_time_step": 1e-5, "max_time_step": 0.002, "max_density_error": 0.05,
                "max_divergence_error": 0.5, "min_iterations": 3, "max_iterations": 50,
-               "divergence_solve": false, "warm_start": false, "over_pressure_weight": 0.25 },
+               "divergence_solve": false, "warm_start": false, "over_pressure_weight": 0.25,
+               "chebyshev_rho": 0.5 },
     "physics": { "kinematic_viscosity": 1e-5 } })", "keys.json");
   EXPECT_EQ(scene.solver, scene::SolverKind::Dfsph);
   EXPECT_FLOAT_EQ(scene.dfsph.cfl_number, 0.3f);
@@ -249,12 +250,15 @@ TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
   EXPECT_FLOAT_EQ(p.dfsph_max_time_step, 0.002f);
   EXPECT_FLOAT_EQ(p.kinematic_viscosity, 1e-5f);
   EXPECT_FLOAT_EQ(p.over_pressure_weight, 0.25f);
+  EXPECT_FLOAT_EQ(p.chebyshev_rho, 0.5f);
+  EXPECT_FLOAT_EQ(scene::DfsphSettings{}.chebyshev_rho, 0.95f);  // the default: accelerated
   // DFSPH's mass comes from the cubic spline, so a lattice has rho0 under its kernel.
   EXPECT_FLOAT_EQ(p.particle_mass, FluidParameters::lattice_particle_mass_cubic(1000, 0.02f, 0.04f));
   for (const char* bad : {R"("solver": "sph")", R"("dfsph": { "cfl_number": 0 })",
                           R"("dfsph": { "min_iterations": 5, "max_iterations": 4 })",
                           R"("dfsph": { "warm_start": 1 })", R"("dfsph": { "max_time_step": 1e-6, "min_time_step": 1e-4 })",
                           R"("dfsph": { "over_pressure_weight": 1.5 })", R"("dfsph": { "over_pressure_weight": -0.1 })",
+                          R"("dfsph": { "chebyshev_rho": 0.999 })", R"("dfsph": { "chebyshev_rho": -0.5 })",
                           R"("dfsph": { "typo": 1 })"}) {
     const std::string text = std::string(R"({ "domain": { "min": [0,0,0], "max": [1,1,1] }, )") + bad + "}";
     EXPECT_THROW((void)scene::parse_scene(text, "bad.json"), scene::SceneError) << bad;
