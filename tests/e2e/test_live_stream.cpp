@@ -105,12 +105,13 @@ TEST(EndToEnd, LiveServerToHeadlessPngs) {
   EXPECT_EQ(server->wait_exit(5s), 0) << server->output();
 }
 
-// A scene whose first step takes seconds (drop: 26k particles, ~2 s a frame here): the client's
+// A scene whose first step takes seconds (large_dam_break: 128k particles, its first frame builds
+// an 80-layer column's pressure, over a second a frame here): the client's
 // first frame is the initial state, sent as soon as it joins, and it shows the fluid.
 TEST(EndToEnd, FirstFrameIsTheInitialStateSentBeforeTheFirstStep) {
   const std::string dir = scratch_dir();
   std::uint16_t port = 0;
-  auto server = start_server({"--scene", "drop"}, port);
+  auto server = start_server({"--scene", "large_dam_break"}, port);
   ASSERT_NE(port, 0) << server->output();
   const auto result = run_program(FLUIDCAST_HEADLESS_EXE,
                                   {"--connect", "127.0.0.1:" + std::to_string(port), "--frames", "1", "--png-dir",
@@ -122,7 +123,7 @@ TEST(EndToEnd, FirstFrameIsTheInitialStateSentBeforeTheFirstStep) {
   std::string line;
   ASSERT_TRUE(std::getline(stats, line));
   EXPECT_NE(line.find("\"sim_time\":0.000000"), std::string::npos) << "not the initial state: " << line;
-  EXPECT_NE(line.find("\"particles\":25925"), std::string::npos) << line;
+  EXPECT_NE(line.find("\"particles\":128000"), std::string::npos) << line;
   const Image image = read_png(dir + "/png/frame_000000.png");
   ASSERT_EQ(image.width, 320);
   EXPECT_GT(fluid_fraction(image), 0.01) << "an empty box";

@@ -98,14 +98,15 @@ TEST(ViewerOverlay, HeadlessOverlayChangesOnlyThePixelsInsideItsPanels) {
   EXPECT_EQ(frame, 6);
 }
 
-// A viewer under Xvfb attached to a scene whose first step takes seconds (drop, 26k particles):
+// A viewer under Xvfb attached to a scene whose first step takes seconds (large_dam_break, 128k
+// particles):
 // its first screenshot is frame 0, the initial state, and shows the fluid. The bar is the fluid
 // the headless client finds in the same frame at the same size (the known frame), halved for the
 // difference between a window's and an off-screen camera start.
 TEST(ViewerOverlay, ViewerFirstScreenshotOfASlowSceneShowsItsFluid) {
   const std::string dir = scratch_dir();
   std::uint16_t port = 0;
-  auto server = start_server({"--scene", "drop"}, port);
+  auto server = start_server({"--scene", "large_dam_break"}, port);
   ASSERT_NE(port, 0) << server->output();
   const std::string endpoint = "127.0.0.1:" + std::to_string(port);
   const auto known = run_program(FLUIDCAST_HEADLESS_EXE,

@@ -251,7 +251,7 @@ TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
   EXPECT_FLOAT_EQ(p.kinematic_viscosity, 1e-5f);
   EXPECT_FLOAT_EQ(p.over_pressure_weight, 0.25f);
   EXPECT_FLOAT_EQ(p.chebyshev_rho, 0.5f);
-  EXPECT_FLOAT_EQ(scene::DfsphSettings{}.chebyshev_rho, 0.95f);  // the default: accelerated
+  EXPECT_FLOAT_EQ(scene::DfsphSettings{}.chebyshev_rho, 0.9f);  // the default: accelerated
   // DFSPH's mass comes from the cubic spline, so a lattice has rho0 under its kernel.
   EXPECT_FLOAT_EQ(p.particle_mass, FluidParameters::lattice_particle_mass_cubic(1000, 0.02f, 0.04f));
   for (const char* bad : {R"("solver": "sph")", R"("dfsph": { "cfl_number": 0 })",
