@@ -121,6 +121,7 @@ scene::Scene dam_break(int particles_per_width) {
 /// spacing `dx`; boundary model and equation of state set by the caller.
 scene::Scene hydrostatic(float dx, float height) {
   scene::Scene s = scene::load_scene("hydrostatic");
+  s.solver = scene::SolverKind::Wcsph;  // the equation of state and the wall models are WCSPH's knobs
   const float width = 0.1f;
   const float depth = width;
   s.name = fmt::format("hydrostatic_{:.4f}", dx);
