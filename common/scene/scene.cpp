@@ -290,6 +290,8 @@ void read_boundary(ObjectReader& root, Boundary& boundary, std::string_view sour
             {"boundary_particles", BoundaryModel::BoundaryParticles}});
   r.unit_interval("restitution", boundary.restitution);
   r.unit_interval("friction", boundary.friction);
+  r.number("clearance", boundary.clearance,
+           [](double v) { return v >= 0 && v <= 0.4 ? "" : "must be in [0, 0.4] particle spacings"; });
   r.finish();
 }
 

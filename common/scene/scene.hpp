@@ -104,6 +104,9 @@ struct Boundary {
   BoundaryModel model = BoundaryModel::BouncingBox;
   float restitution = 0.0f;  ///< in [0, 1]
   float friction = 0.0f;     ///< in [0, 1]
+  /// DFSPH with wall particles: the closest a fluid particle's centre may come to a wall's face,
+  /// in particle spacings, in [0, 0.4]; 0 switches the clearance constraint off.
+  float clearance = 0.1f;
   friend bool operator==(const Boundary&, const Boundary&) = default;
 };
 

@@ -95,7 +95,7 @@ std::string ServerStats::format_line(const StatsInterval& s) {
   else if (s.threads > 0)
     solver += fmt::format(", threads {}", s.threads);
   return fmt::format(
-      "sim t={:.2f}s{}, steps/s {:.1f}, real-time x{:.2f}{}, encode {:.2f} ms/frame, frames out/s "
+      "sim t={:.2f}s{}, frames simulated/s {:.1f}, real-time x{:.2f}{}, encode {:.2f} ms/frame, frames out/s "
       "{:.1f}, clients {}, {:.2f} MB/s, drops {} (total {}){}",
       s.sim_time, s.paused ? " (paused)" : "", s.steps_per_second, s.real_time_factor,
       !s.paused && s.real_time_factor < 0.95 ? " (cannot keep real time)" : "",

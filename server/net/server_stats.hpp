@@ -17,6 +17,8 @@ namespace fluidcast::net {
 struct StatsInterval {
   double wall_seconds = 0;
   double sim_time = 0;
+  /// Frames simulated (advance_frame() calls) per wall second; the JSON key "steps_per_second"
+  /// predates the name, the text line says "frames simulated/s".
   double steps_per_second = 0;
   /// Simulated seconds per wall second (1 = keeps real time; below 1 = falling behind).
   double real_time_factor = 0;
@@ -58,7 +60,7 @@ class ServerStats {
   /// Samples, logs one line and appends one JSON line.
   void report();
 
-  /// "steps/s 60.0, real-time x1.00, frames out/s 120.0, clients 2, 1.9 MB/s, drops 0".
+  /// "frames simulated/s 60.0, real-time x1.00, frames out/s 120.0, clients 2, 1.9 MB/s, drops 0".
   [[nodiscard]] static std::string format_line(const StatsInterval& s);
   [[nodiscard]] static std::string to_json_line(const StatsInterval& s);
 

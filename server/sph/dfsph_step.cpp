@@ -123,6 +123,19 @@ DfsphStep::DfsphStep(const FluidParameters& parameters, const BoundaryParticles*
         s2 += f * f * r * r;
       }
   wall_alpha_floor_ = static_cast<float>(s2);
+  // The clearance bound: the walls' share of the density of a particle `wall_clearance` spacings
+  // from a flat wall's face, its `reach` lattice layers beginning half a spacing beyond the face.
+  if (parameters_.wall_clearance > 0.0f) {
+    double share = 0.0;
+    for (int k = -reach; k <= reach; ++k)
+      for (int j = 0; j < reach; ++j)
+        for (int i = -reach; i <= reach; ++i) {
+          const float ox = dx * static_cast<float>(i), oz = dx * static_cast<float>(k);
+          const float oy = dx * (parameters_.wall_clearance + 0.5f + static_cast<float>(j));
+          share += volume_ * kernels_.cubic(std::sqrt(ox * ox + oy * oy + oz * oz));
+        }
+    clearance_share_ = static_cast<float>(share);
+  }
   // A sheet particle stands for the solid behind the obstacle's surface: its own density is that of
   // a wall lattice particle under a flat wall (the lattice half-space it would head, itself
   // included), so that fluid resting against it meets the same constraint as at a wall. Its sheet
@@ -223,6 +236,8 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
   neighbour_count_.resize(n);
   offset_.resize(n + 1);
   wall_offset_.resize(n + 1);
+  for (auto* a : {&lattice_share_, &lattice_gx_, &lattice_gy_, &lattice_gz_, &clearance_k_, &clearance_total_})
+    a->resize(n);
   if (particles.kappa_density.size() != n) particles.kappa_density.assign(n, 0.0f);
   if (particles.kappa_divergence.size() != n) particles.kappa_divergence.assign(n, 0.0f);
   const bool parallel = static_cast<Index>(n) > kParallelNeighbourLoop;
@@ -269,10 +284,11 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
         s2 += gx * gx + gy * gy + gz * gz;
       }
       length += count;
-      float bw = 0.0f;
+      float bw = 0.0f, lattice_share = 0.0f, lx = 0.0f, ly = 0.0f, lz = 0.0f;
       std::uint32_t near = 0;
       if (boundary_ != nullptr) {
         const float* scale = wall_scale_.data();
+        const unsigned char* sheet = boundary_->sheet().data();
         const float* qx = boundary_->x().data();
         const float* qy = boundary_->y().data();
         const float* qz = boundary_->z().data();
@@ -292,6 +308,12 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
           const float gx = f * (xi - qx[b]), gy = f * (yi - qy[b]), gz = f * (zi - qz[b]);
           const float w = volume * lists.w[c];
           bw += w;
+          if (!sheet[b]) {
+            lattice_share += w;
+            lx += gx;
+            ly += gy;
+            lz += gz;
+          }
           lists.wall[wall_length + c] = b;
           lists.wall_gx[wall_length + c] = gx;
           lists.wall_gy[wall_length + c] = gy;
@@ -305,6 +327,10 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
       }
       const float rho = w_sum + bw;
       density_[i] = rho;
+      lattice_share_[i] = lattice_share;
+      lattice_gx_[i] = lx;
+      lattice_gy_[i] = ly;
+      lattice_gz_[i] = lz;
       particles.density[i] = rho * parameters_.rest_density;
       neighbour_count_[i] = count + near;
       const float denominator = sx * sx + sy * sy + sz * sz + s2;
@@ -718,6 +744,11 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
   // eigenvalues up to ~3 (measured: plain Jacobi at 0.7 diverges, at 0.6 converges), and the
   // quarter step keeps the pair of steps contracting for eigenvalues up to 5.
   const float omega = relaxation_;
+  // The walls' clearance (FluidParameters::wall_clearance): a second constraint on each fluid
+  // particle's density solve, the wall lattice's share of its density, predicted over the step,
+  // at most its share at the clearance; the particle's pressure meets the larger of the two.
+  const bool clearance = !divergence && clearance_share_ > 0.0f && boundary_ != nullptr;
+  const float clearance_share = clearance_share_;
   // Chebyshev semi-iterative acceleration (Wang 2015, "A Chebyshev semi-iterative approach for
   // accelerating projective and position-based dynamics"): from correction kChebyshevDelay on,
   // each correction is w times the Jacobi one plus (w - 1) times the previous correction (kept in
@@ -758,6 +789,17 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
         active = neighbour_count_[i] >= surface;
       } else {
         e = density_[i] + dt * s - 1.0f;
+        if (clearance) {
+          // The clearance's own multiplier, pushing through the wall lattice's gradient alone (the
+          // walls' normal force): its diagonal dt^2 |g|^2 is exact for the particle, where the
+          // density constraint's alpha is not (a full neighbourhood cancels the wall's gradient).
+          const float gx = lattice_gx_[i], gy = lattice_gy_[i], gz = lattice_gz_[i];
+          const float g2 = gx * gx + gy * gy + gz * gz;
+          const float ec = lattice_share_[i] + dt * (vx[i] * gx + vy[i] * gy + vz[i] * gz) - clearance_share;
+          const float total = clearance_total_[i];
+          clearance_k_[i] = g2 > 0.0f ? std::max(total + ec / (dt * dt * g2), 0.0f) - total : -total;
+          if (ec > 0.0f) sum += ec;
+        }
       }
       k_[i] = project(kappa[i], e * alpha_[i] * k_scale, active, k_[i]);
       sum += active && e > 0.0f ? e * rate_to_error : over_pressure(e, kappa[i], alpha_[i]);
@@ -823,6 +865,13 @@ void DfsphStep::apply_pressure(ParticleSet& particles, const std::vector<float>&
       sy += s * wall_grad_y_[p];
       sz += s * wall_grad_z_[p];
     }
+    if (clearance_applies_ && kappa != nullptr) {
+      const float c = clearance_k_[i];
+      sx += c * lattice_gx_[i];
+      sy += c * lattice_gy_[i];
+      sz += c * lattice_gz_[i];
+      clearance_total_[i] += c;
+    }
     particles.vx[i] -= dt * sx;
     particles.vy[i] -= dt * sy;
     particles.vz[i] -= dt * sz;
@@ -874,6 +923,11 @@ SolveResult DfsphStep::solve(ParticleSet& particles, std::vector<float>& kappa, 
                               float warm_start, double target, int min_iterations, float dt, bool divergence) {
   relaxation_ = 1.0f;
   chebyshev_iteration_ = 0;
+  clearance_applies_ = !divergence && clearance_share_ > 0.0f && boundary_ != nullptr;
+  if (clearance_applies_) {
+    std::fill(clearance_total_.begin(), clearance_total_.end(), 0.0f);
+    std::fill(clearance_k_.begin(), clearance_k_.end(), 0.0f);
+  }
   return iterate(
       parameters_.warm_start ? warm_start : 0.0f, target, min_iterations, parameters_.max_iterations,
       [&](float share) {
@@ -891,6 +945,8 @@ SolveResult DfsphStep::solve(ParticleSet& particles, std::vector<float>& kappa, 
         relaxation_ *= 0.5f;
         chebyshev_iteration_ = 0;  // and plain Jacobi again until the delay has passed
         for (float& k : k_) k *= 0.5f;
+        if (clearance_applies_)
+          for (float& k : clearance_k_) k *= 0.5f;
         for (const std::uint32_t b : wall_active_) wall_k_[b] *= 0.5f;
       });
 }

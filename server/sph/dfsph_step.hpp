@@ -153,6 +153,15 @@ class DfsphStep {
   std::vector<ThreadLists> thread_lists_;
   /// The share of the Jacobi step the current solve takes (halved whenever its error grows).
   float relaxation_ = 1.0f;
+  /// Per fluid particle: the wall lattice's share of its density (obstacle sheets left out), and
+  /// that share at the walls' clearance (0: no clearance constraint).
+  std::vector<float> lattice_share_;
+  float clearance_share_ = 0.0f;
+  /// Per fluid particle: the lattice's gradient sum g (scaled like the walls' pairs), and the
+  /// clearance multiplier's next increment and its total over the current density solve.
+  std::vector<float> lattice_gx_, lattice_gy_, lattice_gz_, clearance_k_, clearance_total_;
+  /// Whether the current solve carries the clearance constraint (the density solve, with walls).
+  bool clearance_applies_ = false;
   /// Corrections the current solve has computed (since its last damping), and Chebyshev's weight.
   int chebyshev_iteration_ = 0;
   float chebyshev_omega_ = 1.0f;

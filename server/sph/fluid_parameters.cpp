@@ -116,6 +116,7 @@ FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
                                                       : p.speed_of_sound;
   p.boundary_model = scene.boundary.model;
   p.restitution = scene.boundary.restitution;
+  p.wall_clearance = scene.boundary.model == scene::BoundaryModel::BoundaryParticles ? scene.boundary.clearance : 0.0f;
   p.friction = scene.boundary.friction;
   p.solver = scene.solver;
   if (p.solver == scene::SolverKind::Dfsph) {

@@ -40,6 +40,8 @@ struct FluidParameters {
   float speed_limit = 10.0f;
   scene::BoundaryModel boundary_model = scene::BoundaryModel::BouncingBox;
   float restitution = 0.0f;
+  /// DFSPH with wall particles: the walls' clearance in spacings (scene::Boundary), 0 off.
+  float wall_clearance = 0.0f;
   float friction = 0.0f;
   float frame_rate = 60.0f;
 

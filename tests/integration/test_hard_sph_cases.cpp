@@ -141,6 +141,18 @@ scene::Scene small_scene(const std::string& name, Box3f domain, Box3f block, sce
   return s;
 }
 
+/// The shipped dam break's physics, DFSPH solver block and walls, unchanged, in another domain
+/// with one block (spacing 0.02 m, 30 frames/s).
+scene::Scene shipped_small_scene(const std::string& name, Box3f domain, Box3f block) {
+  scene::Scene s = scene::load_scene("dam_break");
+  s.name = name + "/dfsph-shipped";
+  s.particle_spacing = 0.02f;
+  s.domain = domain;
+  s.blocks = {scene::FluidBlock{block, {}}};
+  s.frame_rate = 30.0f;
+  return s;
+}
+
 /// The same scene with no pressure at all: the breakage each must-be-stable case has to catch.
 scene::Scene without_pressure(scene::Scene s) {
   s.name += "/no-pressure";
@@ -299,9 +311,10 @@ TEST_P(HardSphCase, VeryViscousFluidStaysBoundedAndFlowsSlowerThanWater) {
 
 TEST_P(HardSphCase, BlockDroppedFromHighAboveSurvivesTheImpact) {
   // A 0.1 m cube released 1 m above the floor: impact at about 4.6 m/s, then a layer thinner
-  // than one particle spreads over the floor.
-  const scene::Scene s = small_scene("high_drop", {{0, 0, 0}, {0.4f, 1.2f, 0.4f}},
-                                     {{0.15f, 1.0f, 0.15f}, {0.25f, 1.1f, 0.25f}}, GetParam());
+  // than one particle spreads over the floor. DFSPH at the dam break's shipped settings.
+  const Box3f domain{{0, 0, 0}, {0.4f, 1.2f, 0.4f}}, cube{{0.15f, 1.0f, 0.15f}, {0.25f, 1.1f, 0.25f}};
+  const scene::Scene s = GetParam() == scene::SolverKind::Dfsph ? shipped_small_scene("high_drop", domain, cube)
+                                                                : small_scene("high_drop", domain, cube, GetParam());
   const double v_impact = free_fall_speed(1.1);
   const bool wcsph = GetParam() == scene::SolverKind::Wcsph;
   for (const bool broken : {false, true}) {
@@ -331,6 +344,50 @@ TEST_P(HardSphCase, BlockDroppedFromHighAboveSurvivesTheImpact) {
     // The splash spends its energy: on average the fluid is slower than at impact.
     EXPECT_LT(run.last.mean_speed, 0.5 * v_impact);
   }
+}
+
+// The walls' clearance (scene::Boundary::clearance, DFSPH): the splash of the 1 m drop at the
+// shipped settings, for four values of the solver's Chebyshev rho, and a drop from 5 m (a 10 m/s
+// impact). With the wall particles alone, a density constraint lets sparse fluid (a spreading
+// layer, spray) reach a wall's face, and the last guard puts positions back: 92 / 3 / 10 / 3 for
+// the four rho (measured 2026-12-25; the count is chaotic in the settings, but it is not zero for
+// all of them). With the clearance, nothing crosses in any of them and nothing else is repaired.
+TEST(HardSphWalls, TheClearanceHoldsSplashesThatWallParticlesAloneLetThrough) {
+  const Box3f domain{{0, 0, 0}, {0.4f, 1.2f, 0.4f}}, cube{{0.15f, 1.0f, 0.15f}, {0.25f, 1.1f, 0.25f}};
+  std::uint64_t leaked_without = 0;
+  for (const float rho : {0.85f, 0.9f, 0.93f, 0.95f}) {
+    for (const bool with_clearance : {true, false}) {
+      scene::Scene s = shipped_small_scene("high_drop_rho" + std::to_string(rho).substr(0, 4), domain, cube);
+      ASSERT_GT(s.boundary.clearance, 0.0f) << "the shipped walls have a clearance";
+      s.dfsph.chebyshev_rho = rho;
+      if (!with_clearance) {
+        s.boundary.clearance = 0.0f;
+        s.name += "/no-clearance";
+      }
+      Solver solver(s, 1);
+      Bounds bounds{0.5 * 10 * free_fall_speed(1.1), 1.3, 0};
+      bounds.no_repairs = with_clearance;
+      const RunResult run = run_checked(solver, s, 24, bounds);
+      print(run, s.name);
+      if (with_clearance) {
+        EXPECT_EQ(run.violation, "") << s.name;
+        EXPECT_EQ(run.repairs.positions_clamped, 0u) << s.name;
+      } else {
+        leaked_without += run.repairs.positions_clamped;
+      }
+      EXPECT_EQ(run.repairs.speed_limited + run.repairs.non_finite + run.unconverged, 0u) << s.name;
+    }
+  }
+  EXPECT_GT(leaked_without, 0u) << "the wall particles alone no longer leak: this case shows nothing";
+  // From 5 m: 10 m/s at the floor, then the same spreading layer.
+  const scene::Scene high = shipped_small_scene("drop_5m", {{0, 0, 0}, {0.4f, 5.2f, 0.4f}},
+                                                {{0.15f, 5.0f, 0.15f}, {0.25f, 5.1f, 0.25f}});
+  Solver solver(high, 1);
+  Bounds bounds{0.5 * 10 * free_fall_speed(5.1), 1.3, 0};
+  const RunResult run = run_checked(solver, high, 42, bounds);
+  print(run, high.name);
+  EXPECT_EQ(run.violation, "");
+  EXPECT_LT(run.last.mean_speed, 0.5 * free_fall_speed(5.1)) << "the impact has not happened";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolvers, HardSphCase,

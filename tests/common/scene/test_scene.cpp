@@ -130,6 +130,8 @@ TEST(Scene, ErrorsNameTheFileAndTheJsonPath) {
               HasSubstr("/physics/equation_of_state: must be one of ideal_gas, tait (got \"steam\")"));
   EXPECT_THAT(error_of(R"({ "domain": { "min": [0,0,0], "max": [1,1,1] }, "boundary": { "restitution": 2 } })"),
               HasSubstr("/boundary/restitution: must be in [0, 1]"));
+  EXPECT_THAT(error_of(R"({ "domain": { "min": [0,0,0], "max": [1,1,1] }, "boundary": { "clearance": 0.5 } })"),
+              HasSubstr("/boundary/clearance: must be in [0, 0.4] particle spacings"));
   EXPECT_THAT(error_of(R"({ "domain": { "min": [0,0,0], "max": [1,1,1] }, "frame_rate": 0 })"),
               HasSubstr("/frame_rate: must be in (0, 10000]"));
   EXPECT_THAT(error_of(R"({ "domain": { "min": [0,0,0], "max": [100,100,100] }, "particle_spacing": 0.001 })"),
