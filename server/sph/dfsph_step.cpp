@@ -746,7 +746,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
   const float omega = relaxation_;
   // The walls' clearance (FluidParameters::wall_clearance): a second constraint on each fluid
   // particle's density solve, the wall lattice's share of its density, predicted over the step,
-  // at most its share at the clearance; the particle's pressure meets the larger of the two.
+  // at most its share at the clearance, met by a multiplier of its own (below).
   const bool clearance = !divergence && clearance_share_ > 0.0f && boundary_ != nullptr;
   const float clearance_share = clearance_share_;
   // Chebyshev semi-iterative acceleration (Wang 2015, "A Chebyshev semi-iterative approach for
