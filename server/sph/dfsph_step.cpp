@@ -289,6 +289,7 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
       if (boundary_ != nullptr) {
         const float* scale = wall_scale_.data();
         const unsigned char* sheet = boundary_->sheet().data();
+        const bool clearance = clearance_share_ > 0.0f;  // the lattice's share is needed only then
         const float* qx = boundary_->x().data();
         const float* qy = boundary_->y().data();
         const float* qz = boundary_->z().data();
@@ -308,7 +309,7 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
           const float gx = f * (xi - qx[b]), gy = f * (yi - qy[b]), gz = f * (zi - qz[b]);
           const float w = volume * lists.w[c];
           bw += w;
-          if (!sheet[b]) {
+          if (clearance && !sheet[b]) {
             lattice_share += w;
             lx += gx;
             ly += gy;
@@ -747,7 +748,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
   // The walls' clearance (FluidParameters::wall_clearance): a second constraint on each fluid
   // particle's density solve, the wall lattice's share of its density, predicted over the step,
   // at most its share at the clearance, met by a multiplier of its own (below).
-  const bool clearance = !divergence && clearance_share_ > 0.0f && boundary_ != nullptr;
+  const bool clearance = clearance_applies_;  // set by solve(): the density solve, with walls
   const float clearance_share = clearance_share_;
   // Chebyshev semi-iterative acceleration (Wang 2015, "A Chebyshev semi-iterative approach for
   // accelerating projective and position-based dynamics"): from correction kChebyshevDelay on,
@@ -995,7 +996,8 @@ std::size_t DfsphStep::bytes() const {
   for (const auto* a : {&grad_x_, &grad_y_, &grad_z_, &density_, &alpha_, &k_, &wall_grad_x_, &wall_grad_y_,
                         &wall_grad_z_, &wall_w_, &wall_fluid_gx_, &wall_fluid_gy_, &wall_fluid_gz_,
                         &wall_self_density_, &wall_scale_, &wall_density_, &wall_alpha_, &wall_kappa_density_,
-                        &wall_kappa_divergence_, &wall_k_})
+                        &wall_kappa_divergence_, &wall_k_, &lattice_share_, &lattice_gx_, &lattice_gy_, &lattice_gz_,
+                        &clearance_k_, &clearance_total_})
     bytes += a->capacity() * sizeof(float);
   return bytes;
 }

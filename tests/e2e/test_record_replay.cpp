@@ -581,15 +581,21 @@ TEST(RecordReplay, PausedReplaySendsItsFirstFrameAndResumesOverTheWire) {
   EXPECT_EQ(server->wait_exit(5s), 0);
 }
 
+/// A 1 s recording in `dir` with 16 KiB chunks (several) and one byte flipped in a middle chunk.
+std::string damaged_recording(const std::string& dir) {
+  const std::string path = record_run(dir, "1");
+  const auto chunks = mcap::McapReader(path).chunk_indexes();
+  EXPECT_GE(chunks.size(), 4u);
+  if (chunks.size() >= 4) flip_byte_in(path, chunks.at(chunks.size() / 2));
+  return path;
+}
+
 // Both clients on a recording with one flipped byte in a middle chunk: no abort; the frames that
 // read back are shown, the damaged ones skipped with a warning naming the file, and the run ends
 // with exit status 4 and the file named (before: "terminate called ... McapError", status 134).
 TEST(RecordReplay, BothClientsOnADamagedRecordingSkipTheDamageAndExitWithTheFileNamed) {
   const std::string dir = scratch_dir();
-  const std::string path = record_run(dir, "1");  // 16 KiB chunks: several
-  const auto chunks = mcap::McapReader(path).chunk_indexes();
-  ASSERT_GE(chunks.size(), 4u);
-  flip_byte_in(path, chunks.at(chunks.size() / 2));
+  const std::string path = damaged_recording(dir);
   const auto headless = run_program(FLUIDCAST_HEADLESS_EXE,
                                     {"--replay", path, "--frames", "1000", "--every", "20", "--png-dir", dir + "/png",
                                      "--width", "160", "--height", "120", "--grid", "32"},
@@ -618,10 +624,7 @@ TEST(RecordReplay, BothClientsOnADamagedRecordingSkipTheDamageAndExitWithTheFile
 // it does where it reads (a viewer under load skipped a damaged chunk in silence and exited 0).
 TEST(RecordReplay, APacedReplayThatJumpsOverADamagedChunkSaysSo) {
   const std::string dir = scratch_dir();
-  const std::string path = record_run(dir, "1");  // 16 KiB chunks: several
-  const auto chunks = mcap::McapReader(path).chunk_indexes();
-  ASSERT_GE(chunks.size(), 4u);
-  flip_byte_in(path, chunks.at(chunks.size() / 2));
+  const std::string path = damaged_recording(dir);
   client::ReplayFrameSource source(path, /*paced=*/true);
   auto first = source.poll();
   ASSERT_TRUE(first && first->frame != nullptr);
