@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <numbers>
 
 namespace fluidcast::sph {
 
@@ -59,29 +58,10 @@ DfsphStep::DfsphStep(const FluidParameters& parameters, const BoundaryParticles*
       kernels_(parameters.support_radius),
       boundary_(boundary),
       volume_(parameters.particle_mass / parameters.rest_density),
+      forces_(parameters, boundary != nullptr),
       surface_neighbours_(static_cast<std::uint32_t>(
           kSurfaceNeighbourShare *
           lattice_neighbours(parameters.particle_spacing, parameters.support_radius))) {
-  // The viscosity's lattice correction: 2 (d + 2) sum_j V ((v_i - v_j) . x_ij) / (r^2 + eta^2)
-  // grad W_ij gives nu d2v_x/dy2 exactly only for a continuum of neighbours. Measured on the
-  // lattice at h = 2 dx, a shear v_x = a y^2 gains 0.65 of its exact 2 nu a: the operator is
-  // scaled so that the lattice sum of that mode is exact (as WCSPH's pressure gradient is).
-  {
-    const float dx = parameters_.particle_spacing, h = kernels_.support_radius(), eta2 = 0.01f * h * h;
-    const int reach = static_cast<int>(std::ceil(h / dx));
-    double response = 0.0;
-    for (int k = -reach; k <= reach; ++k)
-      for (int j = -reach; j <= reach; ++j)
-        for (int i = -reach; i <= reach; ++i) {
-          const float ox = dx * static_cast<float>(i), oy = dx * static_cast<float>(j), oz = dx * static_cast<float>(k);
-          const float r2 = ox * ox + oy * oy + oz * oz;
-          if (!(r2 > 0.0f) || !(r2 < h * h)) continue;
-          // Particle i at the origin, v_x = y^2: (v_i - v_j) . x_ij = y_j^2 x_j, grad_x = -V f x_j.
-          const double f = kernels_.cubic_gradient_factor(std::sqrt(r2));
-          response += 10.0 * (static_cast<double>(oy) * oy * ox) * (-volume_ * f * ox) / (r2 + eta2);
-        }
-    viscosity_correction_ = response > 0.0 ? static_cast<float>(2.0 / response) : 1.0f;
-  }
   if (boundary_ == nullptr) return;
   // Each wall particle's density from the other wall particles: constant, computed once.
   const std::size_t m = boundary_->size();
@@ -435,283 +415,26 @@ double DfsphStep::time_step(const ParticleSet& particles) const {
   const double v = std::sqrt(static_cast<double>(max_v2));
   double dt = parameters_.dfsph_max_time_step;
   if (v > 0 && std::isfinite(v)) dt = std::min(dt, parameters_.dfsph_cfl * parameters_.particle_spacing / v);
-  // The explicit viscosity's own limit, dt <= 0.125 h^2 / nu (Morris et al. 1997, h the
-  // smoothing length): beyond it a viscous fluid gains energy from its viscosity and blows up.
-  if (parameters_.kinematic_viscosity > 0.0f && !parameters_.implicit_viscosity) {
-    const double h = parameters_.smoothing_length;
-    dt = std::min(dt, 0.125 * h * h / (viscosity_correction_ * parameters_.kinematic_viscosity));
-  }
-  // The same limit for the artificial viscosity's equivalent nu = alpha c h / 10.
-  const double artificial_nu =
-      0.1 * parameters_.viscosity_alpha * parameters_.speed_of_sound * parameters_.smoothing_length;
-  if (artificial_nu > 0.0) {
-    const double h = parameters_.smoothing_length;
-    dt = std::min(dt, 0.125 * h * h / artificial_nu);
-  }
+  // The non-pressure forces' own limits (the explicit viscosity's 0.125 h^2 / nu).
+  dt = std::min(dt, forces_.max_time_step());
   return std::max(dt, static_cast<double>(parameters_.dfsph_min_time_step));
 }
 
-namespace {
-/// Akinci, Akinci & Teschner 2013's cohesion kernel C(r) and adhesion kernel A(r), support h, with
-/// their powers of h computed once (they are evaluated per pair and step).
-struct AkinciKernels {
-  explicit AkinciKernels(float support)
-      : h(support),
-        cohesion_norm(32.0f / (std::numbers::pi_v<float> * std::pow(support, 9.0f))),
-        cohesion_offset(std::pow(support, 6.0f) / 64.0f),
-        adhesion_norm(0.007f / std::pow(support, 3.25f)) {}
-  [[nodiscard]] float cohesion(float r) const {
-    if (!(r < h) || !(r > 0.0f)) return 0.0f;
-    const float a = (h - r) * (h - r) * (h - r) * r * r * r;
-    return 2.0f * r > h ? cohesion_norm * a : cohesion_norm * (2.0f * a - cohesion_offset);
-  }
-  /// Nonzero on h / 2 < r < h.
-  [[nodiscard]] float adhesion(float r) const {
-    if (!(r < h) || !(2.0f * r > h)) return 0.0f;
-    return adhesion_norm * std::pow(-4.0f * r * r / h + 6.0f * r - 2.0f * h, 0.25f);
-  }
-  float h, cohesion_norm, cohesion_offset, adhesion_norm;
-};
-}  // namespace
-
-void DfsphStep::compute_surface_normals(const ParticleSet& particles) {
-  // n_i = h sum_j m_j / rho_j grad W_ij (Akinci et al. 2013): large and outward at the surface,
-  // zero inside. The stored gradients are V grad W_ij with V = m / rho0, density_ is rho / rho0.
-  const float h = kernels_.support_radius();
-  const Index n = static_cast<Index>(particles.size());
-  normal_x_.resize(particles.size());
-  normal_y_.resize(particles.size());
-  normal_z_.resize(particles.size());
-#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
-  for (Index ii = 0; ii < n; ++ii) {
-    const std::size_t i = at(ii);
-    float nx = 0.0f, ny = 0.0f, nz = 0.0f;
-    for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
-      const float inv = 1.0f / density_[neighbour_[p]];
-      nx += inv * grad_x_[p];
-      ny += inv * grad_y_[p];
-      nz += inv * grad_z_[p];
-    }
-    normal_x_[i] = h * nx;
-    normal_y_[i] = h * ny;
-    normal_z_[i] = h * nz;
-  }
-}
-
 void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
-  const Vec3f g = parameters_.gravity;
-  const float nu = parameters_.kinematic_viscosity;
-  const float xsph = parameters_.xsph_epsilon;
-  const float gamma = parameters_.surface_tension;
-  const float beta = boundary_ != nullptr ? parameters_.adhesion : 0.0f;
-  const Index n = static_cast<Index>(particles.size());
-  if (gamma > 0.0f) compute_surface_normals(particles);
-  // Monaghan's artificial viscosity, alpha c h on approaching pairs (c the scene's reference speed
-  // of sound, 10 x the expected speed, as WCSPH's): the one numerical dissipation of both solvers,
-  // equivalent to a kinematic viscosity alpha c h / 10 that vanishes as h does.
-  const float artificial = parameters_.viscosity_alpha * parameters_.speed_of_sound * parameters_.smoothing_length;
-  if (nu > 0.0f || artificial > 0.0f || xsph > 0.0f || gamma > 0.0f || beta > 0.0f) {
-    const float h = kernels_.support_radius();
-    const float eta2 = 0.01f * h * h;
-    const float mass = parameters_.particle_mass;
-    const AkinciKernels akinci(h);
-    // Viscosity after Monaghan 2005 / Morris et al. 1997 (SPlisHSPlasH's "standard" one):
-    // a_i = 2 (d + 2) nu sum_j V / rho^_ij (v_ij . x_ij) / (r^2 + 0.01 h^2) grad W_ij; XSPH as a
-    // velocity correction eps sum_j V / rho^_ij (v_j - v_i) W_ij, rho^_ij the pair's mean.
-    // Implicit: solved after the explicit forces (solve_viscosity), not added here.
-    const float viscosity = parameters_.implicit_viscosity ? 0.0f : 10.0f * viscosity_correction_ * nu;
-    const float xsph_factor = xsph * volume_;
-    const float* px = particles.x.data();
-    const float* py = particles.y.data();
-    const float* pz = particles.z.data();
-    const float* vx = particles.vx.data();
-    const float* vy = particles.vy.data();
-    const float* vz = particles.vz.data();
-#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
-    for (Index ii = 0; ii < n; ++ii) {
-      const std::size_t i = at(ii);
-      float ax = 0.0f, ay = 0.0f, az = 0.0f, cx = 0.0f, cy = 0.0f, cz = 0.0f;
-      for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
-        const std::uint32_t j = neighbour_[p];
-        const float dx = px[i] - px[j], dy = py[i] - py[j], dz = pz[i] - pz[j];
-        const float dvx = vx[i] - vx[j], dvy = vy[i] - vy[j], dvz = vz[i] - vz[j];
-        const float r2 = dx * dx + dy * dy + dz * dz;
-        // 2 / (rho_i + rho_j) instead of 1 / rho_j: the pair terms stay antisymmetric, so
-        // viscosity and XSPH conserve momentum.
-        const float inv_rho = 2.0f / (density_[i] + density_[j]);
-        const float v_dot_x = dvx * dx + dvy * dy + dvz * dz;
-        const float s =
-            (viscosity * v_dot_x + artificial * std::min(v_dot_x, 0.0f)) * inv_rho / (r2 + eta2);
-        ax += s * grad_x_[p];
-        ay += s * grad_y_[p];
-        az += s * grad_z_[p];
-        if (xsph > 0.0f) {
-          const float w = xsph_factor * inv_rho * kernels_.cubic(std::sqrt(r2));
-          cx -= w * dvx;
-          cy -= w * dvy;
-          cz -= w * dvz;
-        }
-        if (gamma > 0.0f) {
-          // Cohesion -gamma m C(r) x_ij / r and curvature -gamma (n_i - n_j), both scaled by
-          // K_ij = 2 rho0 / (rho_i + rho_j), which strengthens them where the surface lacks
-          // neighbours (Akinci et al. 2013, eq. 7); antisymmetric, so momentum is kept.
-          const float r = std::sqrt(r2);
-          const float cohesion = r > 0.0f ? mass * akinci.cohesion(r) / r : 0.0f;
-          const float k = -gamma * inv_rho;
-          ax += k * (cohesion * dx + normal_x_[i] - normal_x_[j]);
-          ay += k * (cohesion * dy + normal_y_[i] - normal_y_[j]);
-          az += k * (cohesion * dz + normal_z_[i] - normal_z_[j]);
-        }
-      }
-      if (beta > 0.0f) {
-        // Adhesion to obstacles: -beta psi_b A(r) x_ib / r (Akinci et al. 2013, eq. 8) over the
-        // sheet particles. Not to the walls: their two lattice layers of full mass pull about
-        // twice as hard as an Akinci sheet and press the fluid through the domain's faces
-        // (measured on mucus_bunny at beta 30: 128,552 bouncing-box clamps in 2 s, 8 without).
-        const float* bx = boundary_->x().data();
-        const float* by = boundary_->y().data();
-        const float* bz = boundary_->z().data();
-        const float* psi = boundary_->psis().data();
-        const unsigned char* sheet = boundary_->sheet().data();
-        for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) {
-          const std::uint32_t b = wall_neighbour_[p];
-          if (!sheet[b]) continue;
-          const float dx = px[i] - bx[b], dy = py[i] - by[b], dz = pz[i] - bz[b];
-          const float r = std::sqrt(dx * dx + dy * dy + dz * dz);
-          if (!(r > 0.0f)) continue;
-          const float s = -beta * psi[b] * akinci.adhesion(r) / r;
-          ax += s * dx;
-          ay += s * dy;
-          az += s * dz;
-        }
-      }
-      particles.ax[i] = ax;
-      particles.ay[i] = ay;
-      particles.az[i] = az;
-      if (xsph > 0.0f) {
-        particles.xsph_x[i] = cx;
-        particles.xsph_y[i] = cy;
-        particles.xsph_z[i] = cz;
-      }
-    }
-  } else {
-    std::fill(particles.ax.begin(), particles.ax.end(), 0.0f);
-    std::fill(particles.ay.begin(), particles.ay.end(), 0.0f);
-    std::fill(particles.az.begin(), particles.az.end(), 0.0f);
+  forces::PairView view;
+  view.count = particles.size();
+  view.offset = offset_.data();
+  view.neighbour = neighbour_.data();
+  view.grad_x = grad_x_.data();
+  view.grad_y = grad_y_.data();
+  view.grad_z = grad_z_.data();
+  view.density = density_.data();
+  if (boundary_ != nullptr) {
+    view.boundary = boundary_;
+    view.wall_offset = wall_offset_.data();
+    view.wall_neighbour = wall_neighbour_.data();
   }
-#pragma omp parallel for schedule(static) if (n > kParallelStreamingLoop)
-  for (Index ii = 0; ii < n; ++ii) {
-    const std::size_t i = at(ii);
-    particles.ax[i] += g.x;
-    particles.ay[i] += g.y;
-    particles.az[i] += g.z;
-    particles.vx[i] += dt * particles.ax[i] + (xsph > 0.0f ? particles.xsph_x[i] : 0.0f);
-    particles.vy[i] += dt * particles.ay[i] + (xsph > 0.0f ? particles.xsph_y[i] : 0.0f);
-    particles.vz[i] += dt * particles.az[i] + (xsph > 0.0f ? particles.xsph_z[i] : 0.0f);
-  }
-  viscosity_result_ = {};
-  if (nu > 0.0f && parameters_.implicit_viscosity) viscosity_result_ = solve_viscosity(particles, dt);
-}
-
-SolveResult DfsphStep::solve_viscosity(ParticleSet& particles, float dt) {
-  // Weiler, Koschier, Brand & Bender 2018: (I - dt L) v = v*, L the explicit form's operator
-  // (L v)_i = 2 (d + 2) nu sum_j V / rho^_ij ((v_i - v_j) . x_ij) / (r^2 + 0.01 h^2) grad W_ij.
-  // Symmetric positive definite (L is a negative semi-definite pair sum): conjugate gradients,
-  // matrix-free over the step's stored gradients, from v* itself, until |r| <= 1e-4 |v*|.
-  const std::size_t n = particles.size();
-  const Index count = static_cast<Index>(n);
-  const float h = kernels_.support_radius();
-  const float eta2 = 0.01f * h * h;
-  const float k = dt * 10.0f * viscosity_correction_ * parameters_.kinematic_viscosity;
-  const float* px = particles.x.data();
-  const float* py = particles.y.data();
-  const float* pz = particles.z.data();
-  // The pair weights dt 2 (d + 2) nu / rho^_ij / (r^2 + eta^2), once per solve.
-  viscosity_weight_.resize(offset_[n]);
-#pragma omp parallel for schedule(static) if (count > kParallelNeighbourLoop)
-  for (Index ii = 0; ii < count; ++ii) {
-    const std::size_t i = at(ii);
-    for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
-      const std::uint32_t j = neighbour_[p];
-      const float dx = px[i] - px[j], dy = py[i] - py[j], dz = pz[i] - pz[j];
-      viscosity_weight_[p] = k * 2.0f / (density_[i] + density_[j]) / (dx * dx + dy * dy + dz * dz + eta2);
-    }
-  }
-  auto& x = cg_x_;
-  auto& r = cg_r_;
-  auto& d = cg_d_;
-  auto& q = cg_q_;
-  for (auto* v : {&x, &r, &d, &q}) v->resize(3 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    x[3 * i] = particles.vx[i];
-    x[3 * i + 1] = particles.vy[i];
-    x[3 * i + 2] = particles.vz[i];
-  }
-  // out = A in.
-  const auto apply = [&](const std::vector<float>& in, std::vector<float>& out) {
-#pragma omp parallel for schedule(static) if (count > kParallelNeighbourLoop)
-    for (Index ii = 0; ii < count; ++ii) {
-      const std::size_t i = at(ii);
-      float sx = 0.0f, sy = 0.0f, sz = 0.0f;
-      for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
-        const std::uint32_t j = neighbour_[p];
-        const float dx = px[i] - px[j], dy = py[i] - py[j], dz = pz[i] - pz[j];
-        const float s = viscosity_weight_[p] * ((in[3 * i] - in[3 * j]) * dx + (in[3 * i + 1] - in[3 * j + 1]) * dy +
-                                                (in[3 * i + 2] - in[3 * j + 2]) * dz);
-        sx += s * grad_x_[p];
-        sy += s * grad_y_[p];
-        sz += s * grad_z_[p];
-      }
-      out[3 * i] = in[3 * i] - sx;
-      out[3 * i + 1] = in[3 * i + 1] - sy;
-      out[3 * i + 2] = in[3 * i + 2] - sz;
-    }
-  };
-  // Dot products by fixed blocks, summed in order: the same on any thread count.
-  const auto dot = [&](const std::vector<float>& a, const std::vector<float>& b) {
-    const auto blocks = static_cast<Index>((3 * n + kBlock - 1) / kBlock);
-    block_sums_.resize(static_cast<std::size_t>(blocks));
-#pragma omp parallel for schedule(static) if (count > kParallelStreamingLoop)
-    for (Index blk = 0; blk < blocks; ++blk) {
-      double sum = 0.0;
-      const std::size_t end = std::min(3 * n, (at(blk) + 1) * kBlock);
-      for (std::size_t e = at(blk) * kBlock; e < end; ++e) sum += static_cast<double>(a[e]) * b[e];
-      block_sums_[at(blk)] = sum;
-    }
-    double total = 0.0;
-    for (const double sum : block_sums_) total += sum;
-    return total;
-  };
-  const double b_norm2 = dot(x, x);
-  apply(x, q);
-  for (std::size_t e = 0; e < 3 * n; ++e) r[e] = x[e] - q[e];  // b = v*, x0 = v*
-  d = r;
-  double rr = dot(r, r);
-  const double target2 = 1e-8 * b_norm2;
-  SolveResult result;
-  while (rr > target2 && result.iterations < parameters_.max_iterations) {
-    apply(d, q);
-    const double dq = dot(d, q);
-    if (!(dq > 0.0)) break;
-    const auto alpha = static_cast<float>(rr / dq);
-    for (std::size_t e = 0; e < 3 * n; ++e) {
-      x[e] += alpha * d[e];
-      r[e] -= alpha * q[e];
-    }
-    const double next = dot(r, r);
-    const auto beta = static_cast<float>(next / rr);
-    rr = next;
-    for (std::size_t e = 0; e < 3 * n; ++e) d[e] = r[e] + beta * d[e];
-    ++result.iterations;
-  }
-  result.error = b_norm2 > 0 ? std::sqrt(rr / b_norm2) : 0.0;
-  result.converged = rr <= target2;
-  for (std::size_t i = 0; i < n; ++i) {
-    particles.vx[i] = x[3 * i];
-    particles.vy[i] = x[3 * i + 1];
-    particles.vz[i] = x[3 * i + 2];
-  }
-  return result;
+  forces_.apply(view, particles, dt);
 }
 
 double DfsphStep::compute_residual(const ParticleSet& particles, const std::vector<float>& kappa,
@@ -999,7 +722,7 @@ std::size_t DfsphStep::bytes() const {
                         &wall_kappa_divergence_, &wall_k_, &lattice_share_, &lattice_gx_, &lattice_gy_, &lattice_gz_,
                         &clearance_k_, &clearance_total_})
     bytes += a->capacity() * sizeof(float);
-  return bytes;
+  return bytes + forces_.bytes();
 }
 
 }  // namespace fluidcast::sph

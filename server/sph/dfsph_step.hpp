@@ -28,6 +28,10 @@
 /// Neighbour data are built once per step: each particle's fluid neighbours with V grad W_ij,
 /// and the iteration passes only gather. Every loop gathers per particle in a fixed neighbour
 /// order, and errors are summed in fixed blocks, so results are bit-identical for any thread count.
+///
+/// The step holds the pressure solves; the non-pressure forces (viscosity, XSPH, surface tension,
+/// adhesion, the implicit viscosity) are units of their own in sph/forces/, which read the step's
+/// neighbour lists through forces::PairView.
 
 #include <cstddef>
 #include <cstdint>
@@ -35,21 +39,14 @@
 
 #include "sph/boundary_particles.hpp"
 #include "sph/fluid_parameters.hpp"
+#include "sph/forces/non_pressure_forces.hpp"
 #include "sph/kernels.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particle_set.hpp"
 #include "sph/repairs.hpp"
+#include "sph/solve_result.hpp"
 
 namespace fluidcast::sph {
-
-/// What one pressure solve did.
-struct SolveResult {
-  int iterations = 0;
-  /// The mean error the last iteration reached (fraction, or compression over one step for the divergence).
-  double error = 0;
-  /// False when the iteration limit stopped it above its target.
-  bool converged = true;
-};
 
 class DfsphStep {
  public:
@@ -62,12 +59,14 @@ class DfsphStep {
   /// The CFL step dfsph_cfl dx / max |v| within [min, max] step and the viscosities' limits.
   /// (Solver::choose_dt fits it to the output time.)
   [[nodiscard]] double time_step(const ParticleSet& particles) const;
-  /// v += dt (gravity + viscosity + surface tension + adhesion), then the XSPH correction, at the
-  /// current neighbours.
+  /// The scene's non-pressure forces (sph/forces/) at the current neighbours: v += dt (gravity +
+  /// each explicit force), the XSPH correction, then the implicit viscosity's solve.
   void apply_non_pressure_forces(ParticleSet& particles, float dt);
   /// The implicit viscosity solve of the last apply_non_pressure_forces (zero iterations when the
   /// viscosity is explicit or off).
-  [[nodiscard]] const SolveResult& viscosity_result() const { return viscosity_result_; }
+  [[nodiscard]] const SolveResult& viscosity_result() const { return forces_.viscosity_result(); }
+  /// The non-pressure forces the step applies.
+  [[nodiscard]] const forces::NonPressureForces& non_pressure_forces() const { return forces_; }
   /// Corrects the velocities so that the positions after dt have density rho0.
   SolveResult solve_density(ParticleSet& particles, float dt);
   /// x += dt v, the bouncing box as last guard; returns its hits and the NaN velocities it stopped.
@@ -82,10 +81,6 @@ class DfsphStep {
   [[nodiscard]] std::size_t bytes() const;
 
  private:
-  /// Weiler et al. 2018's implicit viscosity: v <- (I - dt L)^-1 v by conjugate gradients.
-  SolveResult solve_viscosity(ParticleSet& particles, float dt);
-  /// Akinci et al. 2013's surface normals n_i from the step's stored gradients (surface tension).
-  void compute_surface_normals(const ParticleSet& particles);
   /// Predicted compression (rho* - 1), or the compression rate, of every fluid and active wall
   /// particle from the current velocities; returns the mean violation per fluid particle. Also leaves in `k_` and `wall_k_` the projected pressure change max(kappa + w e alpha /
   /// dt^n, 0) - kappa of every fluid and active wall particle.
@@ -105,6 +100,7 @@ class DfsphStep {
   Kernels kernels_;
   const BoundaryParticles* boundary_;
   float volume_;
+  forces::NonPressureForces forces_;
   /// Fewer neighbours than this (fluid and boundary): a free-surface particle.
   std::uint32_t surface_neighbours_;
   /// Per step: pair offsets, neighbour slots and V grad W_ij per pair (structure of arrays).
@@ -125,13 +121,6 @@ class DfsphStep {
   std::vector<float> wall_self_density_, wall_density_, wall_alpha_;
   /// psi_b / m per wall particle: 1 on the wall lattice, Akinci's volume over the fluid's on sheets.
   std::vector<float> wall_scale_;
-  /// Surface normals n_i of the current step (surface tension only).
-  std::vector<float> normal_x_, normal_y_, normal_z_;
-  /// The implicit viscosity's pair weights and CG vectors (x, y, z interleaved).
-  std::vector<float> viscosity_weight_, cg_x_, cg_r_, cg_d_, cg_q_;
-  SolveResult viscosity_result_;
-  /// Scales the viscosity operator so that the lattice's shear response is exact (constructor).
-  float viscosity_correction_ = 1.0f;
   /// The smallest diagonal a wall particle's step uses (see update_walls).
   float wall_alpha_floor_ = 0.0f;
   std::vector<float> wall_kappa_density_, wall_kappa_divergence_;
