@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,48 @@ std::size_t inside_obstacles(const Solver& solver, const std::vector<mesh::Insid
     for (const auto& t : tests) count += t.contains(p) ? 1 : 0;
   }
   return count;
+}
+
+/// Distance from p to triangle abc (Ericson 2005, "Real-Time Collision Detection", 5.1.5: the
+/// closest point by the Voronoi regions of the vertices, edges and face).
+double triangle_distance(const Vec3f& p, const Vec3f& a, const Vec3f& b, const Vec3f& c) {
+  const auto sub = [](const Vec3f& u, const Vec3f& v) { return std::array<double, 3>{u.x - v.x, u.y - v.y, u.z - v.z}; };
+  const auto dot = [](const std::array<double, 3>& u, const std::array<double, 3>& v) {
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+  };
+  const auto ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+  const auto at = [&](double v, double w) {  // |p - (a + v ab + w ac)|
+    std::array<double, 3> d{};
+    for (int k = 0; k < 3; ++k) d[static_cast<std::size_t>(k)] = ap[static_cast<std::size_t>(k)] - v * ab[static_cast<std::size_t>(k)] - w * ac[static_cast<std::size_t>(k)];
+    return std::sqrt(dot(d, d));
+  };
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return at(0, 0);
+  const auto bp = sub(p, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return at(1, 0);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return at(d1 / (d1 - d3), 0);
+  const auto cp = sub(p, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return at(0, 1);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return at(0, d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return at(1 - w, w);
+  }
+  const double denominator = 1 / (va + vb + vc);
+  return at(vb * denominator, vc * denominator);
+}
+
+/// How far inside `mesh` a point that its inside test contains lies: the distance to its nearest triangle.
+double depth_inside(const mesh::TriangleMesh& mesh, const Vec3f& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& t : mesh.triangles)
+    best = std::min(best, triangle_distance(p, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]));
+  return best;
 }
 
 /// Particles over the bunny's footprint and above 0.1 m: fluid the bunny holds up.
@@ -109,20 +154,33 @@ TEST(Materials, WhatStaysOnTheBunnyFollowsTheMaterial) {
     const auto samples = sample_surface(scene.obstacles[0].triangles, scene.particle_spacing);
     const mesh::InsideTest inside(scene.obstacles[0].triangles);
     Solver solver(scene);
-    std::size_t unconverged = 0, entered = 0;
+    // A centre inside the mesh is counted, and how deep it lies: a one-layer sheet sampled at dx
+    // places the surface only to within half a spacing between its samples, so a particle resting
+    // on the sheet can sit that far inside the triangles (an adhering one pressed into a hollow
+    // does); fluid that got through falls into the empty bunny, far deeper. Entered: deeper than dx / 2.
+    const double sheet_resolution = 0.5 * scene.particle_spacing;
+    std::size_t unconverged = 0, touching = 0, entered = 0;
+    double deepest = 0;
     for (int frame = 0; frame < 120; ++frame) {
       solver.advance_frame();
       unconverged += static_cast<std::size_t>(solver.last_frame_stats().unconverged_solves);
-      for (std::size_t i = 0; i < solver.size(); ++i)
-        entered += inside.contains({solver.x()[i], solver.y()[i], solver.z()[i]});
+      for (std::size_t i = 0; i < solver.size(); ++i) {
+        const Vec3f p{solver.x()[i], solver.y()[i], solver.z()[i]};
+        if (!inside.contains(p)) continue;
+        const double depth = depth_inside(scene.obstacles[0].triangles, p);
+        deepest = std::max(deepest, depth);
+        ++touching;
+        entered += depth > sheet_resolution ? 1 : 0;
+      }
     }
     share[m] = share_on(solver, samples, scene.particle_spacing);
-    std::printf("%s: %.1f %% of the fluid on the bunny after 2 s; %zu particle-frames inside it, %zu unconverged "
-                "solves, %llu wall clamps, %llu steps\n",
-                names[m], 100 * share[m], entered, unconverged,
+    std::printf("%s: %.1f %% of the fluid on the bunny after 2 s; %zu particle-frames with the centre inside the "
+                "triangles (deepest %.2f dx), %zu deeper than dx / 2, %zu unconverged solves, %llu wall clamps, "
+                "%llu steps\n",
+                names[m], 100 * share[m], touching, deepest / scene.particle_spacing, entered, unconverged,
                 static_cast<unsigned long long>(solver.totals().repairs.positions_clamped),
                 static_cast<unsigned long long>(solver.totals().substeps));
-    EXPECT_EQ(entered, 0u) << names[m];
+    EXPECT_EQ(entered, 0u) << names[m] << ": fluid through the bunny's sheet";
     EXPECT_EQ(unconverged, 0u) << names[m];
     expect_only_wall_clamps(solver, names[m]);
   }
