@@ -525,9 +525,10 @@ Scene parse_scene(std::string_view json_text, std::string_view source_name, std:
   read_render(root, scene.render, source_name);
   read_material(root, scene, source_name);
   root.finish();
-  if ((scene.physics.surface_tension > 0 || scene.physics.adhesion > 0) && scene.solver != SolverKind::Dfsph)
-    throw SceneError(source_name, scene.physics.surface_tension > 0 ? "/physics/surface_tension" : "/physics/adhesion",
-                     "surface tension and adhesion are forces of the DFSPH solver: they need \"solver\": \"dfsph\"");
+  if (scene.physics.implicit_viscosity && scene.solver != SolverKind::Dfsph)
+    throw SceneError(source_name, "/physics/viscosity_solver",
+                     "the implicit viscosity is solved between DFSPH's force and pressure stages: it needs "
+                     "\"solver\": \"dfsph\" (WCSPH integrates its viscosity explicitly; use \"explicit\")");
   if (scene.physics.adhesion > 0 && scene.boundary.model != BoundaryModel::BoundaryParticles)
     throw SceneError(source_name, "/physics/adhesion",
                      "adhesion pulls fluid towards boundary particles: it needs \"boundary\": {\"model\": "

@@ -3,11 +3,9 @@
 #include "sph/bouncing_box.hpp"
 #include "sph/parallel_thresholds.hpp"
 
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace fluidcast::sph {
 
@@ -58,6 +56,7 @@ DfsphStep::DfsphStep(const FluidParameters& parameters, const BoundaryParticles*
       kernels_(parameters.support_radius),
       boundary_(boundary),
       volume_(parameters.particle_mass / parameters.rest_density),
+      pairs_(parameters.support_radius, volume_, parameters.particle_mass, boundary),
       forces_(parameters, boundary != nullptr),
       surface_neighbours_(static_cast<std::uint32_t>(
           kSurfaceNeighbourShare *
@@ -70,9 +69,6 @@ DfsphStep::DfsphStep(const FluidParameters& parameters, const BoundaryParticles*
   const float* by = boundary_->y().data();
   const float* bz = boundary_->z().data();
   const float h2 = kernels_.support_radius_squared();
-  // Each particle's volume over the fluid's: 1 on the wall lattice, Akinci's for obstacle sheets.
-  wall_scale_.resize(m);
-  for (std::size_t b = 0; b < m; ++b) wall_scale_[b] = boundary_->psis()[b] / parameters_.particle_mass;
   for (std::size_t b = 0; b < m; ++b) {
     float rho = 0.0f;
     boundary_->grid().for_each_candidate_range(bx[b], by[b], bz[b], [&](std::uint32_t begin, std::uint32_t end) {
@@ -136,231 +132,35 @@ DfsphStep::DfsphStep(const FluidParameters& parameters, const BoundaryParticles*
   wall_cursor_.assign(m, 0);
 }
 
-namespace {
-
-/// Squared distances from (xi, yi, zi) to the candidates of the grid ranges around it, compacted
-/// to those inside the support (r^2 < h^2): their slots in `slot`, r^2 in `r2`; returns the count.
-/// Candidates are visited in the grid's fixed range order.
-template <class Grid>
-std::size_t inside_candidates(const Grid& grid, const float* px, const float* py, const float* pz,
-                              float xi, float yi, float zi, float h2, std::vector<float>& r2,
-                              std::vector<std::uint32_t>& slot) {
-  std::size_t count = 0;
-  grid.for_each_candidate_range(xi, yi, zi, [&](std::uint32_t b, std::uint32_t e) {
-    if (r2.size() < count + (e - b)) {
-      r2.resize(2 * (count + (e - b)) + 64);
-      slot.resize(r2.size());
-    }
-    float* out = r2.data() + count;
-    std::uint32_t* index = slot.data() + count;
-    std::size_t kept = 0;
-    // Written unconditionally, advanced only when inside: no branch to mispredict.
-    for (std::uint32_t j = b; j < e; ++j) {
-      const float dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
-      const float d2 = dx * dx + dy * dy + dz * dz;
-      out[kept] = d2;
-      index[kept] = j;
-      kept += d2 < h2 ? 1 : 0;
-    }
-    count += kept;
-  });
-  return count;
-}
-
-/// The cubic spline (times V) and its gradient factor (times V) for `count` squared distances,
-/// without branches so that the loop vectorises; r = 0 gets a zero gradient factor.
-void cubic_kernels(const float* r2, std::size_t count, float inv_h, float w_norm, float g_norm,
-                   float* w, float* f) {
-  const float inv_h2 = inv_h * inv_h;
-  for (std::size_t c = 0; c < count; ++c) {
-    const float r = std::sqrt(r2[c]);
-    const float q = r * inv_h;
-    const float d = 1.0f - q;
-    const float inner_w = 6.0f * q * q * (q - 1.0f) + 1.0f;
-    const float outer_w = 2.0f * d * d * d;
-    const float inner_f = (3.0f * q - 2.0f) * inv_h2;
-    const float outer_f = r > 0.0f ? -d * d * inv_h / r : 0.0f;
-    const bool inner = q <= 0.5f;
-    w[c] = w_norm * (inner ? inner_w : outer_w);
-    f[c] = g_norm * (inner ? inner_f : outer_f);
-  }
-}
-
-/// Copies the first `count` entries of `from` to `to` from index `at` on.
-template <class T>
-void copy_at(std::vector<T>& to, std::size_t at, const std::vector<T>& from, std::size_t count) {
-  if (count > 0) std::memcpy(to.data() + at, from.data(), count * sizeof(T));
-}
-
-/// Makes room for `needed` entries in each per-pair array (doubling, so appends stay amortised).
-template <class First, class... Rest>
-void grow(std::size_t needed, First& first, Rest&... rest) {
-  if (first.size() >= needed) return;
-  const std::size_t capacity = 2 * needed + 1024;
-  first.resize(capacity);
-  (rest.resize(capacity), ...);
-}
-
-}  // namespace
-
 void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& grid) {
   const std::size_t n = particles.size();
-  const float h2 = kernels_.support_radius_squared();
-  const float inv_h = 1.0f / kernels_.support_radius();
-  const float w_norm = kernels_.cubic_norm() * volume_;
-  const float g_norm = kernels_.cubic_gradient_norm() * volume_;
-  const float* px = particles.x.data();
-  const float* py = particles.y.data();
-  const float* pz = particles.z.data();
-  for (auto* a : {&density_, &alpha_, &k_}) a->resize(n);
-  neighbour_count_.resize(n);
-  offset_.resize(n + 1);
-  wall_offset_.resize(n + 1);
-  for (auto* a : {&lattice_share_, &lattice_gx_, &lattice_gy_, &lattice_gz_, &clearance_k_, &clearance_total_})
-    a->resize(n);
+  for (auto* a : {&alpha_, &k_, &clearance_k_, &clearance_total_}) a->resize(n);
   if (particles.kappa_density.size() != n) particles.kappa_density.assign(n, 0.0f);
   if (particles.kappa_divergence.size() != n) particles.kappa_divergence.assign(n, 0.0f);
-  const bool parallel = static_cast<Index>(n) > kParallelNeighbourLoop;
-  thread_lists_.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
+  // The lattice's share is needed only with a clearance.
+  pairs_.build(particles, grid, boundary_ != nullptr && clearance_share_ > 0.0f);
   const float alpha_floor = 1e-6f / (parameters_.particle_spacing * parameters_.particle_spacing);
-
-#pragma omp parallel if (parallel)
-  {
-    const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t begin = n * t / team, end = n * (t + 1) / team;
-    ThreadLists& lists = thread_lists_[t];
-    std::size_t length = 0, wall_length = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const float xi = px[i], yi = py[i], zi = pz[i];
-      const std::size_t inside = inside_candidates(grid, px, py, pz, xi, yi, zi, h2, lists.r2, lists.candidate);
-      if (lists.w.size() < inside) {
-        lists.w.resize(2 * inside);
-        lists.f.resize(2 * inside);
-      }
-      cubic_kernels(lists.r2.data(), inside, inv_h, w_norm, g_norm, lists.w.data(), lists.f.data());
-      grow(length + inside, lists.neighbour, lists.gx, lists.gy, lists.gz);
-      float w_sum = 0.0f, sx = 0.0f, sy = 0.0f, sz = 0.0f, s2 = 0.0f;
-      std::uint32_t* out_j = lists.neighbour.data() + length;
-      float* out_x = lists.gx.data() + length;
-      float* out_y = lists.gy.data() + length;
-      float* out_z = lists.gz.data() + length;
-      std::uint32_t count = 0;
-      for (std::size_t c = 0; c < inside; ++c) {
-        w_sum += lists.w[c];
-        const std::uint32_t j = lists.candidate[c];
-        const float f = lists.f[c];
-        const float gx = f * (xi - px[j]), gy = f * (yi - py[j]), gz = f * (zi - pz[j]);
-        out_j[count] = j;
-        out_x[count] = gx;
-        out_y[count] = gy;
-        out_z[count] = gz;
-        // Itself (and a particle at the same point) carries no gradient and is not a neighbour.
-        const bool neighbour = j != i && lists.r2[c] > 0.0f;
-        count += neighbour ? 1 : 0;
-        sx += gx;
-        sy += gy;
-        sz += gz;
-        s2 += gx * gx + gy * gy + gz * gz;
-      }
-      length += count;
-      float bw = 0.0f, lattice_share = 0.0f, lx = 0.0f, ly = 0.0f, lz = 0.0f;
-      std::uint32_t near = 0;
-      if (boundary_ != nullptr) {
-        const float* scale = wall_scale_.data();
-        const unsigned char* sheet = boundary_->sheet().data();
-        const bool clearance = clearance_share_ > 0.0f;  // the lattice's share is needed only then
-        const float* qx = boundary_->x().data();
-        const float* qy = boundary_->y().data();
-        const float* qz = boundary_->z().data();
-        near = static_cast<std::uint32_t>(inside_candidates(boundary_->grid(), qx, qy, qz, xi, yi, zi, h2,
-                                                            lists.r2, lists.candidate));
-        if (lists.w.size() < near) {
-          lists.w.resize(2 * near);
-          lists.f.resize(2 * near);
-        }
-        cubic_kernels(lists.r2.data(), near, inv_h, w_norm, g_norm, lists.w.data(), lists.f.data());
-        grow(wall_length + near, lists.wall, lists.wall_gx, lists.wall_gy, lists.wall_gz, lists.wall_w);
-        for (std::size_t c = 0; c < near; ++c) {
-          const std::uint32_t b = lists.candidate[c];
-          // psi_b / m: the boundary particle's share of density and pressure force, as seen by i.
-          const float volume = scale[b];
-          const float f = volume * lists.f[c];
-          const float gx = f * (xi - qx[b]), gy = f * (yi - qy[b]), gz = f * (zi - qz[b]);
-          const float w = volume * lists.w[c];
-          bw += w;
-          if (clearance && !sheet[b]) {
-            lattice_share += w;
-            lx += gx;
-            ly += gy;
-            lz += gz;
-          }
-          lists.wall[wall_length + c] = b;
-          lists.wall_gx[wall_length + c] = gx;
-          lists.wall_gy[wall_length + c] = gy;
-          lists.wall_gz[wall_length + c] = gz;
-          lists.wall_w[wall_length + c] = w;
-          sx += gx;
-          sy += gy;
-          sz += gz;
-        }
-        wall_length += near;
-      }
-      const float rho = w_sum + bw;
-      density_[i] = rho;
-      lattice_share_[i] = lattice_share;
-      lattice_gx_[i] = lx;
-      lattice_gy_[i] = ly;
-      lattice_gz_[i] = lz;
-      particles.density[i] = rho * parameters_.rest_density;
-      neighbour_count_[i] = count + near;
-      const float denominator = sx * sx + sy * sy + sz * sz + s2;
-      alpha_[i] = denominator > alpha_floor ? 1.0f / denominator : 0.0f;
-      offset_[i + 1] = count;
-      wall_offset_[i + 1] = near;
-    }
-#pragma omp barrier
-#pragma omp single
-    {
-      offset_[0] = 0;
-      wall_offset_[0] = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        offset_[i + 1] += offset_[i];
-        wall_offset_[i + 1] += wall_offset_[i];
-      }
-      neighbour_.resize(offset_[n]);
-      grad_x_.resize(offset_[n]);
-      grad_y_.resize(offset_[n]);
-      grad_z_.resize(offset_[n]);
-      for (auto* a : {&wall_grad_x_, &wall_grad_y_, &wall_grad_z_, &wall_w_}) a->resize(wall_offset_[n]);
-      wall_neighbour_.resize(wall_offset_[n]);
-    }
-    const std::size_t first = offset_[begin], wall_first = wall_offset_[begin];
-    copy_at(neighbour_, first, lists.neighbour, length);
-    copy_at(grad_x_, first, lists.gx, length);
-    copy_at(grad_y_, first, lists.gy, length);
-    copy_at(grad_z_, first, lists.gz, length);
-    copy_at(wall_neighbour_, wall_first, lists.wall, wall_length);
-    copy_at(wall_grad_x_, wall_first, lists.wall_gx, wall_length);
-    copy_at(wall_grad_y_, wall_first, lists.wall_gy, wall_length);
-    copy_at(wall_grad_z_, wall_first, lists.wall_gz, wall_length);
-    copy_at(wall_w_, wall_first, lists.wall_w, wall_length);
+  for (std::size_t i = 0; i < n; ++i) {
+    particles.density[i] = pairs_.density[i] * parameters_.rest_density;
+    const float sx = pairs_.grad_sum_x[i], sy = pairs_.grad_sum_y[i], sz = pairs_.grad_sum_z[i];
+    const float denominator = sx * sx + sy * sy + sz * sz + pairs_.grad_square_sum[i];
+    alpha_[i] = denominator > alpha_floor ? 1.0f / denominator : 0.0f;
   }
   if (boundary_ != nullptr) update_walls(n);
   // The particles' pressure p = k rho^2 / rho0 of the last step: both solves' k, as both pushed
   // the velocities with the same operator (the density solve's alone understates it).
   for (std::size_t i = 0; i < n; ++i)
-    particles.pressure[i] = (particles.kappa_density[i] + particles.kappa_divergence[i]) * density_[i] * density_[i] *
-                            parameters_.rest_density;
+    particles.pressure[i] = (particles.kappa_density[i] + particles.kappa_divergence[i]) * pairs_.density[i] *
+                            pairs_.density[i] * parameters_.rest_density;
 }
 
 void DfsphStep::update_walls(std::size_t n) {
   // The fluid-wall pairs by wall particle (a counting sort in fluid order: deterministic), the
   // wall particles' densities and alphas, and the list of those next to the fluid.
   const std::size_t m = boundary_->size();
-  const std::size_t pairs = wall_neighbour_.size();
+  const std::size_t pairs = pairs_.wall_neighbour.size();
   std::fill(wall_pair_start_.begin(), wall_pair_start_.end(), 0u);
-  for (std::size_t p = 0; p < pairs; ++p) ++wall_pair_start_[wall_neighbour_[p] + 1];
+  for (std::size_t p = 0; p < pairs; ++p) ++wall_pair_start_[pairs_.wall_neighbour[p] + 1];
   for (std::size_t b = 0; b < m; ++b) wall_pair_start_[b + 1] += wall_pair_start_[b];
   wall_fluid_.resize(pairs);
   for (auto* a : {&wall_fluid_gx_, &wall_fluid_gy_, &wall_fluid_gz_}) a->resize(pairs);
@@ -369,16 +169,16 @@ void DfsphStep::update_walls(std::size_t n) {
   // Densities: the constant wall part plus each fluid neighbour's W, summed in the same pass.
   std::copy(wall_self_density_.begin(), wall_self_density_.end(), wall_density_.begin());
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) {
-      const std::uint32_t b = wall_neighbour_[p];
+    for (std::uint32_t p = pairs_.wall_offset[i]; p < pairs_.wall_offset[i + 1]; ++p) {
+      const std::uint32_t b = pairs_.wall_neighbour[p];
       // The wall particle sees the fluid particle's own volume: the pair's values without psi_b / m.
-      const float unscale = 1.0f / wall_scale_[b];
-      wall_density_[b] += unscale * wall_w_[p];
+      const float unscale = 1.0f / pairs_.wall_scale[b];
+      wall_density_[b] += unscale * pairs_.wall_w[p];
       const std::uint32_t slot = wall_cursor_[b]++;
       wall_fluid_[slot] = static_cast<std::uint32_t>(i);
-      wall_fluid_gx_[slot] = unscale * wall_grad_x_[p];
-      wall_fluid_gy_[slot] = unscale * wall_grad_y_[p];
-      wall_fluid_gz_[slot] = unscale * wall_grad_z_[p];
+      wall_fluid_gx_[slot] = unscale * pairs_.wall_grad_x[p];
+      wall_fluid_gy_[slot] = unscale * pairs_.wall_grad_y[p];
+      wall_fluid_gz_[slot] = unscale * pairs_.wall_grad_z[p];
     }
   }
   for (std::size_t b = 0; b < m; ++b) {
@@ -398,7 +198,7 @@ void DfsphStep::update_walls(std::size_t n) {
     // it would throw the few fluid particles it touches: its step is limited to that of a wall
     // particle under a full fluid half-space.
     // Its pressure moves the fluid by psi_b / m times what the fluid's motion changes its density.
-    wall_alpha_[b] = 1.0f / (wall_scale_[b] * std::max(s2, wall_alpha_floor_));
+    wall_alpha_[b] = 1.0f / (pairs_.wall_scale[b] * std::max(s2, wall_alpha_floor_));
     wall_active_.push_back(static_cast<std::uint32_t>(b));
   }
 }
@@ -421,20 +221,7 @@ double DfsphStep::time_step(const ParticleSet& particles) const {
 }
 
 void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
-  forces::PairView view;
-  view.count = particles.size();
-  view.offset = offset_.data();
-  view.neighbour = neighbour_.data();
-  view.grad_x = grad_x_.data();
-  view.grad_y = grad_y_.data();
-  view.grad_z = grad_z_.data();
-  view.density = density_.data();
-  if (boundary_ != nullptr) {
-    view.boundary = boundary_;
-    view.wall_offset = wall_offset_.data();
-    view.wall_neighbour = wall_neighbour_.data();
-  }
-  forces_.apply(view, particles, dt);
+  forces_.apply(pairs_.view(), particles, dt);
 }
 
 double DfsphStep::compute_residual(const ParticleSet& particles, const std::vector<float>& kappa,
@@ -500,26 +287,26 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
     const std::size_t end = std::min(n, (at(b) + 1) * kBlock);
     for (std::size_t i = at(b) * kBlock; i < end; ++i) {
       float s = 0.0f;
-      for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
-        const std::uint32_t j = neighbour_[p];
-        s += (vx[i] - vx[j]) * grad_x_[p] + (vy[i] - vy[j]) * grad_y_[p] + (vz[i] - vz[j]) * grad_z_[p];
+      for (std::uint32_t p = pairs_.offset[i]; p < pairs_.offset[i + 1]; ++p) {
+        const std::uint32_t j = pairs_.neighbour[p];
+        s += (vx[i] - vx[j]) * pairs_.grad_x[p] + (vy[i] - vy[j]) * pairs_.grad_y[p] + (vz[i] - vz[j]) * pairs_.grad_z[p];
       }
-      for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p)
-        s += vx[i] * wall_grad_x_[p] + vy[i] * wall_grad_y_[p] + vz[i] * wall_grad_z_[p];
+      for (std::uint32_t p = pairs_.wall_offset[i]; p < pairs_.wall_offset[i + 1]; ++p)
+        s += vx[i] * pairs_.wall_grad_x[p] + vy[i] * pairs_.wall_grad_y[p] + vz[i] * pairs_.wall_grad_z[p];
       float e;
       bool active = true;
       if (divergence) {
         e = s;
-        active = neighbour_count_[i] >= surface;
+        active = pairs_.neighbour_count[i] >= surface;
       } else {
-        e = density_[i] + dt * s - 1.0f;
+        e = pairs_.density[i] + dt * s - 1.0f;
         if (clearance) {
           // The clearance's own multiplier, pushing through the wall lattice's gradient alone (the
           // walls' normal force): its diagonal dt^2 |g|^2 is exact for the particle, where the
           // density constraint's alpha is not (a full neighbourhood cancels the wall's gradient).
-          const float gx = lattice_gx_[i], gy = lattice_gy_[i], gz = lattice_gz_[i];
+          const float gx = pairs_.lattice_gx[i], gy = pairs_.lattice_gy[i], gz = pairs_.lattice_gz[i];
           const float g2 = gx * gx + gy * gy + gz * gz;
-          const float ec = lattice_share_[i] + dt * (vx[i] * gx + vy[i] * gy + vz[i] * gz) - clearance_share;
+          const float ec = pairs_.lattice_share[i] + dt * (vx[i] * gx + vy[i] * gy + vz[i] * gz) - clearance_share;
           const float total = clearance_total_[i];
           clearance_k_[i] = g2 > 0.0f ? std::max(total + ec / (dt * dt * g2), 0.0f) - total : -total;
           if (ec > 0.0f) sum += ec;
@@ -577,23 +364,23 @@ void DfsphStep::apply_pressure(ParticleSet& particles, const std::vector<float>&
     const std::size_t i = at(ii);
     const float ki = kk[i];
     float sx = 0.0f, sy = 0.0f, sz = 0.0f;
-    for (std::uint32_t p = offset_[i]; p < offset_[i + 1]; ++p) {
-      const float s = ki + kk[neighbour_[p]];
-      sx += s * grad_x_[p];
-      sy += s * grad_y_[p];
-      sz += s * grad_z_[p];
+    for (std::uint32_t p = pairs_.offset[i]; p < pairs_.offset[i + 1]; ++p) {
+      const float s = ki + kk[pairs_.neighbour[p]];
+      sx += s * pairs_.grad_x[p];
+      sy += s * pairs_.grad_y[p];
+      sz += s * pairs_.grad_z[p];
     }
-    for (std::uint32_t p = wall_offset_[i]; p < wall_offset_[i + 1]; ++p) {
-      const float s = ki + wk[wall_neighbour_[p]];
-      sx += s * wall_grad_x_[p];
-      sy += s * wall_grad_y_[p];
-      sz += s * wall_grad_z_[p];
+    for (std::uint32_t p = pairs_.wall_offset[i]; p < pairs_.wall_offset[i + 1]; ++p) {
+      const float s = ki + wk[pairs_.wall_neighbour[p]];
+      sx += s * pairs_.wall_grad_x[p];
+      sy += s * pairs_.wall_grad_y[p];
+      sz += s * pairs_.wall_grad_z[p];
     }
     if (clearance_applies_ && kappa != nullptr) {
       const float c = clearance_k_[i];
-      sx += c * lattice_gx_[i];
-      sy += c * lattice_gy_[i];
-      sz += c * lattice_gz_[i];
+      sx += c * pairs_.lattice_gx[i];
+      sy += c * pairs_.lattice_gy[i];
+      sz += c * pairs_.lattice_gz[i];
       clearance_total_[i] += c;
     }
     particles.vx[i] -= dt * sx;
@@ -713,16 +500,13 @@ void DfsphStep::reset() {
 
 std::size_t DfsphStep::bytes() const {
   std::size_t bytes = 0;
-  for (const auto* a : {&offset_, &neighbour_, &neighbour_count_, &wall_offset_, &wall_neighbour_,
-                        &wall_pair_start_, &wall_fluid_, &wall_cursor_, &wall_active_})
+  for (const auto* a : {&wall_pair_start_, &wall_fluid_, &wall_cursor_, &wall_active_})
     bytes += a->capacity() * sizeof(std::uint32_t);
-  for (const auto* a : {&grad_x_, &grad_y_, &grad_z_, &density_, &alpha_, &k_, &wall_grad_x_, &wall_grad_y_,
-                        &wall_grad_z_, &wall_w_, &wall_fluid_gx_, &wall_fluid_gy_, &wall_fluid_gz_,
-                        &wall_self_density_, &wall_scale_, &wall_density_, &wall_alpha_, &wall_kappa_density_,
-                        &wall_kappa_divergence_, &wall_k_, &lattice_share_, &lattice_gx_, &lattice_gy_, &lattice_gz_,
+  for (const auto* a : {&alpha_, &k_, &wall_fluid_gx_, &wall_fluid_gy_, &wall_fluid_gz_, &wall_self_density_,
+                        &wall_density_, &wall_alpha_, &wall_kappa_density_, &wall_kappa_divergence_, &wall_k_,
                         &clearance_k_, &clearance_total_})
     bytes += a->capacity() * sizeof(float);
-  return bytes + forces_.bytes();
+  return bytes + pairs_.bytes() + forces_.bytes();
 }
 
 }  // namespace fluidcast::sph

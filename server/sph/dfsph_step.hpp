@@ -42,6 +42,7 @@
 #include "sph/forces/non_pressure_forces.hpp"
 #include "sph/kernels.hpp"
 #include "sph/neighbour_grid.hpp"
+#include "sph/neighbour_pairs.hpp"
 #include "sph/particle_set.hpp"
 #include "sph/repairs.hpp"
 #include "sph/solve_result.hpp"
@@ -100,27 +101,20 @@ class DfsphStep {
   Kernels kernels_;
   const BoundaryParticles* boundary_;
   float volume_;
+  /// This step's neighbour lists (fluid and wall pairs) and their sums.
+  NeighbourPairs pairs_;
   forces::NonPressureForces forces_;
   /// Fewer neighbours than this (fluid and boundary): a free-surface particle.
   std::uint32_t surface_neighbours_;
-  /// Per step: pair offsets, neighbour slots and V grad W_ij per pair (structure of arrays).
-  std::vector<std::uint32_t> offset_;
-  std::vector<std::uint32_t> neighbour_;
-  std::vector<float> grad_x_, grad_y_, grad_z_;
-  /// Per particle: rho / rho0, alpha and the number of neighbours (fluid and wall).
-  std::vector<float> density_, alpha_;
-  std::vector<std::uint32_t> neighbour_count_;
-  /// Per step: each fluid particle's wall neighbours (wall slot, V grad W_ib), and their transpose,
-  /// each wall particle's fluid neighbours (fluid slot, V grad W_ib), in fluid order.
-  std::vector<std::uint32_t> wall_offset_, wall_neighbour_;
-  std::vector<float> wall_grad_x_, wall_grad_y_, wall_grad_z_, wall_w_;
+  /// Per particle: alpha.
+  std::vector<float> alpha_;
+  /// Per step: the transpose of the wall pairs, each wall particle's fluid neighbours (fluid slot,
+  /// V grad W_ib), in fluid order.
   std::vector<std::uint32_t> wall_pair_start_, wall_fluid_, wall_cursor_;
   std::vector<float> wall_fluid_gx_, wall_fluid_gy_, wall_fluid_gz_;
   /// Per wall particle (all of them, in the wall's own fixed order): rho_b / rho0 from the other
   /// wall particles (constant), this step's rho_b / rho0, alpha_b, and the pressures of both solves.
   std::vector<float> wall_self_density_, wall_density_, wall_alpha_;
-  /// psi_b / m per wall particle: 1 on the wall lattice, Akinci's volume over the fluid's on sheets.
-  std::vector<float> wall_scale_;
   /// The smallest diagonal a wall particle's step uses (see update_walls).
   float wall_alpha_floor_ = 0.0f;
   std::vector<float> wall_kappa_density_, wall_kappa_divergence_;
@@ -130,25 +124,14 @@ class DfsphStep {
   std::vector<float> k_, wall_k_;
   std::vector<double> wall_block_sums_;
   std::vector<double> block_sums_;
-  /// Per-thread neighbour lists while building.
-  struct ThreadLists {
-    std::vector<std::uint32_t> neighbour;
-    std::vector<float> gx, gy, gz;
-    std::vector<std::uint32_t> wall;
-    std::vector<float> wall_gx, wall_gy, wall_gz, wall_w;
-    std::vector<float> r2, w, f;
-    std::vector<std::uint32_t> candidate;
-  };
-  std::vector<ThreadLists> thread_lists_;
   /// The share of the Jacobi step the current solve takes (halved whenever its error grows).
   float relaxation_ = 1.0f;
-  /// Per fluid particle: the wall lattice's share of its density (obstacle sheets left out), and
-  /// that share at the walls' clearance (0: no clearance constraint).
-  std::vector<float> lattice_share_;
+  /// The wall lattice's share of a fluid particle's density at the walls' clearance (0: no
+  /// clearance constraint; each particle's own share is in pairs_).
   float clearance_share_ = 0.0f;
-  /// Per fluid particle: the lattice's gradient sum g (scaled like the walls' pairs), and the
-  /// clearance multiplier's next increment and its total over the current density solve.
-  std::vector<float> lattice_gx_, lattice_gy_, lattice_gz_, clearance_k_, clearance_total_;
+  /// Per fluid particle: the clearance multiplier's next increment and its total over the current
+  /// density solve.
+  std::vector<float> clearance_k_, clearance_total_;
   /// Whether the current solve carries the clearance constraint (the density solve, with walls).
   bool clearance_applies_ = false;
   /// Corrections the current solve has computed (since its last damping), and Chebyshev's weight.

@@ -64,6 +64,17 @@ Solver::Solver(const scene::Scene& scene, int threads)
                  : nullptr),
       grid_(grid_bounds(step_.parameters()), step_.parameters().support_radius),
       threads_(threads) {
+  const FluidParameters& p = step_.parameters();
+  if (!dfsph_ && (p.surface_tension > 0.0f || p.adhesion > 0.0f)) {
+    // The units' sums are written with the cubic spline: V is the volume a cubic-spline lattice
+    // gives a particle, so that the lists' density is rho0 on the initial lattice.
+    const float volume = FluidParameters::lattice_particle_mass_cubic(p.rest_density, p.particle_spacing,
+                                                                      p.support_radius) /
+                         p.rest_density;
+    wcsph_material_ = std::make_unique<WcsphMaterial>(WcsphMaterial{
+        NeighbourPairs(p.support_radius, volume, p.particle_mass, boundary_.get()),
+        forces::NonPressureForces(p, boundary_ != nullptr, forces::ForceSelection::without_viscosity_and_xsph)});
+  }
   if (threads == kAdaptiveThreads) {
     tuner_ = std::make_unique<ThreadTuner>(omp_get_max_threads());
     threads_ = tuner_->threads();
@@ -105,6 +116,10 @@ void Solver::evaluate() {
   } else {
     step_.compute_density(particles_, grid_);
     step_.compute_forces(particles_, grid_);
+    if (wcsph_material_) {
+      wcsph_material_->pairs.build(particles_, grid_, false);
+      wcsph_material_->forces.accumulate(wcsph_material_->pairs.view(), particles_);
+    }
   }
   evaluated_ = true;
 }

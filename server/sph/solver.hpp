@@ -15,6 +15,8 @@
 #include "scene/scene.hpp"
 #include "sph/boundary_particles.hpp"
 #include "sph/dfsph_step.hpp"
+#include "sph/forces/non_pressure_forces.hpp"
+#include "sph/neighbour_pairs.hpp"
 #include "sph/repairs.hpp"
 #include "sph/fluid_parameters.hpp"
 #include "sph/thread_tuner.hpp"
@@ -117,7 +119,8 @@ class Solver {
   /// Bytes held by the fluid state, the grid and DFSPH's per-step pair data (boundary particles
   /// excluded).
   [[nodiscard]] std::size_t fluid_bytes() const {
-    return particles_.bytes() + grid_.bytes() + (dfsph_ ? dfsph_->bytes() : 0);
+    return particles_.bytes() + grid_.bytes() + (dfsph_ ? dfsph_->bytes() : 0) +
+           (wcsph_material_ ? wcsph_material_->pairs.bytes() + wcsph_material_->forces.bytes() : 0);
   }
   /// The stages, for the benchmark: sort, density, forces, integrate in that order.
   [[nodiscard]] WcsphStep& step() { return step_; }
@@ -140,6 +143,13 @@ class Solver {
   std::unique_ptr<BoundaryParticles> boundary_;
   WcsphStep step_;
   std::unique_ptr<DfsphStep> dfsph_;
+  /// WCSPH with surface tension or adhesion: the cubic-spline neighbour lists those units read
+  /// and the units themselves (its viscosity and XSPH stay in its own pressure pass); null otherwise.
+  struct WcsphMaterial {
+    NeighbourPairs pairs;
+    forces::NonPressureForces forces;
+  };
+  std::unique_ptr<WcsphMaterial> wcsph_material_;
   NeighbourGrid grid_;
   ParticleSet particles_;
   int threads_;

@@ -1,7 +1,7 @@
 fluidcast_test(test_sph_kernels SOURCES test_kernels.cpp LIBS fluidcast::sph)
 fluidcast_test(test_sph_neighbours SOURCES test_neighbour_search.cpp LIBS fluidcast::sph)
 fluidcast_test(test_sph_solver SOURCES test_solver.cpp test_hard_cases.cpp test_wcsph_forces.cpp LIBS fluidcast::sph)
-fluidcast_test(test_sph_dfsph SOURCES test_dfsph.cpp LIBS fluidcast::sph)
+fluidcast_test(test_sph_dfsph SOURCES test_dfsph.cpp test_forces.cpp LIBS fluidcast::sph)
 fluidcast_test(test_sph_mesh_sampling SOURCES test_mesh_sampling.cpp LIBS fluidcast::sph fluidcast::test_support)
 fluidcast_test(test_sph_accuracy SOURCES test_accuracy.cpp LIBS fluidcast::sph LABELS accuracy)
 fluidcast_test(test_sph_obstacle_accuracy SOURCES test_obstacle_accuracy.cpp LIBS fluidcast::sph LABELS accuracy)

@@ -1,10 +1,12 @@
-// Surface tension and adhesion (Akinci, Akinci & Teschner 2013) in DFSPH: a cube of fluid without
-// gravity pulls itself into a sphere; adhesion holds fluid under an obstacle that it falls from without.
+// Surface tension and adhesion (Akinci, Akinci & Teschner 2013; sph/forces/) under both solvers:
+// a cube of fluid without gravity pulls itself into a sphere; adhesion holds fluid under an
+// obstacle that it falls from without.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "mesh/triangle_mesh.hpp"
@@ -30,7 +32,7 @@ double sphericity(const Solver& solver, float spacing) {
   return std::cbrt(std::numbers::pi) * std::pow(6 * volume, 2.0 / 3.0) / area;
 }
 
-scene::Scene floating_cube(float gamma) {
+scene::Scene floating_cube(float gamma, scene::SolverKind solver) {
   scene::Scene s;
   s.name = "floating_cube";
   s.domain = {{0, 0, 0}, {1, 1, 1}};
@@ -39,12 +41,19 @@ scene::Scene floating_cube(float gamma) {
   s.physics.gravity = {0, 0, 0};
   s.physics.surface_tension = gamma;
   s.physics.kinematic_viscosity = 1e-4f;
-  s.solver = scene::SolverKind::Dfsph;
+  s.solver = solver;
   return s;
 }
 
-TEST(SurfaceTension, ACubeWithoutGravityPullsItselfIntoASphere) {
-  const auto scene = floating_cube(1.0f);
+/// Both solvers take the forces from the same units.
+class BothSolvers : public ::testing::TestWithParam<scene::SolverKind> {};
+
+std::string solver_name(const ::testing::TestParamInfo<scene::SolverKind>& info) {
+  return info.param == scene::SolverKind::Dfsph ? "Dfsph" : "Wcsph";
+}
+
+TEST_P(BothSolvers, ACubeWithoutGravityPullsItselfIntoASphere) {
+  const auto scene = floating_cube(1.0f, GetParam());
   Solver solver(scene);
   const double start = sphericity(solver, scene.particle_spacing);
   double end = start;
@@ -71,13 +80,13 @@ TEST(SurfaceTension, ACubeWithoutGravityPullsItselfIntoASphere) {
   EXPECT_LT(start, 0.9);  // a cube: 0.806 for sharp edges, its metaball surface rounds them
   EXPECT_GE(end, 0.95);
   // Without surface tension the cube keeps its shape.
-  Solver still(floating_cube(0.0f));
+  Solver still(floating_cube(0.0f, GetParam()));
   for (int frame = 0; frame < 120; ++frame) still.advance_frame();
   EXPECT_LT(sphericity(still, scene.particle_spacing), 0.9);
 }
 
 /// A thin block of fluid under a slab obstacle near the top of a box, gravity pulling it down.
-scene::Scene hanging_drop(float beta) {
+scene::Scene hanging_drop(float beta, scene::SolverKind solver) {
   scene::Scene s;
   s.name = "hanging_drop";
   s.domain = {{0, 0, 0}, {0.3f, 0.3f, 0.3f}};
@@ -87,7 +96,7 @@ scene::Scene hanging_drop(float beta) {
   s.physics.surface_tension = 1.0f;
   s.physics.adhesion = beta;
   s.physics.kinematic_viscosity = 1e-4f;
-  s.solver = scene::SolverKind::Dfsph;
+  s.solver = solver;
   scene::Obstacle slab;
   slab.mesh = "slab";
   mesh::TriangleMesh box;
@@ -102,8 +111,8 @@ scene::Scene hanging_drop(float beta) {
 }
 
 /// Particles within two spacings of the slab's underside after one second.
-std::size_t still_hanging(float beta) {
-  const auto scene = hanging_drop(beta);
+std::size_t still_hanging(float beta, scene::SolverKind solver_kind) {
+  const auto scene = hanging_drop(beta, solver_kind);
   Solver solver(scene);
   for (int frame = 0; frame < 60; ++frame) {
     solver.advance_frame();
@@ -115,13 +124,23 @@ std::size_t still_hanging(float beta) {
   return count;
 }
 
-TEST(Adhesion, HoldsFluidUnderAnObstacleThatItFallsFromWithout) {
-  // Measured: 2 of 108 particles still there after 1 s at beta 10, 47 at 30, 48 at 50, 35 at 100
-  // (the pull starts to tear the layer).
-  const std::size_t without = still_hanging(0.0f), with = still_hanging(30.0f);
+TEST_P(BothSolvers, AdhesionHoldsFluidUnderAnObstacleThatItFallsFromWithout) {
+  // Measured under DFSPH: 2 of 108 particles still there after 1 s at beta 10, 47 at 30, 48 at
+  // 50, 35 at 100 (the pull starts to tear the layer).
+  const std::size_t without = still_hanging(0.0f, GetParam()), with = still_hanging(30.0f, GetParam());
   EXPECT_EQ(without, 0u);
-  EXPECT_GT(with, 36u);  // more than the block's top layer (6 x 6)
+  // Adhesion reaches one support radius (2 dx) from the sheet: it acts on the block's top layer
+  // (6 x 6) directly. Under WCSPH it holds about that layer and no more (measured: 19 at beta 10,
+  // 33 at 30, 36 at 50 and 100; its Tait pressure, clamped at zero, passes no pull to the layers
+  // below, where DFSPH's solve keeps the block together): at least half of it must stay.
+  EXPECT_GE(with, 18u);
+  if (GetParam() == scene::SolverKind::Dfsph) {
+    EXPECT_GT(with, 36u);  // more than the top layer
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(Forces, BothSolvers, ::testing::Values(scene::SolverKind::Dfsph, scene::SolverKind::Wcsph),
+                         solver_name);
 
 }  // namespace
 }  // namespace fluidcast::sph

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdint>
 
-#include "sph/parallel_thresholds.hpp"
 
 namespace fluidcast::sph::forces {
 
@@ -20,10 +19,7 @@ void Adhesion::accumulate(const PairView& pairs, ParticleSet& particles) {
   const float* bz = pairs.boundary->z().data();
   const float* psi = pairs.boundary->psis().data();
   const unsigned char* sheet = pairs.boundary->sheet().data();
-  const auto n = static_cast<std::int64_t>(pairs.count);
-#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle(pairs, [&](std::size_t i) {
     float ax = 0.0f, ay = 0.0f, az = 0.0f;
     for (std::uint32_t p = pairs.wall_offset[i]; p < pairs.wall_offset[i + 1]; ++p) {
       const std::uint32_t b = pairs.wall_neighbour[p];
@@ -39,7 +35,7 @@ void Adhesion::accumulate(const PairView& pairs, ParticleSet& particles) {
     particles.ax[i] += ax;
     particles.ay[i] += ay;
     particles.az[i] += az;
-  }
+  });
 }
 
 }  // namespace fluidcast::sph::forces

@@ -10,15 +10,23 @@
 
 namespace fluidcast::sph::forces {
 
-NonPressureForces::NonPressureForces(const FluidParameters& parameters, bool boundary_particles)
+NonPressureForces::NonPressureForces(const FluidParameters& parameters, bool boundary_particles,
+                                     ForceSelection selection)
     : gravity_(parameters.gravity) {
-  const bool implicit = parameters.implicit_viscosity && parameters.kinematic_viscosity > 0.0f;
-  auto viscosity = std::make_unique<Viscosity>(parameters, !implicit);
-  if (viscosity->active()) forces_.push_back(std::move(viscosity));
+  const bool viscosity_and_xsph = selection == ForceSelection::all;
+  const bool implicit = viscosity_and_xsph && parameters.implicit_viscosity && parameters.kinematic_viscosity > 0.0f;
+  if (viscosity_and_xsph) {
+    auto viscosity = std::make_unique<Viscosity>(parameters, !implicit);
+    if (viscosity->active()) forces_.push_back(std::move(viscosity));
+  }
   if (parameters.surface_tension > 0.0f) forces_.push_back(std::make_unique<SurfaceTension>(parameters));
   if (parameters.adhesion > 0.0f && boundary_particles) forces_.push_back(std::make_unique<Adhesion>(parameters));
-  if (parameters.xsph_epsilon > 0.0f) xsph_.emplace(parameters);
+  if (viscosity_and_xsph && parameters.xsph_epsilon > 0.0f) xsph_.emplace(parameters);
   if (implicit) implicit_viscosity_.emplace(parameters);
+}
+
+void NonPressureForces::accumulate(const PairView& pairs, ParticleSet& particles) {
+  for (const auto& force : forces_) force->accumulate(pairs, particles);
 }
 
 void NonPressureForces::apply(const PairView& pairs, ParticleSet& particles, float dt) {
@@ -26,7 +34,7 @@ void NonPressureForces::apply(const PairView& pairs, ParticleSet& particles, flo
   std::fill_n(particles.ax.begin(), count, 0.0f);
   std::fill_n(particles.ay.begin(), count, 0.0f);
   std::fill_n(particles.az.begin(), count, 0.0f);
-  for (const auto& force : forces_) force->accumulate(pairs, particles);
+  accumulate(pairs, particles);
   if (xsph_) xsph_->correct(pairs, particles);
   const bool xsph = xsph_.has_value();
   const Vec3f g = gravity_;

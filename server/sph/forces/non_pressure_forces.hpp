@@ -18,15 +18,30 @@
 
 namespace fluidcast::sph::forces {
 
+/// Which of a scene's forces a solver takes from this set.
+enum class ForceSelection {
+  /// Every force the scene has (DFSPH).
+  all,
+  /// All but the viscosity and XSPH, which WCSPH sums within its own pressure pass (the spiky
+  /// gradient, vectorised) and which are the same pair terms as the units' (Monaghan, Morris et al.).
+  without_viscosity_and_xsph,
+};
+
 /// A scene's non-pressure forces.
 class NonPressureForces {
  public:
   /// `boundary_particles`: whether the solver's view carries boundary neighbours (adhesion needs them).
-  NonPressureForces(const FluidParameters& parameters, bool boundary_particles);
+  NonPressureForces(const FluidParameters& parameters, bool boundary_particles,
+                    ForceSelection selection = ForceSelection::all);
 
   /// a = gravity + every explicit force at the current state; v += dt a, plus the XSPH
   /// correction; then the implicit viscosity's solve (its result in viscosity_result()).
   void apply(const PairView& pairs, ParticleSet& particles, float dt);
+  /// Adds every explicit force at the current state to particles.ax, ay, az (for a solver that
+  /// integrates itself; no gravity, no XSPH, no implicit solve).
+  void accumulate(const PairView& pairs, ParticleSet& particles);
+  /// Whether the set holds anything to apply.
+  [[nodiscard]] bool empty() const { return forces_.empty() && !xsph_ && !implicit_viscosity_; }
   /// The implicit viscosity's solve of the last `apply` (zero iterations when there is none).
   [[nodiscard]] const SolveResult& viscosity_result() const { return viscosity_result_; }
   /// The smallest step limit of the explicit forces (infinity when none sets one).

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "sph/boundary_particles.hpp"
+#include "sph/parallel_thresholds.hpp"
 
 namespace fluidcast::sph::forces {
 
@@ -30,5 +31,14 @@ struct PairView {
   const std::uint32_t* wall_offset = nullptr;
   const std::uint32_t* wall_neighbour = nullptr;
 };
+
+/// Calls body(i) for every fluid particle of the view, on the OpenMP team above
+/// kParallelNeighbourLoop particles (each call a gather for particle i alone).
+template <class Body>
+void for_each_particle(const PairView& pairs, Body&& body) {
+  const auto n = static_cast<std::int64_t>(pairs.count);
+#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
+  for (std::int64_t i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
+}
 
 }  // namespace fluidcast::sph::forces

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdint>
 
-#include "sph/parallel_thresholds.hpp"
 
 namespace fluidcast::sph::forces {
 
@@ -13,13 +12,10 @@ SurfaceTension::SurfaceTension(const FluidParameters& parameters)
 void SurfaceTension::compute_normals(const PairView& pairs) {
   // The stored gradients are V grad W_ij with V = m / rho0 and the density is rho / rho0.
   const float h = kernels_.h;
-  const auto n = static_cast<std::int64_t>(pairs.count);
   normal_x_.resize(pairs.count);
   normal_y_.resize(pairs.count);
   normal_z_.resize(pairs.count);
-#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle(pairs, [&](std::size_t i) {
     float nx = 0.0f, ny = 0.0f, nz = 0.0f;
     for (std::uint32_t p = pairs.offset[i]; p < pairs.offset[i + 1]; ++p) {
       const float inv = 1.0f / pairs.density[pairs.neighbour[p]];
@@ -30,7 +26,7 @@ void SurfaceTension::compute_normals(const PairView& pairs) {
     normal_x_[i] = h * nx;
     normal_y_[i] = h * ny;
     normal_z_[i] = h * nz;
-  }
+  });
 }
 
 void SurfaceTension::accumulate(const PairView& pairs, ParticleSet& particles) {
@@ -39,10 +35,7 @@ void SurfaceTension::accumulate(const PairView& pairs, ParticleSet& particles) {
   const float* px = particles.x.data();
   const float* py = particles.y.data();
   const float* pz = particles.z.data();
-  const auto n = static_cast<std::int64_t>(pairs.count);
-#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle(pairs, [&](std::size_t i) {
     float ax = 0.0f, ay = 0.0f, az = 0.0f;
     for (std::uint32_t p = pairs.offset[i]; p < pairs.offset[i + 1]; ++p) {
       const std::uint32_t j = pairs.neighbour[p];
@@ -57,7 +50,7 @@ void SurfaceTension::accumulate(const PairView& pairs, ParticleSet& particles) {
     particles.ax[i] += ax;
     particles.ay[i] += ay;
     particles.az[i] += az;
-  }
+  });
 }
 
 std::size_t SurfaceTension::bytes() const {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 
-#include "sph/parallel_thresholds.hpp"
 
 namespace fluidcast::sph::forces {
 
@@ -48,10 +47,7 @@ void Viscosity::accumulate(const PairView& pairs, ParticleSet& particles) {
   const float* vz = particles.vz.data();
   const float* density = pairs.density;
   const float laminar = laminar_, artificial = artificial_, eta2 = eta2_;
-  const auto n = static_cast<std::int64_t>(pairs.count);
-#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle(pairs, [&](std::size_t i) {
     float ax = 0.0f, ay = 0.0f, az = 0.0f;
     for (std::uint32_t p = pairs.offset[i]; p < pairs.offset[i + 1]; ++p) {
       const std::uint32_t j = pairs.neighbour[p];
@@ -69,7 +65,7 @@ void Viscosity::accumulate(const PairView& pairs, ParticleSet& particles) {
     particles.ax[i] += ax;
     particles.ay[i] += ay;
     particles.az[i] += az;
-  }
+  });
 }
 
 double Viscosity::max_time_step() const {

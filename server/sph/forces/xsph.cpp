@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdint>
 
-#include "sph/parallel_thresholds.hpp"
 
 namespace fluidcast::sph::forces {
 
@@ -18,10 +17,7 @@ void Xsph::correct(const PairView& pairs, ParticleSet& particles) const {
   const float* vx = particles.vx.data();
   const float* vy = particles.vy.data();
   const float* vz = particles.vz.data();
-  const auto n = static_cast<std::int64_t>(pairs.count);
-#pragma omp parallel for schedule(static) if (n > kParallelNeighbourLoop)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle(pairs, [&](std::size_t i) {
     float cx = 0.0f, cy = 0.0f, cz = 0.0f;
     for (std::uint32_t p = pairs.offset[i]; p < pairs.offset[i + 1]; ++p) {
       const std::uint32_t j = pairs.neighbour[p];
@@ -35,7 +31,7 @@ void Xsph::correct(const PairView& pairs, ParticleSet& particles) const {
     particles.xsph_x[i] = cx;
     particles.xsph_y[i] = cy;
     particles.xsph_z[i] = cz;
-  }
+  });
 }
 
 }  // namespace fluidcast::sph::forces

@@ -276,8 +276,12 @@ TEST(Scene, SurfaceTensionAndAdhesionNeedTheSolverAndWallsThatHaveThem) {
   const auto with = [](const std::string& physics, const std::string& rest) {
     return R"({ "domain": { "min": [0, 0, 0], "max": [1, 1, 1] }, "physics": )" + physics + rest + " }";
   };
-  EXPECT_THAT(error_of(with(R"({ "surface_tension": 1 })", "")),
-              HasSubstr("/physics/surface_tension: surface tension and adhesion are forces of the DFSPH solver"));
+  // Both solvers have surface tension and adhesion (sph/forces/); the implicit viscosity is DFSPH's.
+  EXPECT_FLOAT_EQ(parse_scene(with(R"({ "surface_tension": 1 })", ""), "x.json").physics.surface_tension, 1.0f);
+  EXPECT_THAT(error_of(with(R"({ "kinematic_viscosity": 0.01, "viscosity_solver": "implicit" })", "")),
+              HasSubstr("/physics/viscosity_solver: the implicit viscosity is solved between DFSPH's"));
+  EXPECT_THAT(error_of(with(R"({ "adhesion": 5 })", "")),
+              HasSubstr("/physics/adhesion: adhesion pulls fluid towards boundary particles"));
   EXPECT_THAT(error_of(with(R"({ "adhesion": 5 })", R"(, "solver": "dfsph")")),
               HasSubstr("/physics/adhesion: adhesion pulls fluid towards boundary particles"));
   EXPECT_THAT(error_of(with(R"({ "surface_tension": -1 })", R"(, "solver": "dfsph")")),
