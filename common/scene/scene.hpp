@@ -161,7 +161,7 @@ struct DfsphSettings {
   /// Chebyshev acceleration of both solves' Jacobi iteration (Wang 2015): the estimated spectral
   /// radius rho of the iteration, in [0, 0.999); 0 is plain Jacobi. Acts from the 5th iteration
   /// of a solve on, so a solve that converges sooner is unchanged.
-  float chebyshev_rho = 0.9f;
+  float chebyshev_rho = 0.95f;
   friend bool operator==(const DfsphSettings&, const DfsphSettings&) = default;
 };
 

@@ -130,8 +130,13 @@ double Solver::choose_dt(double remaining) const {
   // float (a fixed step, the frame interval) falls a rounding short of the double remainder:
   // within that it is the whole remainder, not two halves.
   if (dt >= remaining * (1.0 - 1e-6)) return remaining;
-  if (2.0 * dt > remaining) return 0.5 * remaining;
-  return dt;
+  // The rest of the frame in equal steps no longer than dt (recomputed each substep, so a limit
+  // that shrinks mid-frame is still met). Steps of 5, 5, 3.3 and 3.3 ms cost a deep column's
+  // warm-started DFSPH solve 400-500 iterations at each short-to-long change (the pressure it
+  // carries is built for the previous step's length); 4 x 4.17 ms cost 43-51 a step
+  // (docs/performance/scene.md, "Equal substeps, shipped"). The frame-end density error then also
+  // stops reading the short last substep's.
+  return remaining / std::ceil(remaining / dt * (1.0 - 1e-9));
 }
 
 Repairs Solver::dfsph_substep(float dt, FrameStats& stats) {

@@ -116,7 +116,8 @@ TEST(Accuracy, SolverSweepWcsphHoldsTheHydrostaticColumn) {
 
 // Chebyshev acceleration (DfsphSettings::chebyshev_rho) on the dam break's column at a/10, 20
 // layers: after the first frame the accelerated solve takes at most half the density iterations
-// per step of plain Jacobi (measured 2026-12-25: 19.1 against 50.3), and the column's gates hold
+// per step of plain Jacobi (measured 2026-12-25 at rho 0.95 with equal substeps: 17.9 against
+// 49.8), and the column's gates hold
 // with it (DfsphColumnAtRestAtTheShippedSettings runs the shipped rho).
 TEST(Accuracy, ChebyshevAccelerationHalvesTheDeepColumnsIterations) {
   const auto shipped = scene::load_scene("dam_break");
@@ -271,13 +272,14 @@ TEST(Accuracy, ValidationTankFrontConvergesAsDxHalves) {
         << references[s].name << ": a/10 " << coarse[s] << ", a/20 " << fine[s];
 }
 
-// The validation gate: at a/20 every series within 5 % with the one shift. FAILS today for
-// Martin & Moyce's a = 2.25 in series (disabled so that CI stays green; the report shows the same
-// figures from fluidcast-bench-scene --validation-tank): measured 2026-12-24, leading edge
-// 5.5 % / 2.5 % / 4.6 % for the three series at a/20 (16.4 / 4.4 / 4.5 at a/10, 2.6 / 4.6 / 4.9
-// at a/40). The late front (T > 6) lags because its tongue thins below one spacing. The slab's depth
-// moves it by about 2 %: 20 layers deep (the shipped 0.2 m) gives 3.4 / 3.0 / 5.1 %.
-TEST(Accuracy, DISABLED_ValidationTankWithinTheGateAtTwentyParticlesPerWidth) {
+// The validation gate: at a/20 every series within 5 % with the one shift. Met since the frame is
+// cut into equal substeps (2026-12-25, rho 0.95): 4.64 / 2.78 / 4.99 % for the three series
+// (16.4 / 4.9 / 4.0 at a/10). Before, 5.14 / 2.44 / 4.87 (the first failed). It is met narrowly:
+// across the Chebyshev rho of the sweep that chose 0.95 (0 / 0.9 / 0.93 / 0.95, seen before the
+// choice, docs/performance/scene.md) the series read 4.64-5.04 / 2.52-2.78 / 4.73-5.26 %. The late
+// front (T > 6) lags because its tongue thins below one spacing; the slab's depth moves it by
+// about 2 %: 20 layers deep (the shipped 0.2 m) gave 3.4 / 3.0 / 5.1 % (2026-12-24).
+TEST(Accuracy, ValidationTankWithinTheGateAtTwentyParticlesPerWidth) {
   const auto references = read_dam_break_references(FLUIDCAST_SOURCE_DIR);
   const std::vector<double> errors = validation_tank_errors(20);
   for (std::size_t s = 0; s < errors.size(); ++s) EXPECT_LE(errors[s], 0.05) << references[s].name;

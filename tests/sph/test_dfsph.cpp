@@ -153,39 +153,45 @@ TEST(Dfsph, ViscousFluidStepsWithinTheViscousLimit) {
   }
 }
 
-// A layer at rest: both solvers hold it at the same height (the issue's 1 %).
-TEST(Dfsph, AgreesWithWcsphOnTheHeightOfARestingLayer) {
+// A layer at rest (8 layers, 0.08 m, dx 0.01, walls of boundary particles): each solver holds it
+// at the height its pressure model gives, on every frame after the column tests' settling time
+// of 0.5 s. The height is 2 x the particles' mean y (exactly the block's 0.08 m on the initial lattice): the
+// top 5 % that this test used to average are free-surface particles that jump by a third of a
+// spacing as the surface settles, more than the 1 % compared. DFSPH is incompressible to its
+// density target: within the column gate's 1 % of 0.08 m. WCSPH's Tait fluid is compressed by
+// its own weight: delta rho / rho0 = gamma g d / c^2 at depth d to first order, so the layer
+// is shorter by gamma g H / (2 c^2) (1.76 % at c = 10 sqrt(2 g H)): within 1 % of that height.
+TEST(Dfsph, BothSolversHoldARestingLayerAtTheHeightTheirPressureGives) {
   auto scene = box_scene({{0, 0, 0}, {0.2f, 0.2f, 0.06f}}, 0.01f);
-  scene.blocks.push_back({{{0, 0, 0}, {0.2f, 0.08f, 0.06f}}, {}});
+  const double rest_height = 0.08;
+  scene.blocks.push_back({{{0, 0, 0}, {0.2f, static_cast<float>(rest_height), 0.06f}}, {}});
   scene.boundary.model = scene::BoundaryModel::BoundaryParticles;
   // Water, with each solver's own artificial viscosity (scene::Physics::viscosity unset).
   scene.physics.kinematic_viscosity = 1e-6f;
-  const auto surface = [](const Solver& s) {
-    // The mean height of the top 5 % of the particles.
-    std::vector<float> y(s.y().begin(), s.y().end());
-    std::sort(y.begin(), y.end());
-    const std::size_t top = y.size() / 20;
+  const auto height = [](const Solver& s) {
     double sum = 0;
-    for (std::size_t k = y.size() - top; k < y.size(); ++k) sum += y[k];
-    return sum / static_cast<double>(top);
+    for (const float y : s.y()) sum += y;
+    return 2 * sum / static_cast<double>(s.size());
   };
   Solver wcsph(scene, 0), dfsph_solver(dfsph(scene), 0);
-  // Compared over 0.1-0.3 s. (With alpha 0.05, before each solver had its own, the WCSPH layer
-  // later started to splash: 0.083 m at 0.4 s, 0.129 m at 1 s; DFSPH stayed at 0.0745-0.0755 m.)
-  double hw = 0, hd = 0;
-  int compared = 0;
-  for (int frame = 0; frame < 18; ++frame) {
+  EXPECT_NEAR(height(wcsph), rest_height, 1e-6);
+  const auto& p = wcsph.parameters();
+  const double c2 = double(p.speed_of_sound) * p.speed_of_sound;
+  const double tait_height = rest_height * (1 - p.tait_exponent * 9.81 * rest_height / (2 * c2));
+  double hw_worst = 0, hd_worst = 0;
+  for (int frame = 1; frame <= 60; ++frame) {
     wcsph.advance_frame();
     dfsph_solver.advance_frame();
-    if (frame < 6) continue;
-    hw += surface(wcsph);
-    hd += surface(dfsph_solver);
-    ++compared;
+    if (frame < 30) continue;
+    const double hw = height(wcsph) / tait_height - 1, hd = height(dfsph_solver) / rest_height - 1;
+    EXPECT_LE(std::abs(hd), 0.01) << "DFSPH, frame " << frame;
+    EXPECT_LE(std::abs(hw), 0.01) << "WCSPH, frame " << frame;
+    hw_worst = std::max(hw_worst, std::abs(hw));
+    hd_worst = std::max(hd_worst, std::abs(hd));
   }
-  hw /= compared;
-  hd /= compared;
-  std::printf("mean surface height over 0.1-0.3 s: WCSPH %.5f m, DFSPH %.5f m\n", hw, hd);
-  EXPECT_NEAR(hd / hw, 1.0, 0.01);
+  std::printf("layer height after 0.5 s: DFSPH within %.3f %% of 0.08 m; WCSPH within %.3f %% of its Tait height "
+              "%.5f m (c %.2f m/s)\n",
+              100 * hd_worst, 100 * hw_worst, tait_height, p.speed_of_sound);
 }
 
 // A warm start that pushes harder than the column's weight (three times hydrostatic, as the step
@@ -251,7 +257,7 @@ TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
   EXPECT_FLOAT_EQ(p.kinematic_viscosity, 1e-5f);
   EXPECT_FLOAT_EQ(p.over_pressure_weight, 0.25f);
   EXPECT_FLOAT_EQ(p.chebyshev_rho, 0.5f);
-  EXPECT_FLOAT_EQ(scene::DfsphSettings{}.chebyshev_rho, 0.9f);  // the default: accelerated
+  EXPECT_FLOAT_EQ(scene::DfsphSettings{}.chebyshev_rho, 0.95f);  // the default: accelerated
   // DFSPH's mass comes from the cubic spline, so a lattice has rho0 under its kernel.
   EXPECT_FLOAT_EQ(p.particle_mass, FluidParameters::lattice_particle_mass_cubic(1000, 0.02f, 0.04f));
   for (const char* bad : {R"("solver": "sph")", R"("dfsph": { "cfl_number": 0 })",
