@@ -95,6 +95,10 @@ class RecordingTap final : public render::FrameSource {
   [[nodiscard]] std::optional<render::FrameInput> poll() override;
   [[nodiscard]] bool alive() const override { return inner_->alive(); }
   [[nodiscard]] std::string status() const override { return inner_->status(); }
+  /// The tapped source's counts and controls: recording changes neither what was received nor
+  /// what the server may be asked.
+  [[nodiscard]] render::SourceReport report() const override { return inner_->report(); }
+  std::uint32_t control(wire::ControlAction action, double value = 0) override { return inner_->control(action, value); }
   [[nodiscard]] std::uint64_t frames_recorded() const;
 
  private:

@@ -17,6 +17,7 @@
 #include <memory>
 #include <mutex>
 #include <random>
+#include <regex>
 #include <thread>
 #include <vector>
 
@@ -310,8 +311,12 @@ TEST(RecordReplay, ServerKilledFourSecondsIntoARecordingLosesAtMostOneChunk) {
 }
 
 // The headless client's --record taps the stream itself: with the server sending 16x faster than
-// real time (960 frames/s), far more than the render loop picks up, the recording still holds
-// every frame the client received, in sequence, not just the 20 it rendered.
+// real time (960 frames/s), far more than the render loop picks up, the recording holds every
+// frame the client received, in sequence, not just the 20 it rendered. Checked against the
+// client's own count: the first R recorded frames (R the frames it says it received) have exactly
+// the sequence gaps it says the stream had (frames the server dropped for it: how many depends on
+// the machine's load, so only their agreement is asserted); frames that came after its report and
+// before the tap closed follow them.
 TEST(RecordReplay, HeadlessRecordKeepsEveryReceivedFrameNotOnlyTheRenderedOnes) {
   const std::string dir = scratch_dir();
   std::uint16_t port = 0;
@@ -325,20 +330,23 @@ TEST(RecordReplay, HeadlessRecordKeepsEveryReceivedFrameNotOnlyTheRenderedOnes) 
   ASSERT_EQ(result.exit_code, 0) << result.output;
   server->signal(SIGTERM);
   (void)server->wait_exit(5s);
+  std::smatch counts;
+  ASSERT_TRUE(std::regex_search(result.output, counts, std::regex(R"((\d+) received, (\d+) dropped by the server)")))
+      << result.output;
+  const std::size_t received = std::stoul(counts[1].str()), dropped = std::stoul(counts[2].str());
   mcap::RecordingReader reader(path);
-  ASSERT_GT(reader.frame_count(), 40u) << "only the rendered frames were recorded";
-  std::size_t consecutive = 0;
-  std::uint64_t previous = 0;
+  ASSERT_GT(received, 20u) << "the stream delivered no more than the client rendered: " << result.output;
+  ASSERT_GE(reader.frame_count(), received) << "the recording lost received frames";
+  std::uint64_t previous = 0, missing = 0;
   for (std::size_t i = 0; i < reader.frame_count(); ++i) {
     const auto sequence = message_root(reader.read_frame(i).message->bytes())->payload_as_Frame()->sequence();
     if (i > 0) {
-      EXPECT_GT(sequence, previous);
-      consecutive += sequence == previous + 1 ? 1 : 0;
+      ASSERT_GT(sequence, previous) << "recorded frame " << i;
+      if (i < received) missing += sequence - previous - 1;
     }
     previous = sequence;
   }
-  // Gaps can only be frames the server dropped for a slow client; the tap itself skips none.
-  EXPECT_GE(consecutive, (reader.frame_count() - 1) * 9 / 10);
+  EXPECT_EQ(missing, dropped) << "gaps in the recording's first " << received << " frames";
 }
 
 TEST(RecordReplay, HeadlessRendersARecordingWithoutAServer) {
