@@ -162,6 +162,13 @@ struct DfsphSettings {
   /// radius rho of the iteration, in [0, 0.999); 0 is plain Jacobi. Acts from the 5th iteration
   /// of a solve on, so a solve that converges sooner is unchanged.
   float chebyshev_rho = 0.95f;
+  /// Starts the density solve's pressure from hydrostatics, k = |g| d (d the depth below the top
+  /// particle of the particle's contiguous column standing on the domain's floor; fluid not
+  /// standing on it starts from zero), and the wall particles beside it from theirs, instead of
+  /// from zero. A Jacobi solve passes pressure down about a layer an
+  /// iteration: an 80-layer column's first solve from zero spent the 1,000-iteration limit and the
+  /// column threw itself up.
+  bool hydrostatic_start = true;
   friend bool operator==(const DfsphSettings&, const DfsphSettings&) = default;
 };
 

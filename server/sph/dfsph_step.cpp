@@ -5,7 +5,10 @@
 
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 namespace fluidcast::sph {
 
@@ -147,11 +150,83 @@ void DfsphStep::update_neighbours(ParticleSet& particles, const NeighbourGrid& g
     alpha_[i] = denominator > alpha_floor ? 1.0f / denominator : 0.0f;
   }
   if (boundary_ != nullptr) update_walls(n);
+  if (hydrostatic_pending_) {
+    start_hydrostatic(particles);
+    hydrostatic_pending_ = false;
+  }
   // The particles' pressure p = k rho^2 / rho0 of the last step: both solves' k, as both pushed
   // the velocities with the same operator (the density solve's alone understates it).
   for (std::size_t i = 0; i < n; ++i)
     particles.pressure[i] = (particles.kappa_density[i] + particles.kappa_divergence[i]) * pairs_.density[i] *
                             pairs_.density[i] * parameters_.rest_density;
+}
+
+void DfsphStep::start_hydrostatic(ParticleSet& particles) {
+  const Vec3f g = parameters_.gravity;
+  const float g_norm = std::sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
+  if (!(g_norm > 0.0f)) return;
+  // Heights along -g, and two axes across it that bin the particles into columns one spacing wide.
+  const std::array<double, 3> up{-g.x / g_norm, -g.y / g_norm, -g.z / g_norm};
+  const std::array<double, 3> helper = std::abs(up[0]) < 0.9 ? std::array<double, 3>{1, 0, 0} : std::array<double, 3>{0, 1, 0};
+  const auto cross = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return std::array<double, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  const auto across_a = cross(up, helper);
+  const double length = std::sqrt(across_a[0] * across_a[0] + across_a[1] * across_a[1] + across_a[2] * across_a[2]);
+  const std::array<double, 3> a{across_a[0] / length, across_a[1] / length, across_a[2] / length};
+  const auto b = cross(up, a);
+  const auto dot = [](const std::array<double, 3>& u, double x, double y, double z) { return u[0] * x + u[1] * y + u[2] * z; };
+  const double dx = parameters_.particle_spacing;
+  const Box3f& box = parameters_.domain;
+  double floor = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < 8; ++c)
+    floor = std::min(floor, dot(up, c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y,
+                                c & 4 ? box.max.z : box.min.z));
+  const std::size_t n = particles.size();
+  std::vector<double> height(n);
+  std::vector<std::pair<std::int64_t, std::uint32_t>> by_column(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    height[i] = dot(up, particles.x[i], particles.y[i], particles.z[i]);
+    const auto ca = static_cast<std::int64_t>(std::floor(dot(a, particles.x[i], particles.y[i], particles.z[i]) / dx));
+    const auto cb = static_cast<std::int64_t>(std::floor(dot(b, particles.x[i], particles.y[i], particles.z[i]) / dx));
+    by_column[i] = {ca * 4000037 + cb, static_cast<std::uint32_t>(i)};
+  }
+  // Each column from the bottom up: while the next particle is within 1.5 spacings of the one
+  // below, it is part of the column standing on the floor (if its lowest particle does).
+  std::sort(by_column.begin(), by_column.end(), [&](const auto& l, const auto& r) {
+    return l.first != r.first ? l.first < r.first : height[l.second] < height[r.second];
+  });
+  std::fill(particles.kappa_density.begin(), particles.kappa_density.end(), 0.0f);
+  for (std::size_t begin = 0; begin < n;) {
+    std::size_t end = begin;
+    while (end < n && by_column[end].first == by_column[begin].first) ++end;
+    if (height[by_column[begin].second] - floor <= 1.5 * dx) {
+      std::size_t top = begin;
+      while (top + 1 < end && height[by_column[top + 1].second] - height[by_column[top].second] <= 1.5 * dx) ++top;
+      // Measured from the top particle, not from the block's face half a spacing above it: in the
+      // converged solve the top layer carries no pressure (its density lacks the neighbours above),
+      // and k = |g| (d + dx / 2) threw the 20-layer column 1.1 % up (0.7 % from the top particle).
+      const double surface = height[by_column[top].second];
+      for (std::size_t k = begin; k <= top; ++k) {
+        const std::uint32_t i = by_column[k].second;
+        particles.kappa_density[i] = static_cast<float>(g_norm * (surface - height[i]));
+      }
+    }
+    begin = end;
+  }
+  if (boundary_ == nullptr) return;
+  // A wall particle carries the largest hydrostatic pressure of its fluid neighbours, at its height.
+  const float* bx = boundary_->x().data();
+  const float* by = boundary_->y().data();
+  const float* bz = boundary_->z().data();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(particles.kappa_density[i] > 0.0f)) continue;
+    for (std::uint32_t p = pairs_.wall_offset[i]; p < pairs_.wall_offset[i + 1]; ++p) {
+      const std::uint32_t w = pairs_.wall_neighbour[p];
+      const double k = particles.kappa_density[i] + g_norm * (height[i] - dot(up, bx[w], by[w], bz[w]));
+      wall_kappa_density_[w] = std::max(wall_kappa_density_[w], static_cast<float>(k));
+    }
+  }
 }
 
 void DfsphStep::update_walls(std::size_t n) {
@@ -493,6 +568,7 @@ Repairs DfsphStep::advect(ParticleSet& particles, float dt) {
 }
 
 void DfsphStep::reset() {
+  hydrostatic_pending_ = parameters_.hydrostatic_start && parameters_.warm_start;
   std::fill(wall_kappa_density_.begin(), wall_kappa_density_.end(), 0.0f);
   std::fill(wall_kappa_divergence_.begin(), wall_kappa_divergence_.end(), 0.0f);
   std::fill(wall_k_.begin(), wall_k_.end(), 0.0f);

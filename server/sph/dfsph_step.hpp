@@ -76,7 +76,8 @@ class DfsphStep {
   /// just taken (it scales the warm start and the solver's k).
   SolveResult solve_divergence(ParticleSet& particles, float dt);
 
-  /// Forgets the walls' pressures (back to the initial state).
+  /// Forgets the walls' pressures (back to the initial state); with `hydrostatic_start`, the next
+  /// update_neighbours sets the density solve's pressures from hydrostatics.
   void reset();
   /// Bytes of the per-step neighbour data.
   [[nodiscard]] std::size_t bytes() const;
@@ -94,6 +95,9 @@ class DfsphStep {
                       std::vector<float>* wall_kappa, float dt);
   /// The wall pairs by wall particle, the walls' densities, alphas and active list.
   void update_walls(std::size_t n);
+  /// k = |g| d for the fluid standing on the floor (d its depth in its contiguous column), and for
+  /// each wall particle next to it that pressure carried to the wall particle's height.
+  void start_hydrostatic(ParticleSet& particles);
   SolveResult solve(ParticleSet& particles, std::vector<float>& kappa, std::vector<float>& wall_kappa,
                     float warm_start, double target, int min_iterations, float dt, bool divergence);
 
@@ -134,6 +138,8 @@ class DfsphStep {
   std::vector<float> clearance_k_, clearance_total_;
   /// Whether the current solve carries the clearance constraint (the density solve, with walls).
   bool clearance_applies_ = false;
+  /// Whether the next update_neighbours starts the pressures from hydrostatics.
+  bool hydrostatic_pending_ = false;
   /// Corrections the current solve has computed (since its last damping), and Chebyshev's weight.
   int chebyshev_iteration_ = 0;
   float chebyshev_omega_ = 1.0f;

@@ -64,6 +64,8 @@ struct FluidParameters {
   bool warm_start = true;
   /// Chebyshev acceleration's spectral radius (scene::DfsphSettings); 0: plain Jacobi.
   float chebyshev_rho = 0.0f;
+  /// The density solve's first pressure from hydrostatics (scene::DfsphSettings).
+  bool hydrostatic_start = false;
   /// DFSPH's kinematic viscosity nu (m^2/s).
   float kinematic_viscosity = 0.0f;
   /// Akinci et al. 2013's gamma and beta (DFSPH).

@@ -273,8 +273,9 @@ TEST(Accuracy, ValidationTankFrontConvergesAsDxHalves) {
 }
 
 // The validation gate: at a/20 every series within 5 % with the one shift. Met since the frame is
-// cut into equal substeps (2026-12-25, rho 0.95): 4.64 / 2.78 / 4.99 % for the three series
-// (16.4 / 4.9 / 4.0 at a/10). Before, 5.14 / 2.44 / 4.87 (the first failed). It is met narrowly:
+// cut into equal substeps and the column starts from hydrostatics (2026-12-25, rho 0.95): 4.80 /
+// 2.60 / 4.73 % for the three series (15.2 / 5.2 / 4.8 at a/10; 4.64 / 2.78 / 4.99 with equal
+// substeps alone). Before, 5.14 / 2.44 / 4.87 (the first failed). It is met narrowly:
 // across the Chebyshev rho of the sweep that chose 0.95 (0 / 0.9 / 0.93 / 0.95, seen before the
 // choice, docs/performance/scene.md) the series read 4.64-5.04 / 2.52-2.78 / 4.73-5.26 %. The late
 // front (T > 6) lags because its tongue thins below one spacing; the slab's depth moves it by

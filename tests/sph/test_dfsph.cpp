@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "scene/scene.hpp"
+#include "sph/column_at_rest.hpp"
 #include "sph/solver.hpp"
 #include "sph_test_scenes.hpp"
 
@@ -275,6 +276,37 @@ TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
 TEST(Dfsph, ShippedDamBreakUsesIt) {
   EXPECT_EQ(scene::load_scene("dam_break").solver, scene::SolverKind::Dfsph);
   EXPECT_EQ(box_scene({{0, 0, 0}, {1, 1, 1}}, 0.02f).solver, scene::SolverKind::Wcsph);
+}
+
+
+// The dam break's column at rest (20 layers, walls all round): started from hydrostatics
+// (DfsphSettings::hydrostatic_start, shipped), the first frame's density solves only correct the
+// start, where from zero they build the whole hydrostatic pressure a layer an iteration. Measured
+// 2026-12-25: 10 iterations in the first frame against 93 (at a/20: 68 against 358; at a/40, 80
+// layers, the solve from zero spent its 1,000-iteration limit and the column threw itself up).
+TEST(Dfsph, AHydrostaticStartSparesADeepColumnsFirstSolve) {
+  const auto shipped = scene::load_scene("dam_break");
+  ASSERT_TRUE(shipped.dfsph.hydrostatic_start);
+  std::uint64_t first_frame[2] = {0, 0};
+  double speed[2] = {0, 0};
+  for (const bool hydrostatic : {false, true}) {
+    auto dam_break = shipped;
+    dam_break.dfsph.hydrostatic_start = hydrostatic;
+    Solver solver(column_at_rest(dam_break, 10));
+    solver.advance_frame();
+    EXPECT_EQ(solver.last_frame_stats().unconverged_solves, 0) << hydrostatic;
+    first_frame[hydrostatic] = solver.totals().density_iterations;
+    speed[hydrostatic] = solver.last_frame_stats().max_speed;
+  }
+  std::printf("first frame: density iterations from zero %llu, from hydrostatics %llu; fastest particle %.4f and "
+              "%.4f m/s\n",
+              static_cast<unsigned long long>(first_frame[0]), static_cast<unsigned long long>(first_frame[1]), speed[0],
+              speed[1]);
+  EXPECT_LE(3 * first_frame[1], first_frame[0]);
+  // The start does not throw the column: it moves no particle faster than a hundredth of the
+  // free-fall speed over the column's height (0.4 m), which the start from zero does (measured
+  // 0.038 m/s: the column sags until its pressure is built).
+  EXPECT_LT(speed[1], 0.01 * std::sqrt(2 * 9.81 * 0.4));
 }
 
 }  // namespace
