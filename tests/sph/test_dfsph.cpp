@@ -243,7 +243,7 @@ TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
     "dfsph": { "cfl_number": 0.3, "min_time_step": 1e-5, "max_time_step": 0.002, "max_density_error": 0.05,
                "max_divergence_error": 0.5, "min_iterations": 3, "max_iterations": 50,
                "divergence_solve": false, "warm_start": false, "over_pressure_weight": 0.25,
-               "chebyshev_rho": 0.5 },
+               "chebyshev_rho": 0.5, "hydrostatic_start": false },
     "physics": { "kinematic_viscosity": 1e-5 } })", "keys.json");
   EXPECT_EQ(scene.solver, scene::SolverKind::Dfsph);
   EXPECT_FLOAT_EQ(scene.dfsph.cfl_number, 0.3f);
@@ -259,6 +259,8 @@ TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
   EXPECT_FLOAT_EQ(p.over_pressure_weight, 0.25f);
   EXPECT_FLOAT_EQ(p.chebyshev_rho, 0.5f);
   EXPECT_FLOAT_EQ(scene::DfsphSettings{}.chebyshev_rho, 0.95f);  // the default: accelerated
+  EXPECT_FALSE(p.hydrostatic_start);
+  EXPECT_TRUE(scene::DfsphSettings{}.hydrostatic_start);  // the default: from hydrostatics
   // DFSPH's mass comes from the cubic spline, so a lattice has rho0 under its kernel.
   EXPECT_FLOAT_EQ(p.particle_mass, FluidParameters::lattice_particle_mass_cubic(1000, 0.02f, 0.04f));
   for (const char* bad : {R"("solver": "sph")", R"("dfsph": { "cfl_number": 0 })",
