@@ -390,6 +390,39 @@ TEST(HardSphWalls, TheClearanceHoldsSplashesThatWallParticlesAloneLetThrough) {
   EXPECT_LT(run.last.mean_speed, 0.5 * free_fall_speed(5.1)) << "the impact has not happened";
 }
 
+// A 10 m/s jet into a corner of three walls (DFSPH at the shipped settings): a 6 x 6 x 6 block
+// 0.1 m from each wall, every particle at 10 m/s along the corner's diagonal, hits the corner
+// in about 17 ms and splashes back along the three walls and edges. Nothing may cross a wall and
+// nothing be repaired; with the wall particles alone (no clearance) the last guard must act,
+// or the case shows nothing.
+TEST(HardSphWalls, ATenMetrePerSecondJetIntoACornerStaysInside) {
+  const Box3f domain{{0, 0, 0}, {0.4f, 0.4f, 0.4f}};
+  const float c = 10.0f / std::sqrt(3.0f);
+  std::uint64_t leaked_without = 0;
+  for (const bool with_clearance : {true, false}) {
+    scene::Scene s = shipped_small_scene("corner_jet", domain, {{0.1f, 0.1f, 0.1f}, {0.22f, 0.22f, 0.22f}});
+    s.blocks[0].velocity = {-c, -c, -c};
+    if (!with_clearance) {
+      s.boundary.clearance = 0.0f;
+      s.name += "/no-clearance";
+    }
+    Solver solver(s, 1);
+    Bounds bounds{3 * 10.0, 1.3, 0};
+    bounds.no_repairs = with_clearance;
+    const RunResult run = run_checked(solver, s, 12, bounds);
+    print(run, s.name);
+    if (with_clearance) {
+      EXPECT_EQ(run.violation, "") << s.name;
+      EXPECT_EQ(run.repairs.positions_clamped, 0u) << s.name;
+      EXPECT_EQ(run.unconverged, 0u) << s.name;
+    } else {
+      leaked_without += run.repairs.positions_clamped;
+    }
+    EXPECT_EQ(run.repairs.speed_limited + run.repairs.non_finite, 0u) << s.name;
+  }
+  EXPECT_GT(leaked_without, 0u) << "the wall particles alone no longer leak: this case shows nothing";
+}
+
 INSTANTIATE_TEST_SUITE_P(BothSolvers, HardSphCase,
                          ::testing::Values(scene::SolverKind::Wcsph, scene::SolverKind::Dfsph),
                          [](const auto& p) { return solver_name(p.param); });
