@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,8 +17,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <random>
-#include <regex>
 #include <thread>
 #include <vector>
 
@@ -330,10 +331,18 @@ TEST(RecordReplay, HeadlessRecordKeepsEveryReceivedFrameNotOnlyTheRenderedOnes) 
   ASSERT_EQ(result.exit_code, 0) << result.output;
   server->signal(SIGTERM);
   (void)server->wait_exit(5s);
-  std::smatch counts;
-  ASSERT_TRUE(std::regex_search(result.output, counts, std::regex(R"((\d+) received, (\d+) dropped by the server)")))
-      << result.output;
-  const std::size_t received = std::stoul(counts[1].str()), dropped = std::stoul(counts[2].str());
+  // "...; R received, D dropped by the server, ..." (headless_main.cpp's summary line).
+  const auto number_before = [&](const std::string& label) -> std::optional<std::size_t> {
+    const std::size_t at = result.output.find(label);
+    if (at == std::string::npos || at == 0) return std::nullopt;
+    std::size_t begin = at;
+    while (begin > 0 && std::isdigit(static_cast<unsigned char>(result.output[begin - 1])) != 0) --begin;
+    if (begin == at) return std::nullopt;
+    return std::stoul(result.output.substr(begin, at - begin));
+  };
+  const auto received_count = number_before(" received, "), dropped_count = number_before(" dropped by the server");
+  ASSERT_TRUE(received_count && dropped_count) << result.output;
+  const std::size_t received = *received_count, dropped = *dropped_count;
   mcap::RecordingReader reader(path);
   ASSERT_GT(received, 20u) << "the stream delivered no more than the client rendered: " << result.output;
   ASSERT_GE(reader.frame_count(), received) << "the recording lost received frames";
