@@ -423,6 +423,37 @@ TEST(HardSphWalls, ATenMetrePerSecondJetIntoACornerStaysInside) {
   EXPECT_GT(leaked_without, 0u) << "the wall particles alone no longer leak: this case shows nothing";
 }
 
+// A sheet one particle thick sliding down a wall (DFSPH at the shipped settings): 1 x 15 x 10
+// particles against the x = 0 wall, released from rest, fall 0.3 m along it onto the floor and
+// spread. Sparse fluid at a wall is what a density constraint cannot hold off it. Nothing may
+// cross a wall and nothing be repaired; without the clearance the case must show a leak.
+TEST(HardSphWalls, AOneParticleSheetSlidingDownAWallStaysInside) {
+  const Box3f domain{{0, 0, 0}, {0.4f, 0.7f, 0.2f}};
+  std::uint64_t leaked_without = 0;
+  for (const bool with_clearance : {true, false}) {
+    scene::Scene s = shipped_small_scene("wall_sheet", domain, {{0.0f, 0.3f, 0.0f}, {0.02f, 0.6f, 0.2f}});
+    if (!with_clearance) {
+      s.boundary.clearance = 0.0f;
+      s.name += "/no-clearance";
+    }
+    Solver solver(s, 1);
+    ASSERT_EQ(solver.size(), 150u) << "one layer thick";
+    Bounds bounds{3 * free_fall_speed(0.6), 1.3, 0};
+    bounds.no_repairs = with_clearance;
+    const RunResult run = run_checked(solver, s, 24, bounds);
+    print(run, s.name);
+    if (with_clearance) {
+      EXPECT_EQ(run.violation, "") << s.name;
+      EXPECT_EQ(run.repairs.positions_clamped, 0u) << s.name;
+      EXPECT_EQ(run.unconverged, 0u) << s.name;
+    } else {
+      leaked_without += run.repairs.positions_clamped;
+    }
+    EXPECT_EQ(run.repairs.speed_limited + run.repairs.non_finite, 0u) << s.name;
+  }
+  EXPECT_GT(leaked_without, 0u) << "the wall particles alone no longer leak: this case shows nothing";
+}
+
 INSTANTIATE_TEST_SUITE_P(BothSolvers, HardSphCase,
                          ::testing::Values(scene::SolverKind::Wcsph, scene::SolverKind::Dfsph),
                          [](const auto& p) { return solver_name(p.param); });
