@@ -8,7 +8,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <utility>
+#include <tuple>
 
 namespace fluidcast::sph {
 
@@ -183,34 +183,36 @@ void DfsphStep::start_hydrostatic(ParticleSet& particles) {
     floor = std::min(floor, dot(up, c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y,
                                 c & 4 ? box.max.z : box.min.z));
   const std::size_t n = particles.size();
-  std::vector<double> height(n);
-  std::vector<std::pair<std::int64_t, std::uint32_t>> by_column(n);
+  struct Member {
+    std::int64_t a, b;  ///< the column's cell across the gravity
+    double height;
+    std::uint32_t particle;
+  };
+  std::vector<Member> by_column(n);
   for (std::size_t i = 0; i < n; ++i) {
-    height[i] = dot(up, particles.x[i], particles.y[i], particles.z[i]);
-    const auto ca = static_cast<std::int64_t>(std::floor(dot(a, particles.x[i], particles.y[i], particles.z[i]) / dx));
-    const auto cb = static_cast<std::int64_t>(std::floor(dot(b, particles.x[i], particles.y[i], particles.z[i]) / dx));
-    by_column[i] = {ca * 4000037 + cb, static_cast<std::uint32_t>(i)};
+    const float x = particles.x[i], y = particles.y[i], z = particles.z[i];
+    by_column[i] = {static_cast<std::int64_t>(std::floor(dot(a, x, y, z) / dx)),
+                    static_cast<std::int64_t>(std::floor(dot(b, x, y, z) / dx)), dot(up, x, y, z),
+                    static_cast<std::uint32_t>(i)};
   }
   // Each column from the bottom up: while the next particle is within 1.5 spacings of the one
   // below, it is part of the column standing on the floor (if its lowest particle does).
-  std::sort(by_column.begin(), by_column.end(), [&](const auto& l, const auto& r) {
-    return l.first != r.first ? l.first < r.first : height[l.second] < height[r.second];
+  std::sort(by_column.begin(), by_column.end(), [](const Member& l, const Member& r) {
+    return std::tie(l.a, l.b, l.height) < std::tie(r.a, r.b, r.height);
   });
   std::fill(particles.kappa_density.begin(), particles.kappa_density.end(), 0.0f);
   for (std::size_t begin = 0; begin < n;) {
     std::size_t end = begin;
-    while (end < n && by_column[end].first == by_column[begin].first) ++end;
-    if (height[by_column[begin].second] - floor <= 1.5 * dx) {
+    while (end < n && by_column[end].a == by_column[begin].a && by_column[end].b == by_column[begin].b) ++end;
+    if (by_column[begin].height - floor <= 1.5 * dx) {
       std::size_t top = begin;
-      while (top + 1 < end && height[by_column[top + 1].second] - height[by_column[top].second] <= 1.5 * dx) ++top;
+      while (top + 1 < end && by_column[top + 1].height - by_column[top].height <= 1.5 * dx) ++top;
       // Measured from the top particle, not from the block's face half a spacing above it: in the
       // converged solve the top layer carries no pressure (its density lacks the neighbours above),
       // and k = |g| (d + dx / 2) threw the 20-layer column 1.1 % up (0.7 % from the top particle).
-      const double surface = height[by_column[top].second];
-      for (std::size_t k = begin; k <= top; ++k) {
-        const std::uint32_t i = by_column[k].second;
-        particles.kappa_density[i] = static_cast<float>(g_norm * (surface - height[i]));
-      }
+      const double surface = by_column[top].height;
+      for (std::size_t k = begin; k <= top; ++k)
+        particles.kappa_density[by_column[k].particle] = static_cast<float>(g_norm * (surface - by_column[k].height));
     }
     begin = end;
   }
@@ -223,7 +225,8 @@ void DfsphStep::start_hydrostatic(ParticleSet& particles) {
     if (!(particles.kappa_density[i] > 0.0f)) continue;
     for (std::uint32_t p = pairs_.wall_offset[i]; p < pairs_.wall_offset[i + 1]; ++p) {
       const std::uint32_t w = pairs_.wall_neighbour[p];
-      const double k = particles.kappa_density[i] + g_norm * (height[i] - dot(up, bx[w], by[w], bz[w]));
+      const double k = particles.kappa_density[i] +
+                       g_norm * (dot(up, particles.x[i], particles.y[i], particles.z[i]) - dot(up, bx[w], by[w], bz[w]));
       wall_kappa_density_[w] = std::max(wall_kappa_density_[w], static_cast<float>(k));
     }
   }

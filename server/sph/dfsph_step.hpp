@@ -66,8 +66,6 @@ class DfsphStep {
   /// The implicit viscosity solve of the last apply_non_pressure_forces (zero iterations when the
   /// viscosity is explicit or off).
   [[nodiscard]] const SolveResult& viscosity_result() const { return forces_.viscosity_result(); }
-  /// The non-pressure forces the step applies.
-  [[nodiscard]] const forces::NonPressureForces& non_pressure_forces() const { return forces_; }
   /// Corrects the velocities so that the positions after dt have density rho0.
   SolveResult solve_density(ParticleSet& particles, float dt);
   /// x += dt v, the bouncing box as last guard; returns its hits and the NaN velocities it stopped.

@@ -390,26 +390,21 @@ TEST(HardSphWalls, TheClearanceHoldsSplashesThatWallParticlesAloneLetThrough) {
   EXPECT_LT(run.last.mean_speed, 0.5 * free_fall_speed(5.1)) << "the impact has not happened";
 }
 
-// A 10 m/s jet into a corner of three walls (DFSPH at the shipped settings): a 6 x 6 x 6 block
-// 0.1 m from each wall, every particle at 10 m/s along the corner's diagonal, hits the corner
-// in about 17 ms and splashes back along the three walls and edges. Nothing may cross a wall and
-// nothing be repaired; with the wall particles alone (no clearance) the last guard must act,
-// or the case shows nothing.
-TEST(HardSphWalls, ATenMetrePerSecondJetIntoACornerStaysInside) {
-  const Box3f domain{{0, 0, 0}, {0.4f, 0.4f, 0.4f}};
-  const float c = 10.0f / std::sqrt(3.0f);
+/// Runs `shipped` for `frames` with the walls' clearance and again with the wall particles alone
+/// (clearance 0): with it, no violation, nothing put back and every solve converged; in both, no
+/// speed cut and no NaN. Returns the positions the last guard put back without the clearance.
+std::uint64_t leaks_without_the_clearance(const scene::Scene& shipped, int frames, double max_speed) {
   std::uint64_t leaked_without = 0;
   for (const bool with_clearance : {true, false}) {
-    scene::Scene s = shipped_small_scene("corner_jet", domain, {{0.1f, 0.1f, 0.1f}, {0.22f, 0.22f, 0.22f}});
-    s.blocks[0].velocity = {-c, -c, -c};
+    scene::Scene s = shipped;
     if (!with_clearance) {
       s.boundary.clearance = 0.0f;
       s.name += "/no-clearance";
     }
     Solver solver(s, 1);
-    Bounds bounds{3 * 10.0, 1.3, 0};
+    Bounds bounds{max_speed, 1.3, 0};
     bounds.no_repairs = with_clearance;
-    const RunResult run = run_checked(solver, s, 12, bounds);
+    const RunResult run = run_checked(solver, s, frames, bounds);
     print(run, s.name);
     if (with_clearance) {
       EXPECT_EQ(run.violation, "") << s.name;
@@ -420,7 +415,21 @@ TEST(HardSphWalls, ATenMetrePerSecondJetIntoACornerStaysInside) {
     }
     EXPECT_EQ(run.repairs.speed_limited + run.repairs.non_finite, 0u) << s.name;
   }
-  EXPECT_GT(leaked_without, 0u) << "the wall particles alone no longer leak: this case shows nothing";
+  return leaked_without;
+}
+
+// A 10 m/s jet into a corner of three walls (DFSPH at the shipped settings): a 6 x 6 x 6 block
+// 0.1 m from each wall, every particle at 10 m/s along the corner's diagonal, hits the corner
+// in about 17 ms and splashes back along the three walls and edges. Nothing may cross a wall and
+// nothing be repaired; with the wall particles alone (no clearance) the last guard must act,
+// or the case shows nothing.
+TEST(HardSphWalls, ATenMetrePerSecondJetIntoACornerStaysInside) {
+  const float c = 10.0f / std::sqrt(3.0f);
+  scene::Scene s = shipped_small_scene("corner_jet", {{0, 0, 0}, {0.4f, 0.4f, 0.4f}},
+                                       {{0.1f, 0.1f, 0.1f}, {0.22f, 0.22f, 0.22f}});
+  s.blocks[0].velocity = {-c, -c, -c};
+  EXPECT_GT(leaks_without_the_clearance(s, 12, 3 * 10.0), 0u)
+      << "the wall particles alone no longer leak: this case shows nothing";
 }
 
 // A sheet one particle thick sliding down a wall (DFSPH at the shipped settings): 1 x 15 x 10
@@ -428,30 +437,11 @@ TEST(HardSphWalls, ATenMetrePerSecondJetIntoACornerStaysInside) {
 // spread. Sparse fluid at a wall is what a density constraint cannot hold off it. Nothing may
 // cross a wall and nothing be repaired; without the clearance the case must show a leak.
 TEST(HardSphWalls, AOneParticleSheetSlidingDownAWallStaysInside) {
-  const Box3f domain{{0, 0, 0}, {0.4f, 0.7f, 0.2f}};
-  std::uint64_t leaked_without = 0;
-  for (const bool with_clearance : {true, false}) {
-    scene::Scene s = shipped_small_scene("wall_sheet", domain, {{0.0f, 0.3f, 0.0f}, {0.02f, 0.6f, 0.2f}});
-    if (!with_clearance) {
-      s.boundary.clearance = 0.0f;
-      s.name += "/no-clearance";
-    }
-    Solver solver(s, 1);
-    ASSERT_EQ(solver.size(), 150u) << "one layer thick";
-    Bounds bounds{3 * free_fall_speed(0.6), 1.3, 0};
-    bounds.no_repairs = with_clearance;
-    const RunResult run = run_checked(solver, s, 24, bounds);
-    print(run, s.name);
-    if (with_clearance) {
-      EXPECT_EQ(run.violation, "") << s.name;
-      EXPECT_EQ(run.repairs.positions_clamped, 0u) << s.name;
-      EXPECT_EQ(run.unconverged, 0u) << s.name;
-    } else {
-      leaked_without += run.repairs.positions_clamped;
-    }
-    EXPECT_EQ(run.repairs.speed_limited + run.repairs.non_finite, 0u) << s.name;
-  }
-  EXPECT_GT(leaked_without, 0u) << "the wall particles alone no longer leak: this case shows nothing";
+  const scene::Scene s = shipped_small_scene("wall_sheet", {{0, 0, 0}, {0.4f, 0.7f, 0.2f}},
+                                             {{0.0f, 0.3f, 0.0f}, {0.02f, 0.6f, 0.2f}});
+  ASSERT_EQ(scene::generate_particles(s).positions.size(), 150u) << "one layer thick";
+  EXPECT_GT(leaks_without_the_clearance(s, 24, 3 * free_fall_speed(0.6)), 0u)
+      << "the wall particles alone no longer leak: this case shows nothing";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolvers, HardSphCase,

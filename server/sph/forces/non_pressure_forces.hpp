@@ -40,8 +40,6 @@ class NonPressureForces {
   /// Adds every explicit force at the current state to particles.ax, ay, az (for a solver that
   /// integrates itself; no gravity, no XSPH, no implicit solve).
   void accumulate(const PairView& pairs, ParticleSet& particles);
-  /// Whether the set holds anything to apply.
-  [[nodiscard]] bool empty() const { return forces_.empty() && !xsph_ && !implicit_viscosity_; }
   /// The implicit viscosity's solve of the last `apply` (zero iterations when there is none).
   [[nodiscard]] const SolveResult& viscosity_result() const { return viscosity_result_; }
   /// The smallest step limit of the explicit forces (infinity when none sets one).
