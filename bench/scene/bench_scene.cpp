@@ -265,6 +265,10 @@ int main(int argc, char** argv) {
                  "and mean density error of any frame after 0.5 s, the pressure slope's 15-frame window means "
                  "(rho0 g), what the guards repaired while it settled and after; --seconds does not apply")
       ->check(CLI::Range(2, 200));
+  bool nonlinear_prediction = false;
+  app.add_flag("--nonlinear-prediction", nonlinear_prediction,
+               "DFSPH: the density solve adds its linear prediction's remainder (dfsph.nonlinear_prediction, "
+               "off in every shipped scene)");
   app.add_flag("--json", json_output, "Print machine-readable figures instead of the table");
   CLI11_PARSE(app, argc, argv);
 
@@ -289,6 +293,7 @@ int main(int argc, char** argv) {
     scene = sph::validation_tank(scene, validation_per_width, 3.0, validation_layers);
   }
   if (spacing > 0) scene.particle_spacing = spacing;
+  if (nonlinear_prediction) scene.dfsph.nonlinear_prediction = true;
   auto references = sph::read_dam_break_references(FLUIDCAST_SOURCE_DIR);
   if (!reference_path.empty()) {
     references.at(0).file = reference_path;
@@ -362,6 +367,7 @@ int main(int argc, char** argv) {
                      {"cfl", c.solver == SolverKind::Dfsph ? (c.cfl > 0 ? c.cfl : scene.dfsph.cfl_number) : scene.time_stepping.cfl_number},
                      {"speed_of_sound", c.speed_of_sound},
                      {"chebyshev_rho", c.solver == SolverKind::Dfsph ? (c.chebyshev >= 0 ? c.chebyshev : scene.dfsph.chebyshev_rho) : 0.0f},
+                     {"nonlinear_prediction", c.solver == SolverKind::Dfsph && scene.dfsph.nonlinear_prediction},
                      {"speed_of_sound_used", c.solver == SolverKind::Wcsph ? r.speed_of_sound_used : 0.0},
                      {"simulated_seconds", r.seconds}, {"wall_seconds", r.wall},
                      {"wall_per_simulated_second", per_second},

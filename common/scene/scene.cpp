@@ -333,6 +333,7 @@ void read_dfsph(ObjectReader& root, DfsphSettings& d, std::string_view source) {
   r.number("chebyshev_rho", d.chebyshev_rho,
            [](double v) { return v >= 0 && v < 0.999 ? "" : "must be in [0, 0.999)"; });
   r.boolean("hydrostatic_start", d.hydrostatic_start);
+  r.boolean("nonlinear_prediction", d.nonlinear_prediction);
   r.finish();
   if (d.max_time_step > 0 && d.max_time_step < d.min_time_step)
     throw SceneError(source, root.child_path("dfsph") + "/max_time_step",

@@ -34,6 +34,10 @@ constexpr double kGrowth = 1.5;
 /// The correction of a solve from which Chebyshev acceleration acts (Wang 2015 delays it by a few
 /// iterations too): the shallow scenes' solves, which converge within it, run plain Jacobi.
 constexpr int kChebyshevDelay = 5;
+/// The density prediction's remainder: iterations between measurements, and the most checks of
+/// a converged solve against a fresh one.
+constexpr int kRemainderRound = 10;
+constexpr int kRemainderChecks = 2;
 /// ... or by more than this factor over the smallest error since the solve began (or last halved).
 constexpr double kDiverged = 10.0;
 /// Below this share of a full interior neighbourhood a particle is taken to be at the free
@@ -337,6 +341,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
   // particle's density solve, the wall lattice's share of its density, predicted over the step,
   // at most its share at the clearance, met by a multiplier of its own (below).
   const bool clearance = clearance_applies_;  // set by solve(): the density solve, with walls
+  const bool remainder = remainder_applies_ && !divergence;
   const float clearance_share = clearance_share_;
   // Chebyshev semi-iterative acceleration (Wang 2015, "A Chebyshev semi-iterative approach for
   // accelerating projective and position-based dynamics"): from correction kChebyshevDelay on,
@@ -378,6 +383,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
         active = pairs_.neighbour_count[i] >= surface;
       } else {
         e = pairs_.density[i] + dt * s - 1.0f;
+        if (remainder) e += remainder_[i];
         if (clearance) {
           // The clearance's own multiplier, pushing through the wall lattice's gradient alone (the
           // walls' normal force): its diagonal dt^2 |g|^2 is exact for the particle, where the
@@ -421,6 +427,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
         active = wall_density_[b] >= 1.0f;
       } else {
         e = wall_density_[b] + dt * s - 1.0f;
+        if (remainder) e += wall_remainder_[b];
       }
       wall_k_[b] = project(wall_kappa[b], e * wall_alpha_[b] * k_scale, active, wall_k_[b]);
       sum += active && e > 0.0f ? e * rate_to_error : over_pressure(e, wall_kappa[b], wall_alpha_[b]);
@@ -471,19 +478,14 @@ void DfsphStep::apply_pressure(ParticleSet& particles, const std::vector<float>&
 }
 
 namespace {
-/// The iteration both solves share: warm start, then corrections until the mean residual is at
-/// most `target` after at least `min_iterations`, or `max_iterations` are spent. The pressures
-/// hold what was applied over the step (the next step's warm start); `residual` leaves the change
-/// of each particle's pressure that the next correction applies.
-template <class Scale, class Residual, class Apply, class Damp>
-SolveResult iterate(float warm_start, double target, int min_iterations, int max_iterations,
-                    Scale&& scale, Residual&& residual, Apply&& apply, Damp&& damp) {
-  if (warm_start > 0.0f) {
-    scale(warm_start);
-    apply(false);
-  } else {
-    scale(0.0f);
-  }
+/// The iteration both solves share, from the pressures the velocities already carry: corrections
+/// until the mean residual is at most `target` after at least `min_iterations`, or
+/// `max_iterations` are spent. The pressures hold what was applied over the step (the next
+/// step's warm start); `residual` leaves the change of each particle's pressure that the next
+/// correction applies.
+template <class Residual, class Apply, class Damp>
+SolveResult iterate(double target, int min_iterations, int max_iterations, Residual&& residual, Apply&& apply,
+                    Damp&& damp) {
   SolveResult result;
   result.error = residual();
   // A slow divergence (1.4x per iteration, as a shaft's Jacobi does with viscosity) never grows
@@ -492,7 +494,7 @@ SolveResult iterate(float warm_start, double target, int min_iterations, int max
   double smallest = result.error;
   while ((result.error > target || result.iterations < min_iterations) &&
          result.iterations < max_iterations) {
-    apply(true);
+    apply();
     const double previous = result.error;
     result.error = residual();
     ++result.iterations;
@@ -517,19 +519,22 @@ SolveResult DfsphStep::solve(ParticleSet& particles, std::vector<float>& kappa, 
     std::fill(clearance_total_.begin(), clearance_total_.end(), 0.0f);
     std::fill(clearance_k_.begin(), clearance_k_.end(), 0.0f);
   }
-  return iterate(
-      parameters_.warm_start ? warm_start : 0.0f, target, min_iterations, parameters_.max_iterations,
-      [&](float share) {
-        for (float& k : kappa) k *= share;
-        for (float& k : wall_kappa) k *= share;
-      },
+  // Warm start: a share of the previous step's pressure (all of the density solve's), applied.
+  const float share = parameters_.warm_start ? warm_start : 0.0f;
+  for (float& k : kappa) k *= share;
+  for (float& k : wall_kappa) k *= share;
+  if (share > 0.0f) apply_pressure(particles, kappa, wall_kappa, nullptr, nullptr, dt);
+  // The density prediction rho + dt D(rho)/Dt is linear in the velocities and misses how the
+  // kernel's slope changes over the step (a particle moving half a spacing is compressed more
+  // than its gradient says). With FluidParameters::nonlinear_prediction the remainder, measured
+  // here at the warm-started velocities and again below, is carried through the iteration.
+  remainder_applies_ = !divergence && parameters_.nonlinear_prediction;
+  if (remainder_applies_) measure_remainder(particles, dt);
+  const auto run = [&](int min_count, int max_count) {
+    return iterate(
+      target, min_count, max_count,
       [&] { return compute_residual(particles, kappa, wall_kappa, dt, divergence); },
-      [&](bool increment) {
-        if (increment)
-          apply_pressure(particles, k_, wall_k_, &kappa, &wall_kappa, dt);
-        else
-          apply_pressure(particles, kappa, wall_kappa, nullptr, nullptr, dt);
-      },
+      [&] { apply_pressure(particles, k_, wall_k_, &kappa, &wall_kappa, dt); },
       [&] {
         relaxation_ *= 0.5f;
         chebyshev_iteration_ = 0;  // and plain Jacobi again until the delay has passed
@@ -538,6 +543,98 @@ SolveResult DfsphStep::solve(ParticleSet& particles, std::vector<float>& kappa, 
           for (float& k : clearance_k_) k *= 0.5f;
         for (const std::uint32_t b : wall_active_) wall_k_[b] *= 0.5f;
       });
+  };
+  if (!remainder_applies_) return run(min_iterations, parameters_.max_iterations);
+  // The remainder is measured at the velocities of the moment; the iteration moves them, so it is
+  // measured again every kRemainderRound iterations and once the solve has converged, until a
+  // converged solve needs no further iteration with a fresh one (or kRemainderChecks such checks).
+  SolveResult result;
+  int checks = 0;
+  for (bool first = true;; first = false) {
+    if (!first) {
+      measure_remainder(particles, dt);
+      relaxation_ = 1.0f;
+    }
+    const int left = parameters_.max_iterations - result.iterations;
+    const SolveResult more = run(first ? min_iterations : 0, std::min(kRemainderRound, left));
+    result.iterations += more.iterations;
+    result.error = more.error;
+    result.converged = more.converged;
+    if (result.iterations >= parameters_.max_iterations) break;
+    if (more.converged && (more.iterations == 0 || ++checks >= kRemainderChecks)) break;
+  }
+  return result;
+}
+
+void DfsphStep::measure_remainder(const ParticleSet& particles, float dt) {
+  const std::size_t n = particles.size();
+  for (auto* a : {&remainder_, &predicted_x_, &predicted_y_, &predicted_z_}) a->resize(n);
+  const float* vx = particles.vx.data();
+  const float* vy = particles.vy.data();
+  const float* vz = particles.vz.data();
+  float* ex = predicted_x_.data();
+  float* ey = predicted_y_.data();
+  float* ez = predicted_z_.data();
+#pragma omp parallel for schedule(static) if (static_cast<Index>(n) > kParallelStreamingLoop)
+  for (Index ii = 0; ii < static_cast<Index>(n); ++ii) {
+    const std::size_t i = at(ii);
+    ex[i] = particles.x[i] + dt * vx[i];
+    ey[i] = particles.y[i] + dt * vy[i];
+    ez[i] = particles.z[i] + dt * vz[i];
+  }
+  const float* qx = boundary_ != nullptr ? boundary_->x().data() : nullptr;
+  const float* qy = boundary_ != nullptr ? boundary_->y().data() : nullptr;
+  const float* qz = boundary_ != nullptr ? boundary_->z().data() : nullptr;
+  const float inv_h = 1.0f / kernels_.support_radius();
+  const float norm = volume_ * kernels_.cubic_norm();
+  // The cubic spline without branches (the loops below vectorise): 6 q^2 (q - 1) + 1 inside
+  // q = 1/2, 2 (1 - q)^3 beyond, 0 from q = 1 on; in units of V W(0).
+  const auto cubic = [inv_h](float r2) {
+    const float q = std::sqrt(r2) * inv_h;
+    const float d = std::max(1.0f - q, 0.0f);
+    return q <= 0.5f ? 6.0f * q * q * (q - 1.0f) + 1.0f : 2.0f * d * d * d;
+  };
+#pragma omp parallel for schedule(static) if (static_cast<Index>(n) > kParallelNeighbourLoop)
+  for (Index ii = 0; ii < static_cast<Index>(n); ++ii) {
+    const std::size_t i = at(ii);
+    const float xi = ex[i], yi = ey[i], zi = ez[i];
+    float w = 1.0f, s = 0.0f;
+    for (std::uint32_t p = pairs_.offset[i]; p < pairs_.offset[i + 1]; ++p) {
+      const std::uint32_t j = pairs_.neighbour[p];
+      const float ax = xi - ex[j], ay = yi - ey[j], az = zi - ez[j];
+      w += cubic(ax * ax + ay * ay + az * az);
+      s += (vx[i] - vx[j]) * pairs_.grad_x[p] + (vy[i] - vy[j]) * pairs_.grad_y[p] + (vz[i] - vz[j]) * pairs_.grad_z[p];
+    }
+    float wall = 0.0f;
+    for (std::uint32_t p = pairs_.wall_offset[i]; p < pairs_.wall_offset[i + 1]; ++p) {
+      const std::uint32_t b = pairs_.wall_neighbour[p];
+      const float ax = xi - qx[b], ay = yi - qy[b], az = zi - qz[b];
+      wall += pairs_.wall_scale[b] * cubic(ax * ax + ay * ay + az * az);
+      s += vx[i] * pairs_.wall_grad_x[p] + vy[i] * pairs_.wall_grad_y[p] + vz[i] * pairs_.wall_grad_z[p];
+    }
+    // Only what the linear prediction misses of compression: where it over-predicts (a particle
+    // whose predicted position passes a neighbour's kernel peak), it stays as it is.
+    remainder_[i] = std::max(norm * (w + wall) - (pairs_.density[i] + dt * s), 0.0f);
+  }
+  // The same for the wall particles' constraints: the fluid's share of a wall particle's density
+  // at the fluid's predicted positions, less its share now and the linear change.
+  if (boundary_ == nullptr) return;
+  wall_remainder_.resize(boundary_->size());
+  const auto walls = static_cast<Index>(wall_active_.size());
+#pragma omp parallel for schedule(static) if (walls > kParallelNeighbourLoop)
+  for (Index a = 0; a < walls; ++a) {
+    const std::uint32_t b = wall_active_[at(a)];
+    float now = 0.0f, next = 0.0f, s = 0.0f;
+    for (std::uint32_t p = wall_pair_start_[b]; p < wall_pair_start_[b + 1]; ++p) {
+      const std::uint32_t i = wall_fluid_[p];
+      const float ax = qx[b] - particles.x[i], ay = qy[b] - particles.y[i], az = qz[b] - particles.z[i];
+      const float cx = qx[b] - ex[i], cy = qy[b] - ey[i], cz = qz[b] - ez[i];
+      now += cubic(ax * ax + ay * ay + az * az);
+      next += cubic(cx * cx + cy * cy + cz * cz);
+      s += vx[i] * wall_fluid_gx_[p] + vy[i] * wall_fluid_gy_[p] + vz[i] * wall_fluid_gz_[p];
+    }
+    wall_remainder_[b] = std::max(norm * (next - now) - dt * s, 0.0f);
+  }
 }
 
 SolveResult DfsphStep::solve_density(ParticleSet& particles, float dt) {
@@ -583,7 +680,8 @@ std::size_t DfsphStep::bytes() const {
     bytes += a->capacity() * sizeof(std::uint32_t);
   for (const auto* a : {&alpha_, &k_, &wall_fluid_gx_, &wall_fluid_gy_, &wall_fluid_gz_, &wall_self_density_,
                         &wall_density_, &wall_alpha_, &wall_kappa_density_, &wall_kappa_divergence_, &wall_k_,
-                        &clearance_k_, &clearance_total_})
+                        &clearance_k_, &clearance_total_, &remainder_, &wall_remainder_, &predicted_x_, &predicted_y_,
+                        &predicted_z_})
     bytes += a->capacity() * sizeof(float);
   return bytes + pairs_.bytes() + forces_.bytes();
 }

@@ -98,6 +98,12 @@ class DfsphStep {
   void start_hydrostatic(ParticleSet& particles);
   SolveResult solve(ParticleSet& particles, std::vector<float>& kappa, std::vector<float>& wall_kappa,
                     float warm_start, double target, int min_iterations, float dt, bool divergence);
+  /// The density prediction's remainder at the current velocities, into `remainder_` (per fluid
+  /// particle) and `wall_remainder_` (per active wall particle): the relative density at the
+  /// predicted positions, sum_j V W(|x_i + dt v_i - x_j - dt v_j|) + sum_b psi_b / m V
+  /// W(|x_i + dt v_i - x_b|), less the linear prediction rho_i + dt sum (v_i - v_j) . grad W_ij,
+  /// where positive; for a wall particle the fluid's share likewise.
+  void measure_remainder(const ParticleSet& particles, float dt);
 
   FluidParameters parameters_;
   Kernels kernels_;
@@ -136,6 +142,12 @@ class DfsphStep {
   std::vector<float> clearance_k_, clearance_total_;
   /// Whether the current solve carries the clearance constraint (the density solve, with walls).
   bool clearance_applies_ = false;
+  /// Per fluid and per wall particle: the density prediction's nonlinear remainder
+  /// (measure_remainder), and whether the current solve adds it to the linear prediction.
+  std::vector<float> remainder_, wall_remainder_;
+  /// Scratch: x + dt v per fluid particle.
+  std::vector<float> predicted_x_, predicted_y_, predicted_z_;
+  bool remainder_applies_ = false;
   /// Whether the next update_neighbours starts the pressures from hydrostatics.
   bool hydrostatic_pending_ = false;
   /// Corrections the current solve has computed (since its last damping), and Chebyshev's weight.

@@ -137,6 +137,7 @@ FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
   p.warm_start = d.warm_start;
   p.chebyshev_rho = d.chebyshev_rho;
   p.hydrostatic_start = d.hydrostatic_start;
+  p.nonlinear_prediction = d.nonlinear_prediction;
   p.kinematic_viscosity = scene.physics.kinematic_viscosity;
   p.surface_tension = scene.physics.surface_tension;
   p.adhesion = scene.physics.adhesion;

@@ -66,6 +66,8 @@ struct FluidParameters {
   float chebyshev_rho = 0.0f;
   /// The density solve's first pressure from hydrostatics (scene::DfsphSettings).
   bool hydrostatic_start = false;
+  /// The density solve adds the nonlinear remainder of its prediction (scene::DfsphSettings).
+  bool nonlinear_prediction = false;
   /// DFSPH's kinematic viscosity nu (m^2/s).
   float kinematic_viscosity = 0.0f;
   /// Akinci et al. 2013's gamma and beta (DFSPH).
