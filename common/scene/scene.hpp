@@ -169,14 +169,14 @@ struct DfsphSettings {
   /// iteration: an 80-layer column's first solve from zero spent the 1,000-iteration limit and the
   /// column threw itself up.
   bool hydrostatic_start = true;
-  /// Adds to the density solve's linear prediction, rho + dt D(rho)/Dt, the compression it
-  /// misses: the density at the predicted positions x + dt v from the kernel itself less the
-  /// linear prediction (where positive), for fluid and wall particles, measured after the warm
-  /// start, every 10 iterations and once the solve has converged. Off: the linear prediction
-  /// alone (Bender & Koschier 2017). On the dam break it lowers the compression the fluid is left
-  /// with after each step from 0.013 % to 0.002 % for about 30 % more time per simulated second,
-  /// but lets 4 particles through the floor on the 1 m drop at rho 0.9, so no scene ships with
-  /// it (docs/scenes.md).
+  /// Adds to the density solve's linear predictions, rho + dt D(rho)/Dt and the walls' clearance
+  /// share, the compression they miss: the kernel sums at the predicted positions x + dt v less
+  /// the linear prediction (where positive), for fluid and wall particles, measured after the
+  /// warm start, every 10 iterations and once the solve has converged. Off: the linear
+  /// prediction alone (Bender & Koschier 2017). On the dam break it lowers the compression the
+  /// fluid is left with after each step from 0.013 % to 0.002 % for about 30 % more time per
+  /// simulated second and holds every wall case, but the dam break's 40-layer column at rest
+  /// blows up in its fourth frame under it, so no scene ships with it (docs/scenes.md).
   bool nonlinear_prediction = false;
   friend bool operator==(const DfsphSettings&, const DfsphSettings&) = default;
 };

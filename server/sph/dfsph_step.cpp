@@ -390,7 +390,8 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
           // density constraint's alpha is not (a full neighbourhood cancels the wall's gradient).
           const float gx = pairs_.lattice_gx[i], gy = pairs_.lattice_gy[i], gz = pairs_.lattice_gz[i];
           const float g2 = gx * gx + gy * gy + gz * gz;
-          const float ec = pairs_.lattice_share[i] + dt * (vx[i] * gx + vy[i] * gy + vz[i] * gz) - clearance_share;
+          float ec = pairs_.lattice_share[i] + dt * (vx[i] * gx + vy[i] * gy + vz[i] * gz) - clearance_share;
+          if (remainder) ec += clearance_remainder_[i];
           const float total = clearance_total_[i];
           clearance_k_[i] = g2 > 0.0f ? std::max(total + ec / (dt * dt * g2), 0.0f) - total : -total;
           if (ec > 0.0f) sum += ec;
@@ -585,6 +586,9 @@ void DfsphStep::measure_remainder(const ParticleSet& particles, float dt) {
   const float* qx = boundary_ != nullptr ? boundary_->x().data() : nullptr;
   const float* qy = boundary_ != nullptr ? boundary_->y().data() : nullptr;
   const float* qz = boundary_ != nullptr ? boundary_->z().data() : nullptr;
+  const unsigned char* sheet = boundary_ != nullptr ? boundary_->sheet().data() : nullptr;
+  const bool clearance = clearance_applies_;
+  if (clearance) clearance_remainder_.resize(n);
   const float inv_h = 1.0f / kernels_.support_radius();
   const float norm = volume_ * kernels_.cubic_norm();
   // The cubic spline without branches (the loops below vectorise): 6 q^2 (q - 1) + 1 inside
@@ -605,12 +609,20 @@ void DfsphStep::measure_remainder(const ParticleSet& particles, float dt) {
       w += cubic(ax * ax + ay * ay + az * az);
       s += (vx[i] - vx[j]) * pairs_.grad_x[p] + (vy[i] - vy[j]) * pairs_.grad_y[p] + (vz[i] - vz[j]) * pairs_.grad_z[p];
     }
-    float wall = 0.0f;
+    float wall = 0.0f, lattice = 0.0f;
     for (std::uint32_t p = pairs_.wall_offset[i]; p < pairs_.wall_offset[i + 1]; ++p) {
       const std::uint32_t b = pairs_.wall_neighbour[p];
       const float ax = xi - qx[b], ay = yi - qy[b], az = zi - qz[b];
-      wall += pairs_.wall_scale[b] * cubic(ax * ax + ay * ay + az * az);
+      const float w_b = pairs_.wall_scale[b] * cubic(ax * ax + ay * ay + az * az);
+      wall += w_b;
+      lattice += sheet[b] ? 0.0f : w_b;
       s += vx[i] * pairs_.wall_grad_x[p] + vy[i] * pairs_.wall_grad_y[p] + vz[i] * pairs_.wall_grad_z[p];
+    }
+    // The clearance's constraint, the wall lattice's share, likewise.
+    if (clearance) {
+      const float linear = pairs_.lattice_share[i] +
+                           dt * (vx[i] * pairs_.lattice_gx[i] + vy[i] * pairs_.lattice_gy[i] + vz[i] * pairs_.lattice_gz[i]);
+      clearance_remainder_[i] = std::max(norm * lattice - linear, 0.0f);
     }
     // Only what the linear prediction misses of compression: where it over-predicts (a particle
     // whose predicted position passes a neighbour's kernel peak), it stays as it is.
@@ -635,6 +647,7 @@ void DfsphStep::measure_remainder(const ParticleSet& particles, float dt) {
     }
     wall_remainder_[b] = std::max(norm * (next - now) - dt * s, 0.0f);
   }
+
 }
 
 SolveResult DfsphStep::solve_density(ParticleSet& particles, float dt) {
@@ -680,7 +693,7 @@ std::size_t DfsphStep::bytes() const {
     bytes += a->capacity() * sizeof(std::uint32_t);
   for (const auto* a : {&alpha_, &k_, &wall_fluid_gx_, &wall_fluid_gy_, &wall_fluid_gz_, &wall_self_density_,
                         &wall_density_, &wall_alpha_, &wall_kappa_density_, &wall_kappa_divergence_, &wall_k_,
-                        &clearance_k_, &clearance_total_, &remainder_, &wall_remainder_, &predicted_x_, &predicted_y_,
+                        &clearance_k_, &clearance_total_, &remainder_, &wall_remainder_, &clearance_remainder_, &predicted_x_, &predicted_y_,
                         &predicted_z_})
     bytes += a->capacity() * sizeof(float);
   return bytes + pairs_.bytes() + forces_.bytes();

@@ -144,7 +144,7 @@ class DfsphStep {
   bool clearance_applies_ = false;
   /// Per fluid and per wall particle: the density prediction's nonlinear remainder
   /// (measure_remainder), and whether the current solve adds it to the linear prediction.
-  std::vector<float> remainder_, wall_remainder_;
+  std::vector<float> remainder_, wall_remainder_, clearance_remainder_;
   /// Scratch: x + dt v per fluid particle.
   std::vector<float> predicted_x_, predicted_y_, predicted_z_;
   bool remainder_applies_ = false;
