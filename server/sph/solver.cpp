@@ -8,6 +8,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <limits>
+#include <string>
 #include <cmath>
 
 namespace fluidcast::sph {
@@ -51,6 +54,22 @@ void with_threads(int threads, Body&& body) {
   omp_set_num_threads(threads);
   body();
   omp_set_num_threads(previous);
+}
+
+/// Threads runnable on the machine right now, this one included (Linux's /proc/stat
+/// procs_running); -1 where it cannot be read.
+int runnable_threads() {
+  std::ifstream stat("/proc/stat");
+  std::string key;
+  while (stat >> key) {
+    if (key == "procs_running") {
+      int n = -1;
+      stat >> n;
+      return n;
+    }
+    stat.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return -1;
 }
 
 }  // namespace
@@ -201,6 +220,16 @@ void Solver::advance_frame(const std::function<void(double dt)>& after_substep) 
   const double frame_end = static_cast<double>(frame_index_) / step_.parameters().frame_rate;
   FrameStats stats;
   stats.min_dt = 1e30;
+  // A trial of more threads needs idle cores for them: without, it is skipped unmeasured
+  // (ThreadTuner::skip_trial).
+  if (tuner_ && tuner_->trial_up_pending()) {
+    const int runnable = runnable_threads();
+    const int extra = tuner_->threads() - tuner_->chosen();
+    if (runnable > 0 && omp_get_num_procs() - runnable < extra) {
+      tuner_->skip_trial();
+      threads_ = tuner_->threads();
+    }
+  }
   with_threads(threads_, [&] {
     while (time_ < frame_end) {
       const double dt = choose_dt(frame_end - time_);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 namespace fluidcast::sph {
 
@@ -23,6 +24,18 @@ int ThreadTuner::neighbour(int count) {
   return up ? std::min(max_, 2 * count) : std::max(1, count / 2);
 }
 
+
+void ThreadTuner::skip_trial() {
+  if (current_ == chosen_) return;
+  const int tried = current_;
+  current_ = chosen_;
+  // Nothing was spent: asked again a window on (the load may have gone), no back-off.
+  frames_since_trial_ = 0;
+  next_trial_ = options_.window;
+  ++skipped_;
+  comparison_ = "no idle core for " + std::to_string(tried) + " threads, " + std::to_string(chosen_) +
+                (chosen_ == 1 ? " thread" : " threads") + " kept";
+}
 
 bool ThreadTuner::record(double wall_seconds, int substeps) {
   if (max_ == 1 || substeps <= 0 || !(wall_seconds >= 0)) return false;

@@ -51,6 +51,16 @@ class ThreadTuner {
   /// finished comparison changed the chosen count (a trial that lost, and the count restored,
   /// returns false).
   bool record(double wall_seconds, int substeps);
+  /// Ends a trial that has not run yet as lost, without measuring it: the solver calls it before a
+  /// trial of more threads when the machine has no idle core for them (every barrier of a step
+  /// would then wait a scheduler slice for a thread that lost its core: one substep at two threads
+  /// beside two busy processes took 371-382 ms against 5-7 ms at one). Costing nothing, it is
+  /// asked again a window on.
+  void skip_trial();
+  /// Trials skipped so.
+  [[nodiscard]] std::uint64_t skipped() const { return skipped_; }
+  /// Whether the count threads() runs next is a trial of more threads than the chosen count.
+  [[nodiscard]] bool trial_up_pending() const { return current_ > chosen_ && window_frames_ == 0; }
   /// The count chosen by the last comparison (threads() may be a trial just now).
   [[nodiscard]] int chosen() const { return chosen_; }
   /// The last comparison, for the stats line: "1 thread 1.21 ms a step, 2 threads 3.40 ms".
@@ -79,6 +89,7 @@ class ThreadTuner {
   int window_frames_ = 0;
   std::string comparison_;
   std::uint64_t switches_ = 0;
+  std::uint64_t skipped_ = 0;
 };
 
 }  // namespace fluidcast::sph

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <set>
 
 #include "scene/scene.hpp"
@@ -50,6 +51,30 @@ TEST(ThreadTuner, StaysAtOneThreadWhenTwoAreSlower) {
   const auto after = feed(tuner, 90, cost);
   EXPECT_EQ(std::count(after.begin(), after.end(), 2), 15) << "one check window at 2 threads";
   EXPECT_EQ(tuner.chosen(), 1);
+}
+
+// Before a trial of more threads the solver checks for idle cores; without, the trial is skipped
+// unmeasured, the count stays, and it is asked again a window on (a skip costs nothing).
+TEST(ThreadTuner, ATrialWithNoIdleCoreIsSkippedAndAskedAgainAWindowOn) {
+  ThreadTuner tuner(2, small());
+  const auto cost = [](int n, int) { return n == 2 ? 36e-3 : 5e-3; };
+  feed(tuner, 10, cost);  // warm-up and the first window at one thread
+  ASSERT_EQ(tuner.threads(), 2) << "the trial follows the first window";
+  EXPECT_TRUE(tuner.trial_up_pending());
+  tuner.skip_trial();
+  EXPECT_EQ(tuner.threads(), 1);
+  EXPECT_FALSE(tuner.trial_up_pending());
+  EXPECT_EQ(tuner.skipped(), 1u);
+  EXPECT_EQ(tuner.switches(), 0u);
+  EXPECT_EQ(tuner.last_comparison(), "no idle core for 2 threads, 1 thread kept");
+  // A window (15 frames) at one thread, then the trial is offered again.
+  const auto next = feed(tuner, 15, cost);
+  EXPECT_EQ(std::count(next.begin(), next.end(), 2), 0);
+  EXPECT_EQ(tuner.threads(), 2);
+  EXPECT_TRUE(tuner.trial_up_pending());
+  tuner.skip_trial();
+  tuner.skip_trial();  // nothing to skip: no trial pending
+  EXPECT_EQ(tuner.skipped(), 2u);
 }
 
 TEST(ThreadTuner, AHopelessTrialIsCutShortAfterOneFrame) {
@@ -141,9 +166,14 @@ TEST(ThreadTuner, AdaptiveSolverMatchesAFixedCountBitForBit) {
     adaptive.advance_frame();
     fixed.advance_frame();
   }
-  // Its first trial (from frame 10, after a warm-up and a first measured window) ran at another count.
-  if (adaptive.thread_tuner()->max_threads() > 1) {
+  // Its first trial (from frame 10, after a warm-up and a first measured window) ran at another
+  // count, unless every trial found no idle core (a loaded machine: the test suite runs two at
+  // once), when it is skipped unmeasured and the count never changes.
+  if (adaptive.thread_tuner()->max_threads() > 1 && adaptive.thread_tuner()->skipped() == 0) {
     EXPECT_GE(counts.size(), 2u);
+  } else if (counts.size() < 2) {
+    std::printf("no trial ran (%llu skipped for want of an idle core): bit-identity checked at one count\n",
+                static_cast<unsigned long long>(adaptive.thread_tuner()->skipped()));
   }
   ASSERT_EQ(adaptive.size(), fixed.size());
   for (std::size_t i = 0; i < adaptive.size(); ++i) {
