@@ -302,8 +302,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", args.threads,
                  "Solver threads; 0 (the default) adapts: it starts with one thread, tries more within its first "
                  "second and again every 10 s of frames (more rarely while they lose), and keeps the faster (a "
-                 "busy machine, or a viewer rendering on the same cores, makes fewer faster); the stats line says "
-                 "which")
+                 "busy machine, or a viewer rendering on the same cores, makes fewer faster); a trial of more "
+                 "threads waits while no core is idle for them (/proc/stat); the stats line says which")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--max-clients", args.max_clients, "Most clients at once")->capture_default_str();
   app.add_option("--queue-depth", args.queue_depth, "Frames queued per client before the oldest is dropped")
