@@ -59,7 +59,7 @@ struct Row {
   int front_points = 0;
   /// Adaptive threads (--threads 0): the count chosen at the end, and how often it changed.
   int threads_final = 0;
-  std::uint64_t thread_switches = 0;
+  std::uint64_t thread_switches = 0, thread_trials_skipped = 0;
   std::string thread_comparison;
 };
 
@@ -162,6 +162,7 @@ Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
   if (const auto* tuner = solver.thread_tuner()) {
     row.threads_final = tuner->chosen();
     row.thread_switches = tuner->switches();
+    row.thread_trials_skipped = tuner->skipped();
     row.thread_comparison = tuner->last_comparison();
   }
   row.seconds = solver.time();
@@ -387,7 +388,8 @@ int main(int argc, char** argv) {
                      {"front_points", r.front_points}, {"ritter_excess", r.ritter_excess},
                      {"front_errors", series_json(r)},
                      {"threads_adaptive", c.threads == 0}, {"threads_final", r.threads_final},
-                     {"thread_switches", r.thread_switches}, {"thread_comparison", r.thread_comparison}});
+                     {"thread_switches", r.thread_switches},
+                     {"thread_trials_skipped", r.thread_trials_skipped}, {"thread_comparison", r.thread_comparison}});
     } else {
       const auto percent = [](double e) {
         char text[16] = "-";

@@ -29,10 +29,12 @@ void ThreadTuner::skip_trial() {
   if (current_ == chosen_) return;
   const int tried = current_;
   current_ = chosen_;
-  // Nothing was spent: asked again a window on (the load may have gone), no back-off.
+  // Nothing was spent: asked again soon (the load may have been a passing process): before the
+  // first comparison after a first window, three times, then a window on; no back-off.
   frames_since_trial_ = 0;
-  next_trial_ = options_.window;
   ++skipped_;
+  skipped_in_a_row_ = std::min(skipped_in_a_row_ + 1, 3);
+  next_trial_ = !compared_ && skipped_in_a_row_ < 3 ? options_.first_window : options_.window;
   comparison_ = "no idle core for " + std::to_string(tried) + " threads, " + std::to_string(chosen_) +
                 (chosen_ == 1 ? " thread" : " threads") + " kept";
 }
@@ -49,7 +51,7 @@ bool ThreadTuner::record(double wall_seconds, int substeps) {
   ++window_frames_;
   ++frames_since_trial_;
   const bool trial = current_ != chosen_;
-  const bool first = comparison_.empty();
+  const bool first = !compared_;
   // The window's wall time over its substeps: the stalls of a thread that lost its core are the
   // cost of a busy machine, so they count (a median hid them: 2 threads read 3.1 ms a step
   // against 1 thread's 5.5 while running 3x slower overall).
@@ -66,11 +68,13 @@ bool ThreadTuner::record(double wall_seconds, int substeps) {
     // The chosen count's window: remember it, and start a trial when one is due (the first
     // right after the first window: a busy machine is found within seconds).
     chosen_mean_ = measured;
-    if (first || frames_since_trial_ >= next_trial_) current_ = neighbour(chosen_);
+    if ((first && skipped_in_a_row_ < 3) || frames_since_trial_ >= next_trial_) current_ = neighbour(chosen_);
     return false;
   }
   // The trial's window against the chosen count's last one.
   frames_since_trial_ = 0;
+  compared_ = true;
+  skipped_in_a_row_ = 0;
   const int tried = current_;
   const auto label = [](int n, double seconds) {
     char text[64];

@@ -55,7 +55,8 @@ class ThreadTuner {
   /// trial of more threads when the machine has no idle core for them (every barrier of a step
   /// would then wait a scheduler slice for a thread that lost its core: one substep at two threads
   /// beside two busy processes took 371-382 ms against 5-7 ms at one). Costing nothing, it is
-  /// asked again a window on.
+  /// asked again soon: before the first comparison after a first window (three times in a row),
+  /// otherwise a window on.
   void skip_trial();
   /// Trials skipped so.
   [[nodiscard]] std::uint64_t skipped() const { return skipped_; }
@@ -90,6 +91,9 @@ class ThreadTuner {
   std::string comparison_;
   std::uint64_t switches_ = 0;
   std::uint64_t skipped_ = 0;
+  int skipped_in_a_row_ = 0;
+  /// Whether a trial has been measured and compared (the first comparison's windows are short).
+  bool compared_ = false;
 };
 
 }  // namespace fluidcast::sph

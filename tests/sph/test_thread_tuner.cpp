@@ -54,9 +54,11 @@ TEST(ThreadTuner, StaysAtOneThreadWhenTwoAreSlower) {
 }
 
 // Before a trial of more threads the solver checks for idle cores; without, the trial is skipped
-// unmeasured, the count stays, and it is asked again a window on (a skip costs nothing).
-TEST(ThreadTuner, ATrialWithNoIdleCoreIsSkippedAndAskedAgainAWindowOn) {
-  ThreadTuner tuner(2, small());
+// unmeasured and the count stays. A skip costs nothing, so before the first comparison the trial
+// is offered again after a first window (a passing process should not cost a fresh server its
+// first comparison), three times in a row, then a window on.
+TEST(ThreadTuner, ATrialWithNoIdleCoreIsSkippedAndOfferedAgainSoon) {
+  ThreadTuner tuner(2, small());  // first windows of 5 frames, windows of 15
   const auto cost = [](int n, int) { return n == 2 ? 36e-3 : 5e-3; };
   feed(tuner, 10, cost);  // warm-up and the first window at one thread
   ASSERT_EQ(tuner.threads(), 2) << "the trial follows the first window";
@@ -64,17 +66,31 @@ TEST(ThreadTuner, ATrialWithNoIdleCoreIsSkippedAndAskedAgainAWindowOn) {
   tuner.skip_trial();
   EXPECT_EQ(tuner.threads(), 1);
   EXPECT_FALSE(tuner.trial_up_pending());
-  EXPECT_EQ(tuner.skipped(), 1u);
   EXPECT_EQ(tuner.switches(), 0u);
   EXPECT_EQ(tuner.last_comparison(), "no idle core for 2 threads, 1 thread kept");
-  // A window (15 frames) at one thread, then the trial is offered again.
-  const auto next = feed(tuner, 15, cost);
-  EXPECT_EQ(std::count(next.begin(), next.end(), 2), 0);
-  EXPECT_EQ(tuner.threads(), 2);
-  EXPECT_TRUE(tuner.trial_up_pending());
+  // Skipped three times in a row, each offered again after a first window at one thread...
+  for (int skip = 2; skip <= 3; ++skip) {
+    const auto next = feed(tuner, 5, cost);
+    EXPECT_EQ(std::count(next.begin(), next.end(), 2), 0);
+    ASSERT_TRUE(tuner.trial_up_pending()) << "offered again, skip " << skip;
+    tuner.skip_trial();
+  }
+  EXPECT_EQ(tuner.skipped(), 3u);
+  // ...then only a window on.
+  const auto after = feed(tuner, 5, cost);
+  EXPECT_EQ(std::count(after.begin(), after.end(), 2), 0);
+  EXPECT_FALSE(tuner.trial_up_pending()) << "not after a first window any more";
+  feed(tuner, 10, cost);
+  EXPECT_TRUE(tuner.trial_up_pending()) << "a window (15 frames) after the third skip";
   tuner.skip_trial();
   tuner.skip_trial();  // nothing to skip: no trial pending
-  EXPECT_EQ(tuner.skipped(), 2u);
+  EXPECT_EQ(tuner.skipped(), 4u);
+  // When a trial does run and loses, the first comparison is made (the next skip waits a window).
+  feed(tuner, 15, cost);
+  ASSERT_TRUE(tuner.trial_up_pending());
+  feed(tuner, 1, cost);  // the trial's first frame at 7x: given up
+  EXPECT_EQ(tuner.threads(), 1);
+  EXPECT_EQ(tuner.last_comparison(), "2 threads 36 ms a step, 1 thread 5 ms a step");
 }
 
 TEST(ThreadTuner, AHopelessTrialIsCutShortAfterOneFrame) {
