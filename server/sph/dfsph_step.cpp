@@ -589,20 +589,13 @@ void DfsphStep::measure_remainder(const ParticleSet& particles, float dt) {
   const unsigned char* sheet = boundary_ != nullptr ? boundary_->sheet().data() : nullptr;
   const bool clearance = clearance_applies_;
   if (clearance) clearance_remainder_.resize(n);
-  const float inv_h = 1.0f / kernels_.support_radius();
-  const float norm = volume_ * kernels_.cubic_norm();
-  // The cubic spline without branches (the loops below vectorise): 6 q^2 (q - 1) + 1 inside
-  // q = 1/2, 2 (1 - q)^3 beyond, 0 from q = 1 on; in units of V W(0).
-  const auto cubic = [inv_h](float r2) {
-    const float q = std::sqrt(r2) * inv_h;
-    const float d = std::max(1.0f - q, 0.0f);
-    return q <= 0.5f ? 6.0f * q * q * (q - 1.0f) + 1.0f : 2.0f * d * d * d;
-  };
+  // V W(r) from r^2: the kernel the pair lists were built with.
+  const auto cubic = [this](float r2) { return volume_ * kernels_.cubic(std::sqrt(r2)); };
 #pragma omp parallel for schedule(static) if (static_cast<Index>(n) > kParallelNeighbourLoop)
   for (Index ii = 0; ii < static_cast<Index>(n); ++ii) {
     const std::size_t i = at(ii);
     const float xi = ex[i], yi = ey[i], zi = ez[i];
-    float w = 1.0f, s = 0.0f;
+    float w = cubic(0.0f), s = 0.0f;
     for (std::uint32_t p = pairs_.offset[i]; p < pairs_.offset[i + 1]; ++p) {
       const std::uint32_t j = pairs_.neighbour[p];
       const float ax = xi - ex[j], ay = yi - ey[j], az = zi - ez[j];
@@ -622,30 +615,30 @@ void DfsphStep::measure_remainder(const ParticleSet& particles, float dt) {
     if (clearance) {
       const float linear = pairs_.lattice_share[i] +
                            dt * (vx[i] * pairs_.lattice_gx[i] + vy[i] * pairs_.lattice_gy[i] + vz[i] * pairs_.lattice_gz[i]);
-      clearance_remainder_[i] = std::max(norm * lattice - linear, 0.0f);
+      clearance_remainder_[i] = std::max(lattice - linear, 0.0f);
     }
     // Only what the linear prediction misses of compression: where it over-predicts (a particle
     // whose predicted position passes a neighbour's kernel peak), it stays as it is.
-    remainder_[i] = std::max(norm * (w + wall) - (pairs_.density[i] + dt * s), 0.0f);
+    remainder_[i] = std::max(w + wall - (pairs_.density[i] + dt * s), 0.0f);
   }
   // The same for the wall particles' constraints: the fluid's share of a wall particle's density
-  // at the fluid's predicted positions, less its share now and the linear change.
+  // at the fluid's predicted positions, less its share now (update_walls' density less the wall's
+  // own) and the linear change.
   if (boundary_ == nullptr) return;
   wall_remainder_.resize(boundary_->size());
   const auto walls = static_cast<Index>(wall_active_.size());
 #pragma omp parallel for schedule(static) if (walls > kParallelNeighbourLoop)
   for (Index a = 0; a < walls; ++a) {
     const std::uint32_t b = wall_active_[at(a)];
-    float now = 0.0f, next = 0.0f, s = 0.0f;
+    float next = 0.0f, s = 0.0f;
     for (std::uint32_t p = wall_pair_start_[b]; p < wall_pair_start_[b + 1]; ++p) {
       const std::uint32_t i = wall_fluid_[p];
-      const float ax = qx[b] - particles.x[i], ay = qy[b] - particles.y[i], az = qz[b] - particles.z[i];
       const float cx = qx[b] - ex[i], cy = qy[b] - ey[i], cz = qz[b] - ez[i];
-      now += cubic(ax * ax + ay * ay + az * az);
       next += cubic(cx * cx + cy * cy + cz * cz);
       s += vx[i] * wall_fluid_gx_[p] + vy[i] * wall_fluid_gy_[p] + vz[i] * wall_fluid_gz_[p];
     }
-    wall_remainder_[b] = std::max(norm * (next - now) - dt * s, 0.0f);
+    const float now = wall_density_[b] - wall_self_density_[b];
+    wall_remainder_[b] = std::max(next - now - dt * s, 0.0f);
   }
 
 }

@@ -33,8 +33,8 @@ void ThreadTuner::skip_trial() {
   // first comparison after a first window, three times, then a window on; no back-off.
   frames_since_trial_ = 0;
   ++skipped_;
-  skipped_in_a_row_ = std::min(skipped_in_a_row_ + 1, 3);
-  next_trial_ = !compared_ && skipped_in_a_row_ < 3 ? options_.first_window : options_.window;
+  skipped_in_a_row_ = std::min(skipped_in_a_row_ + 1, kFirstSkips);
+  next_trial_ = !compared_ && skipped_in_a_row_ < kFirstSkips ? options_.first_window : options_.window;
   comparison_ = "no idle core for " + std::to_string(tried) + " threads, " + std::to_string(chosen_) +
                 (chosen_ == 1 ? " thread" : " threads") + " kept";
 }
@@ -68,7 +68,7 @@ bool ThreadTuner::record(double wall_seconds, int substeps) {
     // The chosen count's window: remember it, and start a trial when one is due (the first
     // right after the first window: a busy machine is found within seconds).
     chosen_mean_ = measured;
-    if ((first && skipped_in_a_row_ < 3) || frames_since_trial_ >= next_trial_) current_ = neighbour(chosen_);
+    if ((first && skipped_in_a_row_ < kFirstSkips) || frames_since_trial_ >= next_trial_) current_ = neighbour(chosen_);
     return false;
   }
   // The trial's window against the chosen count's last one.

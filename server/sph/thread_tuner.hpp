@@ -91,6 +91,8 @@ class ThreadTuner {
   std::string comparison_;
   std::uint64_t switches_ = 0;
   std::uint64_t skipped_ = 0;
+  /// Skips in a row before the first comparison that are offered again after a first window.
+  static constexpr int kFirstSkips = 3;
   int skipped_in_a_row_ = 0;
   /// Whether a trial has been measured and compared (the first comparison's windows are short).
   bool compared_ = false;
