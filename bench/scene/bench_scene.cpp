@@ -42,7 +42,7 @@ struct Row {
   std::uint64_t steps = 0;
   double density_iterations = 0, divergence_iterations = 0, viscosity_iterations = 0;
   double density_error = 0, max_density_error = 0;
-  std::uint64_t unconverged = 0;
+  std::uint64_t unconverged = 0, error_limited_steps = 0;
   sph::Repairs repairs;
   /// Front errors against the primary reference (Martin & Moyce a = 2.25 in): the leading edge
   /// (tests/data/reference/README.md), and beside it the farthest particle and the 98th percentile.
@@ -180,6 +180,7 @@ Row run(const fluidcast::scene::Scene& base, const Case& c, double seconds,
   row.divergence_iterations = t.substeps ? double(t.divergence_iterations) / double(t.substeps) : 0;
   row.viscosity_iterations = t.substeps ? double(t.viscosity_iterations) / double(t.substeps) : 0;
   row.unconverged = t.unconverged_solves;
+  row.error_limited_steps = t.error_limited_steps;
   row.repairs = t.repairs;
   row.density_error = frames ? compression_sum / frames : 0;
   if (width && !references.empty() && !references[0].points.empty()) {
@@ -270,6 +271,11 @@ int main(int argc, char** argv) {
   app.add_flag("--nonlinear-prediction", nonlinear_prediction,
                "DFSPH: the density solve adds its linear prediction's remainder (dfsph.nonlinear_prediction, "
                "off in every shipped scene)");
+  std::string step_error_control;
+  app.add_option("--step-error-control", step_error_control,
+                 "DFSPH: on or off overrides the scene's dfsph.step_error_control (the next step's length from "
+                 "the compression the last one left; on in the dam break)")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_flag("--json", json_output, "Print machine-readable figures instead of the table");
   CLI11_PARSE(app, argc, argv);
 
@@ -295,6 +301,7 @@ int main(int argc, char** argv) {
   }
   if (spacing > 0) scene.particle_spacing = spacing;
   if (nonlinear_prediction) scene.dfsph.nonlinear_prediction = true;
+  if (!step_error_control.empty()) scene.dfsph.step_error_control = step_error_control == "on";
   auto references = sph::read_dam_break_references(FLUIDCAST_SOURCE_DIR);
   if (!reference_path.empty()) {
     references.at(0).file = reference_path;
@@ -369,6 +376,8 @@ int main(int argc, char** argv) {
                      {"speed_of_sound", c.speed_of_sound},
                      {"chebyshev_rho", c.solver == SolverKind::Dfsph ? (c.chebyshev >= 0 ? c.chebyshev : scene.dfsph.chebyshev_rho) : 0.0f},
                      {"nonlinear_prediction", c.solver == SolverKind::Dfsph && scene.dfsph.nonlinear_prediction},
+                     {"step_error_control", c.solver == SolverKind::Dfsph && scene.dfsph.step_error_control},
+                     {"error_limited_steps", r.error_limited_steps},
                      {"speed_of_sound_used", c.solver == SolverKind::Wcsph ? r.speed_of_sound_used : 0.0},
                      {"simulated_seconds", r.seconds}, {"wall_seconds", r.wall},
                      {"wall_per_simulated_second", per_second},

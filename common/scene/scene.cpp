@@ -334,6 +334,7 @@ void read_dfsph(ObjectReader& root, DfsphSettings& d, std::string_view source) {
            [](double v) { return v >= 0 && v < 0.999 ? "" : "must be in [0, 0.999)"; });
   r.boolean("hydrostatic_start", d.hydrostatic_start);
   r.boolean("nonlinear_prediction", d.nonlinear_prediction);
+  r.boolean("step_error_control", d.step_error_control);
   r.finish();
   if (d.max_time_step > 0 && d.max_time_step < d.min_time_step)
     throw SceneError(source, root.child_path("dfsph") + "/max_time_step",

@@ -178,6 +178,14 @@ struct DfsphSettings {
   /// simulated second and holds every wall case, but the dam break's 40-layer column at rest
   /// blows up in its fourth frame under it, so no scene ships with it (docs/scenes.md).
   bool nonlinear_prediction = false;
+  /// Shortens the step after one whose realized compression (the fluid's density from the kernel
+  /// at the new positions) exceeded the solve's linear prediction of it by more than
+  /// max_density_error: that remainder grows as dt^2, so the next step is at most dt max(0.2,
+  /// 0.9 sqrt(target / remainder)), the usual step-size controller (Hairer, Norsett & Wanner,
+  /// Solving ODEs I, II.4), never under half the CFL step; below the target the limit lifts by
+  /// 1.5x a step. Needs boundary particles (off with the bouncing box). On in the dam break
+  /// (docs/scenes.md).
+  bool step_error_control = false;
   friend bool operator==(const DfsphSettings&, const DfsphSettings&) = default;
 };
 

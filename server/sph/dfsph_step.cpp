@@ -5,6 +5,7 @@
 
 
 #include <algorithm>
+#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -38,6 +39,16 @@ constexpr int kChebyshevDelay = 5;
 /// a converged solve against a fresh one.
 constexpr int kRemainderRound = 10;
 constexpr int kRemainderChecks = 2;
+/// The step controller's factors (FluidParameters::step_error_control), the usual ones of an
+/// error-per-step controller (Hairer, Norsett & Wanner, "Solving Ordinary Differential Equations
+/// I", 2nd ed., II.4: safety 0.9, growth at most 1.5-5 per step, here the low end, since a deep
+/// column's warm start pays for each change of step length). The shrink bound never bound on the
+/// dam break (docs/performance/scene.md, "2026-12-25, fourth session").
+constexpr double kErrorSafety = 0.9;
+constexpr double kErrorGrowth = 1.5;
+constexpr double kErrorShrink = 0.2;
+/// The shortest step the controller takes, as a share of the CFL step.
+constexpr double kErrorFloor = 0.5;
 /// ... or by more than this factor over the smallest error since the solve began (or last halved).
 constexpr double kDiverged = 10.0;
 /// Below this share of a full interior neighbourhood a particle is taken to be at the free
@@ -285,7 +296,7 @@ void DfsphStep::update_walls(std::size_t n) {
   }
 }
 
-double DfsphStep::time_step(const ParticleSet& particles) const {
+double DfsphStep::time_step(const ParticleSet& particles, bool* error_limited) const {
   float max_v2 = 0.0f;
   const Index n = static_cast<Index>(particles.size());
 #pragma omp parallel for schedule(static) reduction(max : max_v2) if (n > kParallelStreamingLoop)
@@ -299,7 +310,35 @@ double DfsphStep::time_step(const ParticleSet& particles) const {
   if (v > 0 && std::isfinite(v)) dt = std::min(dt, parameters_.dfsph_cfl * parameters_.particle_spacing / v);
   // The non-pressure forces' own limits (the explicit viscosity's 0.125 h^2 / nu).
   dt = std::min(dt, forces_.max_time_step());
+  if (error_limited) *error_limited = error_step_limit_ < dt;
+  // Never below kErrorFloor of the CFL step: a remainder that a step that short does not bring
+  // under the target is not the step's doing, and the cost stays bounded.
+  dt = std::min(dt, std::max(error_step_limit_, kErrorFloor * dt));
   return std::max(dt, static_cast<double>(parameters_.dfsph_min_time_step));
+}
+
+double DfsphStep::limit_next_step(const ParticleSet& particles, float dt) {
+  // With the bouncing box as the walls, the positions it puts back compress the fluid beyond any
+  // prediction; that is no remainder of the step's, and shorter steps do not lower it.
+  if (!parameters_.step_error_control || boundary_ == nullptr) return 0.0;
+  // In particle order on one thread (the frame's own compression sum, Solver::advance_frame):
+  // the same limit for any thread count.
+  const double rho0 = parameters_.rest_density;
+  double compression = 0;
+  for (const float rho : particles.density) compression += std::max(0.0, rho / rho0 - 1.0);
+  const double e = particles.size() > 0 ? compression / static_cast<double>(particles.size()) : 0.0;
+  // What the linear prediction missed: the kernel's curvature over the step, which grows as
+  // dt^2. Past the target, the next step is the one that would have met it, with the usual safety
+  // factor; otherwise the limit lifts by kErrorGrowth a step. (Shortening whenever the remainder
+  // nears the target, without that threshold, read 0.0086 % on the dam break but shortened the
+  // 40-layer column's steps at rest, where the remainder hovers at the target, and its pressure
+  // slope left the 2 % gate: docs/performance/scene.md, "2026-12-25, fourth session".)
+  const double target = parameters_.max_density_error;
+  const double missed = e - predicted_compression_;
+  const double factor =
+      missed > target ? std::max(kErrorSafety * std::sqrt(target / missed), kErrorShrink) : kErrorGrowth;
+  error_step_limit_ = static_cast<double>(dt) * factor;
+  return e;
 }
 
 void DfsphStep::apply_non_pressure_forces(ParticleSet& particles, float dt) {
@@ -314,6 +353,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
   const float* vz = particles.vz.data();
   const auto blocks = static_cast<Index>((n + kBlock - 1) / kBlock);
   block_sums_.resize(static_cast<std::size_t>(blocks));
+  block_compression_.resize(static_cast<std::size_t>(blocks));
   const std::uint32_t surface = surface_neighbours_;
   // k = residual alpha / dt^2 (density) or residual alpha / dt (divergence).
   const float k_scale = divergence ? 1.0f / dt : 1.0f / (dt * dt);
@@ -366,7 +406,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
   };
 #pragma omp parallel for schedule(static) if (static_cast<Index>(n) > kParallelNeighbourLoop)
   for (Index b = 0; b < blocks; ++b) {
-    double sum = 0.0;
+    double sum = 0.0, compression = 0.0;
     const std::size_t end = std::min(n, (at(b) + 1) * kBlock);
     for (std::size_t i = at(b) * kBlock; i < end; ++i) {
       float s = 0.0f;
@@ -384,6 +424,7 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
       } else {
         e = pairs_.density[i] + dt * s - 1.0f;
         if (remainder) e += remainder_[i];
+        compression += std::max(e, 0.0f);
         if (clearance) {
           // The clearance's own multiplier, pushing through the wall lattice's gradient alone (the
           // walls' normal force): its diagonal dt^2 |g|^2 is exact for the particle, where the
@@ -401,9 +442,13 @@ double DfsphStep::compute_residual(const ParticleSet& particles, const std::vect
       sum += active && e > 0.0f ? e * rate_to_error : over_pressure(e, kappa[i], alpha_[i]);
     }
     block_sums_[at(b)] = sum;
+    block_compression_[at(b)] = compression;
   }
   double total = 0.0;
   for (const double s : block_sums_) total += s;
+  predicted_compression_ = 0.0;
+  for (const double s : block_compression_) predicted_compression_ += s;
+  if (n > 0) predicted_compression_ /= static_cast<double>(n);
   // The walls' constraints: rho_b* = rho_b + dt sum_i (0 - v_i) . grad W_bi = rho_b + dt sum_i
   // v_i . V grad W_ib. Active for the divergence only where the fluid covers the particle
   // (rho_b >= rho0), as the free-surface rule does for the fluid.
@@ -674,6 +719,7 @@ Repairs DfsphStep::advect(ParticleSet& particles, float dt) {
 }
 
 void DfsphStep::reset() {
+  error_step_limit_ = std::numeric_limits<double>::infinity();
   hydrostatic_pending_ = parameters_.hydrostatic_start && parameters_.warm_start;
   std::fill(wall_kappa_density_.begin(), wall_kappa_density_.end(), 0.0f);
   std::fill(wall_kappa_divergence_.begin(), wall_kappa_divergence_.end(), 0.0f);

@@ -35,6 +35,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "sph/boundary_particles.hpp"
@@ -57,9 +58,19 @@ class DfsphStep {
   /// Neighbour lists with V grad W_ij, the boundary sums, density and alpha at the current
   /// positions; `particles` must be sorted by cell in `grid` (WcsphStep::sort_by_cell).
   void update_neighbours(ParticleSet& particles, const NeighbourGrid& grid);
-  /// The CFL step dfsph_cfl dx / max |v| within [min, max] step and the viscosities' limits.
+  /// The CFL step dfsph_cfl dx / max |v| within [min, max] step and the viscosities' limits,
+  /// and with FluidParameters::step_error_control the limit the last step's compression set;
+  /// `error_limited`, when given, says whether that limit was the shortest.
   /// (Solver::choose_dt fits it to the output time.)
-  [[nodiscard]] double time_step(const ParticleSet& particles) const;
+  [[nodiscard]] double time_step(const ParticleSet& particles, bool* error_limited = nullptr) const;
+  /// With FluidParameters::step_error_control: the next step's limit from the compression the
+  /// step of length `dt` just taken left (`particles`' densities at the new positions), e, the
+  /// mean over fluid particles of max(rho / rho0 - 1, 0). Where e exceeds the density solve's
+  /// last prediction of it by more than max_density_error e_max (the remainder r the linear
+  /// prediction missed), the next step is at most dt max(0.2, 0.9 sqrt(e_max / r)), and never
+  /// under half the CFL step; otherwise at most 1.5 dt. Off with the bouncing box as the walls
+  /// (its repairs compress the fluid beyond any prediction). Returns e (0 when off).
+  double limit_next_step(const ParticleSet& particles, float dt);
   /// The scene's non-pressure forces (sph/forces/) at the current neighbours: v += dt (gravity +
   /// each explicit force), the XSPH correction, then the implicit viscosity's solve.
   void apply_non_pressure_forces(ParticleSet& particles, float dt);
@@ -123,6 +134,8 @@ class DfsphStep {
   /// Per wall particle (all of them, in the wall's own fixed order): rho_b / rho0 from the other
   /// wall particles (constant), this step's rho_b / rho0, alpha_b, and the pressures of both solves.
   std::vector<float> wall_self_density_, wall_density_, wall_alpha_;
+  /// The longest next step the step controller allows (limit_next_step; infinite when off).
+  double error_step_limit_ = std::numeric_limits<double>::infinity();
   /// The smallest diagonal a wall particle's step uses (see update_walls).
   float wall_alpha_floor_ = 0.0f;
   std::vector<float> wall_kappa_density_, wall_kappa_divergence_;
@@ -131,7 +144,10 @@ class DfsphStep {
   /// Per particle scratch: this iteration's k (fluid, and wall in wall order).
   std::vector<float> k_, wall_k_;
   std::vector<double> wall_block_sums_;
-  std::vector<double> block_sums_;
+  std::vector<double> block_sums_, block_compression_;
+  /// The last density residual's predicted compression: the mean over fluid particles of
+  /// max(rho* - 1, 0), the measure the step controller compares the realized one with.
+  double predicted_compression_ = 0.0;
   /// The share of the Jacobi step the current solve takes (halved whenever its error grows).
   float relaxation_ = 1.0f;
   /// The wall lattice's share of a fluid particle's density at the walls' clearance (0: no

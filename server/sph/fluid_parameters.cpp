@@ -138,6 +138,7 @@ FluidParameters FluidParameters::from_scene(const scene::Scene& scene,
   p.chebyshev_rho = d.chebyshev_rho;
   p.hydrostatic_start = d.hydrostatic_start;
   p.nonlinear_prediction = d.nonlinear_prediction;
+  p.step_error_control = d.step_error_control;
   p.kinematic_viscosity = scene.physics.kinematic_viscosity;
   p.surface_tension = scene.physics.surface_tension;
   p.adhesion = scene.physics.adhesion;

@@ -68,6 +68,8 @@ struct FluidParameters {
   bool hydrostatic_start = false;
   /// The density solve adds the nonlinear remainder of its prediction (scene::DfsphSettings).
   bool nonlinear_prediction = false;
+  /// The next step's length from the compression the last one left (scene::DfsphSettings).
+  bool step_error_control = false;
   /// DFSPH's kinematic viscosity nu (m^2/s).
   float kinematic_viscosity = 0.0f;
   /// Akinci et al. 2013's gamma and beta (DFSPH).

@@ -143,8 +143,9 @@ void Solver::evaluate() {
   evaluated_ = true;
 }
 
-double Solver::choose_dt(double remaining) const {
-  const double dt = dfsph_ ? dfsph_->time_step(particles_) : step_.time_step(step_.extremes(particles_));
+double Solver::choose_dt(double remaining, bool* error_limited) const {
+  const double dt = dfsph_ ? dfsph_->time_step(particles_, error_limited)
+                           : step_.time_step(step_.extremes(particles_));
   // End exactly on the output time, without leaving a sliver of a step. A step limit stored as a
   // float (a fixed step, the frame interval) falls a rounding short of the double remainder:
   // within that it is the whole remainder, not two halves.
@@ -171,6 +172,7 @@ Repairs Solver::dfsph_substep(float dt, FrameStats& stats) {
   const Repairs repairs = dfsph_->advect(particles_, dt);
   step_.sort_by_cell(particles_, grid_);
   dfsph_->update_neighbours(particles_, grid_);
+  dfsph_->limit_next_step(particles_, dt);
   const SolveResult divergence = dfsph_->solve_divergence(particles_, dt);
   stats.density_iterations += density.iterations;
   stats.divergence_iterations += divergence.iterations;
@@ -232,7 +234,12 @@ void Solver::advance_frame(const std::function<void(double dt)>& after_substep) 
   }
   with_threads(threads_, [&] {
     while (time_ < frame_end) {
-      const double dt = choose_dt(frame_end - time_);
+      bool error_limited = false;
+      const double dt = choose_dt(frame_end - time_, &error_limited);
+      if (error_limited) {
+        ++stats.error_limited_steps;
+        ++totals_.error_limited_steps;
+      }
       substep(dt, stats);
       time_ = (frame_end - time_ <= dt) ? frame_end : time_ + dt;
       ++stats.substeps;

@@ -86,6 +86,9 @@ class Solver {
     int unconverged_solves = 0;
     /// DFSPH's implicit viscosity: CG iterations summed over the frame's substeps.
     int viscosity_iterations = 0;
+    /// DFSPH with step_error_control: substeps shortened by the step controller (the compression
+    /// the previous step left, not the CFL number, set their length).
+    int error_limited_steps = 0;
     /// What the guards repaired during the frame (speed limit, NaN, bouncing box), both solvers.
     Repairs repairs;
     /// Any stability event: a repair or an unconverged solve.
@@ -102,6 +105,7 @@ class Solver {
     std::uint64_t density_iterations = 0, divergence_iterations = 0;
     std::uint64_t unconverged_solves = 0;
     std::uint64_t viscosity_iterations = 0;
+    std::uint64_t error_limited_steps = 0;
     Repairs repairs;
   };
   [[nodiscard]] const Totals& totals() const { return totals_; }
@@ -137,7 +141,8 @@ class Solver {
   /// returns what the advection's guards repaired.
   [[nodiscard]] Repairs dfsph_substep(float dt, FrameStats& stats);
   /// The solver's stable step, fitted to the `remaining` time to the next output.
-  [[nodiscard]] double choose_dt(double remaining) const;
+  /// `error_limited`, when given: whether DFSPH's step controller chose the step.
+  [[nodiscard]] double choose_dt(double remaining, bool* error_limited = nullptr) const;
 
   scene::InitialParticles initial_;
   std::unique_ptr<BoundaryParticles> boundary_;

@@ -346,6 +346,16 @@ TEST_P(HardSphCase, BlockDroppedFromHighAboveSurvivesTheImpact) {
   }
 }
 
+/// The walls as they were before the clearance: the wall particles alone, at the CFL step. (The
+/// step controller, dfsph.step_error_control, shortens the impact's steps; under it the wall
+/// particles alone held the 1 m splashes and the corner jet too, 0 positions put back on
+/// 2026-12-25, but not the sliding sheet.)
+void without_the_clearance(scene::Scene& s) {
+  s.boundary.clearance = 0.0f;
+  s.dfsph.step_error_control = false;
+  s.name += "/no-clearance";
+}
+
 // The walls' clearance (scene::Boundary::clearance, DFSPH): the splash of the 1 m drop at the
 // shipped settings, for four values of the solver's Chebyshev rho, and a drop from 5 m (a 10 m/s
 // impact). With the wall particles alone, a density constraint lets sparse fluid (a spreading
@@ -360,10 +370,7 @@ TEST(HardSphWalls, TheClearanceHoldsSplashesThatWallParticlesAloneLetThrough) {
       scene::Scene s = shipped_small_scene("high_drop_rho" + std::to_string(rho).substr(0, 4), domain, cube);
       ASSERT_GT(s.boundary.clearance, 0.0f) << "the shipped walls have a clearance";
       s.dfsph.chebyshev_rho = rho;
-      if (!with_clearance) {
-        s.boundary.clearance = 0.0f;
-        s.name += "/no-clearance";
-      }
+      if (!with_clearance) without_the_clearance(s);
       Solver solver(s, 1);
       Bounds bounds{0.5 * 10 * free_fall_speed(1.1), 1.3, 0};
       bounds.no_repairs = with_clearance;
@@ -397,10 +404,7 @@ std::uint64_t leaks_without_the_clearance(const scene::Scene& shipped, int frame
   std::uint64_t leaked_without = 0;
   for (const bool with_clearance : {true, false}) {
     scene::Scene s = shipped;
-    if (!with_clearance) {
-      s.boundary.clearance = 0.0f;
-      s.name += "/no-clearance";
-    }
+    if (!with_clearance) without_the_clearance(s);
     Solver solver(s, 1);
     Bounds bounds{max_speed, 1.3, 0};
     bounds.no_repairs = with_clearance;

@@ -12,7 +12,10 @@
 #include <vector>
 
 #include "scene/scene.hpp"
+#include "sph/boundary_particles.hpp"
 #include "sph/column_at_rest.hpp"
+#include "sph/dfsph_step.hpp"
+#include "sph/fluid_parameters.hpp"
 #include "sph/solver.hpp"
 #include "sph_test_scenes.hpp"
 
@@ -244,6 +247,8 @@ TEST(Dfsph, OverPressureWeightLowersAWarmStartThatPushesTheFluidApart) {
 TEST(Dfsph, TheNonlinearPredictionEndsEveryFrameOfTheDamBreakWithinTheTarget) {
   auto scene = scene::load_scene("dam_break");
   ASSERT_FALSE(scene.dfsph.nonlinear_prediction) << "the shipped scene now predicts nonlinearly: test it as shipped";
+  // The predictions alone, at the CFL step (the step controller would shorten the linear one's).
+  scene.dfsph.step_error_control = false;
   const auto worst = [&](bool nonlinear) {
     scene.dfsph.nonlinear_prediction = nonlinear;
     Solver solver(scene, 1);
@@ -265,6 +270,93 @@ TEST(Dfsph, TheNonlinearPredictionEndsEveryFrameOfTheDamBreakWithinTheTarget) {
   EXPECT_LT(nonlinear, 0.5 * linear);
 }
 
+// The controller's law on densities set by hand (no solve ran, so the prediction it compares
+// with is zero), with a CFL step of 2 ms (the maximum step, at rest): a step of 2 ms that left the
+// fluid compressed by 1.5x the target limits the next to 0.9 sqrt(1/1.5) = 0.73 of its length;
+// one just under the target lifts the limit past the CFL step; one far over is cut to half the
+// CFL step and no further. Off, or with the bouncing box as the walls, nothing limits the step.
+TEST(Dfsph, TheStepControllerScalesTheNextStepByTheSquareRootOfTargetOverRemainder) {
+  FluidParameters p;
+  p.max_density_error = 1.0e-4f;
+  p.dfsph_max_time_step = 0.002f;
+  p.step_error_control = true;
+  const BoundaryParticles walls({{0, 0, 0}, {0.1f, 0.1f, 0.1f}}, 0.02f, 1, 1.0f, 0.04f);
+  DfsphStep step(p, &walls);
+  ParticleSet particles;
+  particles.resize(4, false);
+  // Two particles at rest density, two compressed by 3e-4: a mean compression of 1.5e-4.
+  particles.density = {1000.0f, 1000.0f, 1000.3f, 1000.3f};
+  EXPECT_NEAR(step.limit_next_step(particles, 0.002f), 1.5e-4, 1e-6);
+  bool limited = false;
+  EXPECT_NEAR(step.time_step(particles, &limited), 0.9 * std::sqrt(1 / 1.5) * 0.002, 1e-6);
+  EXPECT_TRUE(limited);
+  particles.density = {1000.0f, 1000.0f, 1000.18f, 1000.18f};  // 0.9e-4: under the target
+  step.limit_next_step(particles, 0.002f);
+  EXPECT_NEAR(step.time_step(particles, &limited), 0.002, 1e-9);
+  EXPECT_FALSE(limited);
+  particles.density.assign(4, 1010.0f);  // 100x the target: 0.09, cut to the floor
+  step.limit_next_step(particles, 0.002f);
+  EXPECT_NEAR(step.time_step(particles, &limited), 0.001, 1e-9);
+  EXPECT_TRUE(limited);
+  step.reset();
+  EXPECT_NEAR(step.time_step(particles, &limited), 0.002, 1e-9);
+  EXPECT_FALSE(limited);
+  DfsphStep bouncing_box(p, nullptr);
+  EXPECT_EQ(bouncing_box.limit_next_step(particles, 0.002f), 0.0);
+  EXPECT_NEAR(bouncing_box.time_step(particles, &limited), 0.002, 1e-9);
+  p.step_error_control = false;
+  DfsphStep uncontrolled(p, &walls);
+  EXPECT_EQ(uncontrolled.limit_next_step(particles, 0.002f), 0.0);
+  EXPECT_NEAR(uncontrolled.time_step(particles, &limited), 0.002, 1e-9);
+  EXPECT_FALSE(limited);
+}
+
+// The step controller (dfsph.step_error_control, on in the shipped dam break): the linear density
+// prediction the solve meets its target on leaves the fluid more compressed than the target after
+// fast steps (the floor impact). Shortening the step after each one that missed by more than the
+// target holds the mean of the dam break's first second's frames at 0.011 %, the density gate of
+// the validated-accuracy issue (SPlisHSPlasH 2.16 DFSPH on this scene at its 0.01 % target:
+// 0.0103 %), which the CFL step alone misses, and takes the worst frame to within 1.1x the target
+// (measured 2026-12-25: 0.0107 % and 0.0211 %, against 0.0130 % and 0.0635 %).
+TEST(Dfsph, TheStepControllerHoldsTheDamBreaksFramesAtTheDensityGate) {
+  auto scene = scene::load_scene("dam_break");
+  ASSERT_TRUE(scene.dfsph.step_error_control) << "the shipped dam break no longer controls its step: test it as shipped";
+  struct Run {
+    double worst = 0, mean = 0;
+    std::uint64_t limited = 0;
+  };
+  const auto run = [&](bool controlled) {
+    scene.dfsph.step_error_control = controlled;
+    Solver solver(scene, 1);
+    Run r;
+    int frames = 0;
+    while (solver.time() < 1.0) {
+      solver.advance_frame();
+      r.worst = std::max(r.worst, solver.last_frame_stats().mean_compression);
+      r.mean += solver.last_frame_stats().mean_compression;
+      ++frames;
+    }
+    r.mean /= frames;
+    r.limited = solver.totals().error_limited_steps;
+    const auto& t = solver.totals();
+    EXPECT_EQ(t.repairs.speed_limited + t.repairs.non_finite + t.repairs.positions_clamped, 0u);
+    EXPECT_EQ(t.unconverged_solves, 0u);
+    std::printf("dam break, 1 s, step control %s: frames' mean compression %.4f %%, worst %.4f %%, %llu of %llu "
+                "steps shortened by it\n",
+                controlled ? "on " : "off", 100 * r.mean, 100 * r.worst, static_cast<unsigned long long>(r.limited),
+                static_cast<unsigned long long>(t.substeps));
+    return r;
+  };
+  const Run controlled = run(true), uncontrolled = run(false);
+  const double target = 0.01 * scene.dfsph.max_density_error;
+  EXPECT_LE(controlled.mean, 0.00011);
+  EXPECT_LE(controlled.worst, 1.1 * target);
+  EXPECT_GT(controlled.limited, 0u);
+  EXPECT_GT(uncontrolled.mean, 0.00011) << "the CFL step alone now meets the gate: the controller is not needed";
+  EXPECT_GT(uncontrolled.worst, 2 * target);
+  EXPECT_EQ(uncontrolled.limited, 0u);
+}
+
 TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
   const auto scene = scene::parse_scene(R"({
     "domain": { "min": [0,0,0], "max": [1,1,1] },
@@ -272,7 +364,8 @@ TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
     "dfsph": { "cfl_number": 0.3, "min_time_step": 1e-5, "max_time_step": 0.002, "max_density_error": 0.05,
                "max_divergence_error": 0.5, "min_iterations": 3, "max_iterations": 50,
                "divergence_solve": false, "warm_start": false, "over_pressure_weight": 0.25,
-               "chebyshev_rho": 0.5, "hydrostatic_start": false, "nonlinear_prediction": true },
+               "chebyshev_rho": 0.5, "hydrostatic_start": false, "nonlinear_prediction": true,
+               "step_error_control": true },
     "physics": { "kinematic_viscosity": 1e-5 } })", "keys.json");
   EXPECT_EQ(scene.solver, scene::SolverKind::Dfsph);
   EXPECT_FLOAT_EQ(scene.dfsph.cfl_number, 0.3f);
@@ -292,6 +385,8 @@ TEST(Dfsph, SceneKeysChooseTheSolverAndItsSettings) {
   EXPECT_TRUE(scene::DfsphSettings{}.hydrostatic_start);  // the default: from hydrostatics
   EXPECT_TRUE(p.nonlinear_prediction);
   EXPECT_FALSE(scene::DfsphSettings{}.nonlinear_prediction);  // the default: linear
+  EXPECT_TRUE(p.step_error_control);
+  EXPECT_FALSE(scene::DfsphSettings{}.step_error_control);  // the default: the CFL step alone
   // DFSPH's mass comes from the cubic spline, so a lattice has rho0 under its kernel.
   EXPECT_FLOAT_EQ(p.particle_mass, FluidParameters::lattice_particle_mass_cubic(1000, 0.02f, 0.04f));
   for (const char* bad : {R"("solver": "sph")", R"("dfsph": { "cfl_number": 0 })",
