@@ -28,6 +28,7 @@
 #include "net/stream_client.hpp"
 #include "net/stream_server.hpp"
 #include "net/synthetic_source.hpp"
+#include "transport/tls_context.hpp"
 #include "protocol/message_parser.hpp"
 #include "scene/scene.hpp"
 #include "sources/live_source.hpp"
@@ -94,6 +95,10 @@ struct StreamResult {
   double encode_ms_per_frame = 0;
   double send_cpu_ms_per_frame = 0;
   double process_cpu_ms_per_frame = 0;
+  /// The first client's transport ("TLSv1.3, TLS_AES_128_GCM_SHA256"), and the bytes each frame
+  /// put on each client's stream (before encryption).
+  std::string transport;
+  double bytes_per_client_frame = 0;
 };
 
 double cpu_seconds(clockid_t clock) {
@@ -197,7 +202,11 @@ StreamResult measure_stream(std::size_t particles, float frame_rate, wire::Encod
     r.encode_ms_per_frame = 1e3 * (loop1.encode_seconds - loop0.encode_seconds) / produced;
     r.send_cpu_ms_per_frame = 1e3 * (io_cpu1 - io_cpu0) / produced;
     r.process_cpu_ms_per_frame = 1e3 * (process_cpu1 - process_cpu0) / produced;
+    if (clients > 0)
+      r.bytes_per_client_frame =
+          static_cast<double>(server1.bytes_sent - server0.bytes_sent) / produced / static_cast<double>(clients);
   }
+  if (!streams.empty()) r.transport = streams.front()->stats().transport;
   r.encoding = encoding == wire::Encoding::Q16 ? "q16" : "f32";
   r.pace = pacing == net::Pacing::max ? "max" : "realtime";
   r.clients = clients;
@@ -244,6 +253,9 @@ int compare_transports(std::size_t particles, float frame_rate, const std::vecto
   struct Row {
     std::size_t clients;
     StreamResult plain, tls;
+    /// The negotiated cipher alone on the same bytes, every client's frame (ms per frame).
+    double floor_ms = 0;
+    std::string cipher;
   };
   std::vector<Row> rows;
   const auto server_cpu = [](const StreamResult& r) { return r.encode_ms_per_frame + r.send_cpu_ms_per_frame; };
@@ -259,7 +271,13 @@ int compare_transports(std::size_t particles, float frame_rate, const std::vecto
         std::sort(v.begin(), v.end(), [&](const auto& a, const auto& b) { return server_cpu(a) < server_cpu(b); });
         return v[v.size() / 2];
       };
-      rows.push_back({n, median(plain), median(tls)});
+      Row row{n, median(plain), median(tls), 0.0, {}};
+      // The floor: the negotiated AEAD sealing each client's frame, in this process, now.
+      const auto comma = row.tls.transport.find(", ");
+      row.cipher = comma == std::string::npos ? row.tls.transport : row.tls.transport.substr(comma + 2);
+      const auto frame_bytes = static_cast<std::size_t>(row.tls.bytes_per_client_frame);
+      row.floor_ms = 1e3 * static_cast<double>(n) * transport::aead_seconds(row.cipher, frame_bytes, 5);
+      rows.push_back(row);
     }
   } catch (const std::exception& e) {
     fmt::print(stderr, "--compare-tls {}: {}\n", tls_dir, e.what());
@@ -267,6 +285,11 @@ int compare_transports(std::size_t particles, float frame_rate, const std::vecto
   }
   const auto ratio = [&](const Row& r) {
     return server_cpu(r.plain) > 0 ? server_cpu(r.tls) / server_cpu(r.plain) : 0.0;
+  };
+  // The target's measure: TLS against plain plus the cipher's own cost.
+  const auto over_floor = [&](const Row& r) {
+    const double base = server_cpu(r.plain) + r.floor_ms;
+    return base > 0 ? server_cpu(r.tls) / base : 0.0;
   };
   if (json) {
     nlohmann::json j;
@@ -285,7 +308,11 @@ int compare_transports(std::size_t particles, float frame_rate, const std::vecto
                                 {"server_cpu_ms_per_frame", server_cpu(*s)},
                                 {"process_cpu_ms_per_frame", s->process_cpu_ms_per_frame},
                                 {"latency_median_ms", s->latency_median_ms},
-                                {"tls_over_plain_server_cpu", s->tls ? ratio(r) : 1.0}});
+                                {"tls_over_plain_server_cpu", s->tls ? ratio(r) : 1.0},
+                                {"transport", s->transport},
+                                {"bytes_per_client_frame", s->bytes_per_client_frame},
+                                {"cipher_floor_ms_per_frame", s->tls ? r.floor_ms : 0.0},
+                                {"tls_over_plain_plus_floor", s->tls ? over_floor(r) : 1.0}});
     fmt::print("{}\n", j.dump(2));
     return 0;
   }
@@ -293,15 +320,21 @@ int compare_transports(std::size_t particles, float frame_rate, const std::vecto
              "rounds\nserver CPU = encoding + the server I/O thread (writes; TLS: encryption); process CPU includes "
              "the clients' reading (and decryption)\n",
              particles, frame_rate, seconds, repeat);
-  fmt::print("{:<6} {:>7} {:>9} {:>8} {:>9} {:>10} {:>11} {:>13} {:>11} {:>12} {:>10}\n", "trans", "clients", "frames/s",
-             "deliv %", "MB/s", "encode ms", "send cpu ms", "send/client ms", "server ms", "process ms", "TLS/plain");
+  fmt::print("floor = the negotiated AEAD alone sealing every client's frame in 16 KB records (EVP, this process, "
+             "after the row's runs); the target is TLS <= 1.15 x (plain + floor)\n");
+  fmt::print("{:<6} {:>7} {:>9} {:>8} {:>9} {:>10} {:>11} {:>13} {:>11} {:>12} {:>10} {:>30} {:>9} {:>12}\n", "trans",
+             "clients", "frames/s", "deliv %", "MB/s", "encode ms", "send cpu ms", "send/client ms", "server ms",
+             "process ms", "TLS/plain", "cipher", "floor ms", "TLS/(pl+fl)");
   for (const auto& r : rows)
     for (const auto* s : {&r.plain, &r.tls})
-      fmt::print("{:<6} {:>7} {:>9.1f} {:>8.1f} {:>9.1f} {:>10.3f} {:>11.3f} {:>13.3f} {:>11.3f} {:>12.3f} {:>10}\n",
+      fmt::print("{:<6} {:>7} {:>9.1f} {:>8.1f} {:>9.1f} {:>10.3f} {:>11.3f} {:>13.3f} {:>11.3f} {:>12.3f} {:>10} {:>30} "
+                 "{:>9} {:>12}\n",
                  s->tls ? "tls" : "plain", r.clients, s->steps_per_second, 100 * s->delivered_fraction,
                  s->megabytes_per_second, s->encode_ms_per_frame, s->send_cpu_ms_per_frame,
                  r.clients > 0 ? s->send_cpu_ms_per_frame / static_cast<double>(r.clients) : 0.0, server_cpu(*s),
-                 s->process_cpu_ms_per_frame, s->tls ? fmt::format("{:.2f}x", ratio(r)) : std::string("1"));
+                 s->process_cpu_ms_per_frame, s->tls ? fmt::format("{:.2f}x", ratio(r)) : std::string("1"),
+                 s->tls ? r.cipher : std::string(), s->tls ? fmt::format("{:.3f}", r.floor_ms) : std::string(),
+                 s->tls ? fmt::format("{:.2f}x", over_floor(r)) : std::string());
   return 0;
 }
 

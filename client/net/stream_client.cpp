@@ -199,6 +199,7 @@ class StreamClient::Connection {
           const std::lock_guard lock(owner_.mutex_);
           owner_.scene_ = to_scene_info_data(*welcome->scene());
           ++owner_.stats_.connections;
+          owner_.stats_.transport = stream_->description();
         }
         spdlog::info("connected to {}", where());
         owner_.set_state(ClientState::streaming);

@@ -100,6 +100,8 @@ struct ClientStats {
   /// ControlAcks received, and Errors refusing a control (ControlRefused).
   std::uint64_t control_acks = 0;
   std::uint64_t control_refusals = 0;
+  /// The current connection's transport: "plain TCP", or "TLSv1.3, TLS_AES_128_GCM_SHA256".
+  std::string transport;
 };
 
 /// One stream from one server. All methods are thread-safe.

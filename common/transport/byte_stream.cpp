@@ -5,6 +5,10 @@
 #include <asio/ssl/stream.hpp>
 #include <asio/write.hpp>
 #include <fmt/format.h>
+#include <new>
+#include <vector>
+#include <openssl/bio.h>
+#include <openssl/err.h>
 #include <openssl/ssl.h>
 #include <openssl/x509v3.h>
 
@@ -61,6 +65,39 @@ class PlainStream final : public ByteStream {
   asio::ip::tcp::socket socket_;
 };
 
+/// Where OpenSSL writes a TLS stream's records once its handshake is done: appended to the
+/// stream's pending bytes, which it sends itself with one socket write per frame (see TlsStream).
+/// A BIO method of our own rather than a memory BIO: that one clears its whole buffer on every
+/// reset.
+BIO_METHOD* record_sink_method() {
+  static BIO_METHOD* const method = [] {
+    BIO_METHOD* m = BIO_meth_new(BIO_get_new_index() | BIO_TYPE_SOURCE_SINK, "fluidcast record sink");
+    BIO_meth_set_write_ex(m, [](BIO* bio, const char* data, std::size_t size, std::size_t* written) {
+      auto* out = static_cast<std::vector<char>*>(BIO_get_data(bio));
+      try {
+        out->insert(out->end(), data, data + size);
+      } catch (const std::bad_alloc&) {
+        return 0;  // SSL_write fails, and the session closes
+      }
+      *written = size;
+      return 1;
+    });
+    BIO_meth_set_ctrl(m, [](BIO*, int cmd, long, void*) -> long { return cmd == BIO_CTRL_FLUSH ? 1 : 0; });
+    BIO_meth_set_create(m, [](BIO* bio) {
+      BIO_set_init(bio, 1);
+      return 1;
+    });
+    return m;
+  }();
+  return method;
+}
+
+/// TLS on Asio's SSL stream for the handshake and for reading; writes bypass its engine once the
+/// handshake is done. The engine moves bytes through a 17 KB BIO pair, so an 800 KB frame became
+/// about 50 records, each copied out of the pair and written by its own async_write_some with its
+/// own completion (docs/performance/stream.md). Here SSL_write encrypts the whole frame in one
+/// call into the record sink, and the records go out in one asio::async_write on the socket: one
+/// copy (OpenSSL's record into the sink) and as few syscalls as the socket buffer allows.
 class TlsStream final : public ByteStream {
  public:
   template <class Arg>
@@ -85,17 +122,52 @@ class TlsStream final : public ByteStream {
   }
   asio::ip::tcp::socket& socket() override { return stream_.next_layer(); }
   bool encrypted() const override { return true; }
-  void async_handshake(DoneHandler done) override { stream_.async_handshake(role_, std::move(done)); }
+  void async_handshake(DoneHandler done) override {
+    stream_.async_handshake(role_, [this, done = std::move(done)](const std::error_code& ec) {
+      if (!ec) install_record_sink();
+      done(ec);
+    });
+  }
   void async_read_some(asio::mutable_buffer buffer, IoHandler done) override {
     stream_.async_read_some(buffer, std::move(done));
   }
   void async_write(asio::const_buffer buffer, IoHandler done) override {
-    asio::async_write(stream_, buffer, std::move(done));
+    if (sink_ == nullptr) {  // no handshake yet: the engine's own path
+      asio::async_write(stream_, buffer, std::move(done));
+      return;
+    }
+    if (const std::error_code ec = encrypt(buffer); ec) {
+      asio::post(socket().get_executor(), [done = std::move(done), ec] { done(ec, 0); });
+      return;
+    }
+    // While the frame's records are in flight, records OpenSSL writes meanwhile (an alert or a
+    // key update while reading) go to stray_ and follow with the next frame. One buffer a
+    // connection: two, alternating, left twice the ciphertext to the kernel's copy from memory.
+    // (Sealing and writing a frame in pieces of 64-256 KB, to send each while in the cache, cost
+    // more: 1.22-1.46x against 1.20-1.23x plain + cipher at 8 clients, docs/performance/stream.md.)
+    BIO_set_data(sink_, &stray_);
+    asio::async_write(socket(), asio::buffer(records_),
+                      [this, size = buffer.size(), done = std::move(done)](const std::error_code& ec, std::size_t) {
+                        records_.clear();
+                        if (!stray_.empty()) {
+                          records_.insert(records_.end(), stray_.begin(), stray_.end());
+                          stray_.clear();
+                        }
+                        BIO_set_data(sink_, &records_);
+                        done(ec, ec ? 0 : size);
+                      });
   }
   void try_write(asio::const_buffer buffer) override {
     std::error_code ignored;
     stream_.next_layer().non_blocking(true, ignored);
-    stream_.write_some(buffer, ignored);
+    if (sink_ == nullptr) {
+      stream_.write_some(buffer, ignored);
+      return;
+    }
+    // Best effort: not while a frame is in flight (its records must not interleave with these).
+    if (BIO_get_data(sink_) != &records_ || encrypt(buffer)) return;
+    socket().write_some(asio::buffer(records_), ignored);
+    records_.clear();
   }
   std::string description() const override {
     const char* cipher = SSL_get_cipher_name(ssl());
@@ -121,9 +193,43 @@ class TlsStream final : public ByteStream {
   // OpenSSL's connection object (asio hands it out only from a non-const stream).
   SSL* ssl() const { return const_cast<asio::ssl::stream<asio::ip::tcp::socket>&>(stream_).native_handle(); }
 
+  /// From here on OpenSSL's records go to records_ (the engine has sent the handshake's last
+  /// flight: its completion came after the engine's output was written).
+  void install_record_sink() {
+    sink_ = BIO_new(record_sink_method());
+    if (sink_ == nullptr) return;  // out of memory: the engine's path stays
+    BIO_set_data(sink_, &records_);
+    SSL_set0_wbio(ssl(), sink_);  // the SSL object owns the sink from here
+    // Asio's engine asks for partial writes (a record at a time) and for the record buffers to be
+    // freed between writes; a frame is sealed whole here, into buffers kept from frame to frame.
+    SSL_clear_mode(ssl(), SSL_MODE_ENABLE_PARTIAL_WRITE | SSL_MODE_RELEASE_BUFFERS);
+  }
+
+  /// The whole of `buffer` as records appended to the sink's buffer.
+  std::error_code encrypt(asio::const_buffer buffer) {
+    const auto* data = static_cast<const unsigned char*>(buffer.data());
+    std::size_t done = 0;
+    ERR_clear_error();
+    while (done < buffer.size()) {
+      std::size_t written = 0;
+      if (SSL_write_ex(ssl(), data + done, buffer.size() - done, &written) != 1) {
+        if (const unsigned long reason = ERR_get_error(); reason != 0)
+          return {static_cast<int>(reason), asio::error::get_ssl_category()};
+        return asio::error::broken_pipe;
+      }
+      done += written;
+    }
+    return {};
+  }
+
   std::shared_ptr<asio::ssl::context> context_;
   asio::ssl::stream<asio::ip::tcp::socket> stream_;
   asio::ssl::stream_base::handshake_type role_;
+  /// The record sink, once the handshake is done (owned by the SSL object).
+  BIO* sink_ = nullptr;
+  /// The records of the frame being sealed or in flight, and those OpenSSL writes while it is
+  /// in flight.
+  std::vector<char> records_, stray_;
 };
 
 }  // namespace

@@ -8,7 +8,13 @@
 #include <asio/ssl/error.hpp>
 #include <spdlog/spdlog.h>
 
+#include <openssl/evp.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 namespace fluidcast::transport {
@@ -46,7 +52,60 @@ std::shared_ptr<asio::ssl::context> base_context(asio::ssl::context::method meth
                        asio::ssl::context::no_sslv3 | asio::ssl::context::no_tlsv1 |
                        asio::ssl::context::no_tlsv1_1 | asio::ssl::context::single_dh_use);
   SSL_CTX_set_min_proto_version(context->native_handle(), TLS1_2_VERSION);
+  // No TLS 1.2 renegotiation: a stream writes its records outside Asio's engine once the
+  // handshake is done (byte_stream.cpp), and no fluidcast peer renegotiates.
+  SSL_CTX_set_options(context->native_handle(), SSL_OP_NO_RENEGOTIATION);
   return context;
+}
+
+struct Aead {
+  const char* tls13;
+  const char* tls12;
+  const EVP_CIPHER* (*cipher)();
+};
+
+// The AEADs of TLS 1.3 (RFC 8446, B.4, less the CCM suites OpenSSL leaves off by default) and
+// their TLS 1.2 ECDHE suites.
+const std::array<Aead, 3>& aeads() {
+  static const std::array<Aead, 3> all{{
+      {"TLS_AES_128_GCM_SHA256", "ECDHE-ECDSA-AES128-GCM-SHA256:ECDHE-RSA-AES128-GCM-SHA256", &EVP_aes_128_gcm},
+      {"TLS_AES_256_GCM_SHA384", "ECDHE-ECDSA-AES256-GCM-SHA384:ECDHE-RSA-AES256-GCM-SHA384", &EVP_aes_256_gcm},
+      {"TLS_CHACHA20_POLY1305_SHA256", "ECDHE-ECDSA-CHACHA20-POLY1305:ECDHE-RSA-CHACHA20-POLY1305",
+       &EVP_chacha20_poly1305},
+  }};
+  return all;
+}
+
+// Seconds to seal `bytes` in 16 KB records with `cipher`: per record a fresh nonce, 13 bytes of
+// additional data (the TLS 1.2 record header; TLS 1.3's is 5), the data and a 16-byte tag.
+double seal_seconds(const EVP_CIPHER* cipher, std::size_t bytes, int rounds) {
+  constexpr std::size_t kRecord = 16384;
+  std::vector<unsigned char> in(kRecord, 0x5a), out(kRecord + 32);
+  std::array<unsigned char, 32> key{};
+  std::array<unsigned char, 12> nonce{};
+  std::array<unsigned char, 13> aad{};
+  std::array<unsigned char, 16> tag{};
+  EVP_CIPHER_CTX* ctx = EVP_CIPHER_CTX_new();
+  if (ctx == nullptr) return 0;
+  double best = 0;
+  bool ok = EVP_EncryptInit_ex(ctx, cipher, nullptr, key.data(), nonce.data()) == 1;
+  for (int round = 0; ok && round < rounds; ++round) {
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t done = 0; ok && done < bytes; done += kRecord) {
+      const int n = static_cast<int>(std::min(kRecord, bytes - done));
+      nonce[11] = static_cast<unsigned char>(done / kRecord);
+      int len = 0;
+      ok = EVP_EncryptInit_ex(ctx, nullptr, nullptr, nullptr, nonce.data()) == 1 &&
+           EVP_EncryptUpdate(ctx, nullptr, &len, aad.data(), static_cast<int>(aad.size())) == 1 &&
+           EVP_EncryptUpdate(ctx, out.data(), &len, in.data(), n) == 1 &&
+           EVP_EncryptFinal_ex(ctx, out.data() + len, &len) == 1 &&
+           EVP_CIPHER_CTX_ctrl(ctx, EVP_CTRL_AEAD_GET_TAG, static_cast<int>(tag.size()), tag.data()) == 1;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (ok && (round == 0 || seconds < best)) best = seconds;
+  }
+  EVP_CIPHER_CTX_free(ctx);
+  return ok ? best : 0;
 }
 
 // Certificate and key of this side; checks that they belong together.
@@ -66,10 +125,54 @@ void use_certificate(asio::ssl::context& context, const std::string& cert_flag, 
 
 }  // namespace
 
+std::vector<AeadCost> measure_aeads(std::size_t bytes, int rounds) {
+  std::vector<AeadCost> costs;
+  for (const auto& a : aeads()) {
+    const double seconds = seal_seconds(a.cipher(), bytes, rounds);
+    if (seconds > 0) costs.push_back({a.tls13, a.tls12, seconds, bytes});
+  }
+  std::stable_sort(costs.begin(), costs.end(), [](const AeadCost& x, const AeadCost& y) { return x.seconds < y.seconds; });
+  return costs;
+}
+
+double aead_seconds(const std::string& suite, std::size_t bytes, int rounds) {
+  for (const auto& a : aeads()) {
+    const std::string tls12 = a.tls12;
+    if (suite == a.tls13 || tls12.find(suite) != std::string::npos) return seal_seconds(a.cipher(), bytes, rounds);
+  }
+  return 0;
+}
+
 std::shared_ptr<asio::ssl::context> make_server_context(const TlsServerConfig& config) {
   if (config.cert_file.empty() || config.key_file.empty())
     throw std::runtime_error("TLS needs both --tls-cert FILE and --tls-key FILE");
   auto context = base_context(asio::ssl::context::tls_server);
+  // The fastest AEAD here first, and the server's order wins (TLS 1.3 and 1.2). On this
+  // project's 2-core EPYC (VAES) AES-128-GCM leads by about 5 % (docs/performance/stream.md);
+  // on a CPU without AES instructions ChaCha20-Poly1305 would.
+  const std::vector<AeadCost> costs = measure_aeads(std::size_t{1} << 20, 3);
+  if (!costs.empty()) {
+    std::string tls13, tls12, order;
+    for (const auto& c : costs) {
+      tls13 += (tls13.empty() ? "" : ":") + c.tls13_suite;
+      tls12 += (tls12.empty() ? "" : ":") + c.tls12_suites;
+      order += fmt::format("{}{} {:.2f} GB/s", order.empty() ? "" : ", ", c.tls13_suite, c.bytes_per_second() / 1e9);
+    }
+    if (SSL_CTX_set_ciphersuites(context->native_handle(), tls13.c_str()) != 1 ||
+        SSL_CTX_set_cipher_list(context->native_handle(), tls12.c_str()) != 1)
+      throw std::runtime_error("cannot set the TLS cipher order " + tls13 + ": " + openssl_reason({}));
+    SSL_CTX_set_options(context->native_handle(), SSL_OP_CIPHER_SERVER_PREFERENCE);
+    spdlog::info("TLS: the server prefers the fastest AEAD here: {}", order);
+  }
+  // Kernel TLS would let the kernel seal the records on its copy. The sessions seal them in user
+  // space, a frame per SSL_write (byte_stream.cpp); say which this machine could have.
+  std::ifstream ulp("/proc/sys/net/ipv4/tcp_available_ulp");
+  std::string ulps;
+  std::getline(ulp, ulps);
+  if (ulps.find("tls") == std::string::npos)
+    spdlog::info("TLS: records sealed in user space (no kernel TLS: tcp_available_ulp lists '{}', no tls module)", ulps);
+  else
+    spdlog::info("TLS: records sealed in user space (the kernel's tls module is there, but kernel TLS is not used)");
   use_certificate(*context, "--tls-cert", config.cert_file, "--tls-key", config.key_file);
   if (X509* cert = SSL_CTX_get0_certificate(context->native_handle()); cert != nullptr) {
     if (X509_cmp_current_time(X509_get0_notAfter(cert)) < 0)

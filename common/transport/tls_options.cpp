@@ -4,7 +4,9 @@ namespace fluidcast::transport {
 
 void add_tls_server_options(CLI::App& app, TlsServerConfig& config) {
   auto* cert = app.add_option("--tls-cert", config.cert_file,
-                              "Serve TLS (1.2 or 1.3) with this PEM certificate chain (needs --tls-key)");
+                              "Serve TLS (1.2 or 1.3, AEAD suites only) with this PEM certificate chain (needs --tls-key); "
+                              "the server times AES-128-GCM, AES-256-GCM and ChaCha20-Poly1305 at start and prefers "
+                              "the fastest here among those a client offers (logged)");
   auto* key = app.add_option("--tls-key", config.key_file, "PEM private key of --tls-cert");
   cert->needs(key);
   key->needs(cert);

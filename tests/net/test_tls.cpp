@@ -11,6 +11,12 @@
 #include <spdlog/sinks/ringbuffer_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <thread>
 
 #include "loopback_server.hpp"
@@ -141,6 +147,98 @@ TEST_F(Tls, StreamsFramesOverTls) {
   start_server(tls_server());
   expect_good_client_unharmed();
   EXPECT_EQ(good_->stats().sequence_gaps, 0u);
+}
+
+// The server measures the AEADs at start and prefers the fastest: the good client (OpenSSL's
+// default offer, TLS_AES_256_GCM_SHA384 first) gets the suite the server logged first.
+TEST_F(Tls, TheServerChoosesTheAeadItMeasuredFastest) {
+  start_server(tls_server());
+  std::string preferred;
+  for (const auto& line : log_sink()->last_formatted()) {
+    const auto at = line.find("the server prefers the fastest AEAD here: ");
+    if (at != std::string::npos) {
+      preferred = line.substr(at + 42);
+      preferred = preferred.substr(0, preferred.find(' '));
+    }
+  }
+  ASSERT_FALSE(preferred.empty()) << logged_lines();
+  EXPECT_NE(good_->stats().transport.find(preferred), std::string::npos)
+      << good_->stats().transport << " against the preferred " << preferred;
+  EXPECT_NE(good_->stats().transport.find("TLSv1.3"), std::string::npos) << good_->stats().transport;
+  expect_good_client_unharmed();
+}
+
+// A TLS peer of our own, over a blocking socket: the handshake, then whatever a test sends.
+class TlsPeer {
+ public:
+  explicit TlsPeer(std::uint16_t port) {
+    context_ = SSL_CTX_new(TLS_client_method());
+    SSL_CTX_set_verify(context_, SSL_VERIFY_NONE, nullptr);
+    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(port);
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    timeval timeout{3, 0};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    connected_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0;
+    ssl_ = SSL_new(context_);
+    SSL_set_fd(ssl_, fd_);
+    if (connected_) connected_ = SSL_connect(ssl_) == 1;
+  }
+  ~TlsPeer() {
+    SSL_free(ssl_);
+    SSL_CTX_free(context_);
+    if (fd_ >= 0) ::close(fd_);
+  }
+  TlsPeer(const TlsPeer&) = delete;
+  TlsPeer& operator=(const TlsPeer&) = delete;
+  [[nodiscard]] bool handshaken() const { return connected_; }
+  /// Bytes on the socket itself, past TLS.
+  void send_raw(const std::vector<std::uint8_t>& bytes) { (void)::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL); }
+  /// Bytes as TLS application data.
+  void send_sealed(const std::vector<std::uint8_t>& bytes) { (void)SSL_write(ssl_, bytes.data(), static_cast<int>(bytes.size())); }
+  /// Reads (and drops) until the server ends the connection; false if it is still open after 3 s.
+  bool closed_by_server() {
+    std::vector<std::uint8_t> chunk(1 << 16);
+    const auto deadline = std::chrono::steady_clock::now() + 3s;
+    while (std::chrono::steady_clock::now() < deadline) {
+      const int n = SSL_read(ssl_, chunk.data(), static_cast<int>(chunk.size()));
+      if (n > 0) continue;
+      const int error = SSL_get_error(ssl_, n);
+      if (error == SSL_ERROR_WANT_READ && (errno == EAGAIN || errno == EWOULDBLOCK)) return false;  // 3 s, nothing
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  SSL_CTX* context_ = nullptr;
+  SSL* ssl_ = nullptr;
+  int fd_ = -1;
+  bool connected_ = false;
+};
+
+// Hostile peers on the TLS port, after a good handshake: a record that is not TLS's (forged
+// bytes on the socket: its tag does not verify), and sealed records that are not fluidcast's
+// (a length no message has). Each is closed by the server; the good client streams on.
+TEST_F(Tls, HostilePeersPastTheHandshakeAreClosed) {
+  start_server(tls_server());
+  {
+    TlsPeer forged(server_->port());
+    ASSERT_TRUE(forged.handshaken());
+    std::vector<std::uint8_t> record{0x17, 0x03, 0x03, 0x00, 0x40};
+    record.resize(5 + 0x40, 0xa5);
+    forged.send_raw(record);
+    EXPECT_TRUE(forged.closed_by_server()) << "a forged record was not refused";
+  }
+  {
+    TlsPeer junk(server_->port());
+    ASSERT_TRUE(junk.handshaken());
+    junk.send_sealed(std::vector<std::uint8_t>(4096, 0xff));
+    EXPECT_TRUE(junk.closed_by_server()) << "sealed junk was not refused";
+  }
+  expect_good_client_unharmed();
 }
 
 TEST_F(Tls, ClientTrustingAnotherCaIsRefusedOnBothSides) {
