@@ -50,6 +50,8 @@ struct SolverCounters {
   std::uint64_t density_iterations = 0, divergence_iterations = 0, unconverged_solves = 0;
   /// DFSPH's implicit viscosity: conjugate-gradient iterations (0 when explicit or off).
   std::uint64_t viscosity_iterations = 0;
+  /// DFSPH's step controller (dfsph.step_error_control): substeps it shortened.
+  std::uint64_t error_limited_steps = 0;
   /// Both solvers' repairs: speeds cut to the limit, NaN / infinite particles, bouncing-box clamps.
   std::uint64_t speed_limited = 0, non_finite = 0, positions_clamped = 0;
   /// Sum over frames of the frame's mean max(rho / rho0 - 1, 0).

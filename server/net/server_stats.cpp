@@ -59,6 +59,7 @@ StatsInterval ServerStats::sample() {
           substeps > 0 ? static_cast<double>(c->viscosity_iterations - last_solver_.viscosity_iterations) / substeps : 0;
       s.density_error_percent = frames_run > 0 ? 100 * (c->compression_sum - last_solver_.compression_sum) / frames_run : 0;
       s.unconverged_solves = c->unconverged_solves - last_solver_.unconverged_solves;
+      s.error_limited_steps = c->error_limited_steps - last_solver_.error_limited_steps;
       s.unconverged_total = c->unconverged_solves;
       s.speed_limited = c->speed_limited - last_solver_.speed_limited;
       s.non_finite = c->non_finite - last_solver_.non_finite;
@@ -78,9 +79,12 @@ StatsInterval ServerStats::sample() {
 std::string ServerStats::format_line(const StatsInterval& s) {
   std::string solver;
   if (s.solver == "dfsph")
-    solver = fmt::format(", dfsph {:.1f} steps/frame, {:.2f} density + {:.2f} divergence{} iterations/step, "
+    solver = fmt::format(", dfsph {:.1f} steps/frame{}, {:.2f} density + {:.2f} divergence{} iterations/step, "
                          "density error {:.4f} %, unconverged solves {}",
-                         s.steps_per_frame, s.density_iterations, s.divergence_iterations,
+                         s.steps_per_frame,
+                         s.error_limited_steps > 0 ? fmt::format(" ({} shortened by the density error)", s.error_limited_steps)
+                                                   : "",
+                         s.density_iterations, s.divergence_iterations,
                          s.viscosity_iterations > 0 ? fmt::format(" + {:.2f} viscosity", s.viscosity_iterations) : "",
                          s.density_error_percent, s.unconverged_solves);
   else if (!s.solver.empty())
@@ -125,6 +129,7 @@ std::string ServerStats::to_json_line(const StatsInterval& s) {
       j["viscosity_iterations_per_step"] = s.viscosity_iterations;
       j["unconverged_solves"] = s.unconverged_solves;
       j["unconverged_solves_total"] = s.unconverged_total;
+      j["error_limited_steps"] = s.error_limited_steps;
     }
     j["speed_limited"] = s.speed_limited;
     j["speed_limited_total"] = s.speed_limited_total;

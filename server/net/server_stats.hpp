@@ -37,6 +37,8 @@ struct StatsInterval {
   double density_iterations = 0, divergence_iterations = 0, density_error_percent = 0;
   double viscosity_iterations = 0;
   std::uint64_t unconverged_solves = 0, unconverged_total = 0;
+  /// DFSPH's step controller: substeps it shortened over the interval.
+  std::uint64_t error_limited_steps = 0;
   /// Repairs over the interval (both solvers): speeds cut to the limit, NaN / infinite particles,
   /// bouncing-box clamps; and since the start.
   std::uint64_t speed_limited = 0, non_finite = 0, positions_clamped = 0;

@@ -55,6 +55,7 @@ net::EncodedFrame LiveSource::next_frame(const net::FrameRequest& request) {
     counters_.density_iterations += static_cast<std::uint64_t>(s.density_iterations);
     counters_.divergence_iterations += static_cast<std::uint64_t>(s.divergence_iterations);
     counters_.viscosity_iterations += static_cast<std::uint64_t>(s.viscosity_iterations);
+    counters_.error_limited_steps += static_cast<std::uint64_t>(s.error_limited_steps);
     counters_.unconverged_solves += static_cast<std::uint64_t>(s.unconverged_solves);
     counters_.speed_limited += s.repairs.speed_limited;
     counters_.non_finite += s.repairs.non_finite;

@@ -103,6 +103,7 @@ TEST(ServerProcess, StatsReportTheSolver) {
   std::string line;
   int with_steps = 0;
   double largest_error = 0;
+  int shortened = 0;
   while (std::getline(stats, line)) {
     const auto j = nlohmann::json::parse(line);
     ASSERT_EQ(j.at("solver"), "dfsph") << line;
@@ -116,10 +117,12 @@ TEST(ServerProcess, StatsReportTheSolver) {
       // barely started to fall): the error is reported, and nonzero somewhere in the run.
       EXPECT_GE(j.at("density_error_percent").get<double>(), 0.0) << line;
       largest_error = std::max(largest_error, j.at("density_error_percent").get<double>());
+      shortened += j.at("error_limited_steps").get<int>();
     }
   }
   EXPECT_GE(with_steps, 1);
   EXPECT_GT(largest_error, 0.0) << "no interval measured any compression";
+  EXPECT_GT(shortened, 0) << "the dam break's step controller shortened no step in 0.5 s";
 }
 
 // The slime scene's implicit viscosity shows in the stats line and the JSON.

@@ -128,13 +128,14 @@ TEST(SolverStats, TheStatsLineAndJsonCarryTheSolver) {
   s.divergence_iterations = 1.25;
   s.density_error_percent = 0.0081;
   s.unconverged_solves = 3;
+  s.error_limited_steps = 9;
   s.positions_clamped = 2;
   s.speed_limited = 7;
   s.non_finite = 5;
   s.positions_clamped_total = 12;
   const std::string line = net::ServerStats::format_line(s);
   EXPECT_NE(line.find("repairs: speed-limited 7, NaN 5, wall clamps 2"), std::string::npos) << line;
-  EXPECT_NE(line.find("dfsph 4.5 steps/frame"), std::string::npos) << line;
+  EXPECT_NE(line.find("dfsph 4.5 steps/frame (9 shortened by the density error)"), std::string::npos) << line;
   EXPECT_NE(line.find("2.75 density + 1.25 divergence"), std::string::npos) << line;
   EXPECT_NE(line.find("unconverged solves 3"), std::string::npos) << line;
   const auto j = nlohmann::json::parse(net::ServerStats::to_json_line(s));
@@ -143,6 +144,7 @@ TEST(SolverStats, TheStatsLineAndJsonCarryTheSolver) {
   EXPECT_DOUBLE_EQ(j.at("density_iterations_per_step").get<double>(), 2.75);
   EXPECT_DOUBLE_EQ(j.at("density_error_percent").get<double>(), 0.0081);
   EXPECT_EQ(j.at("unconverged_solves").get<int>(), 3);
+  EXPECT_EQ(j.at("error_limited_steps").get<int>(), 9);
   EXPECT_EQ(j.at("wall_clamps").get<int>(), 2);
   EXPECT_EQ(j.at("wall_clamps_total").get<int>(), 12);
   EXPECT_EQ(j.at("speed_limited").get<int>(), 7);
