@@ -143,36 +143,47 @@ double aead_seconds(const std::string& suite, std::size_t bytes, int rounds) {
   return 0;
 }
 
+namespace {
+
+/// The servers' cipher order and what seals the records, found once per process.
+struct ServerCiphers {
+  /// The TLS 1.3 and TLS 1.2 suites, fastest first; "AEAD GB/s, ..." for the log.
+  std::string tls13, tls12, order;
+  /// Whether kernel TLS could have sealed the records here, in words.
+  std::string sealing;
+};
+
+const ServerCiphers& server_ciphers() {
+  static const ServerCiphers ciphers = [] {
+    ServerCiphers c;
+    // The fastest AEAD here first, and the server's order wins (TLS 1.3 and 1.2). On this
+    // project's 2-core EPYC (VAES) AES-128-GCM leads by about 5 % (docs/performance/stream.md);
+    // on a CPU without AES instructions ChaCha20-Poly1305 would.
+    for (const auto& cost : measure_aeads(std::size_t{1} << 20, 3)) {
+      c.tls13 += (c.tls13.empty() ? "" : ":") + cost.tls13_suite;
+      c.tls12 += (c.tls12.empty() ? "" : ":") + cost.tls12_suites;
+      c.order += fmt::format("{}{} {:.2f} GB/s", c.order.empty() ? "" : ", ", cost.tls13_suite,
+                             cost.bytes_per_second() / 1e9);
+    }
+    // Kernel TLS would let the kernel seal the records on its copy. The sessions seal them in
+    // user space, a frame per SSL_write (byte_stream.cpp); say which this machine could have.
+    std::ifstream ulp("/proc/sys/net/ipv4/tcp_available_ulp");
+    std::string ulps;
+    std::getline(ulp, ulps);
+    c.sealing = ulps.find("tls") == std::string::npos
+                    ? "records sealed in user space (no kernel TLS: tcp_available_ulp lists '" + ulps + "', no tls module)"
+                    : "records sealed in user space (the kernel's tls module is there, but kernel TLS is not used)";
+    return c;
+  }();
+  return ciphers;
+}
+
+}  // namespace
+
 std::shared_ptr<asio::ssl::context> make_server_context(const TlsServerConfig& config) {
   if (config.cert_file.empty() || config.key_file.empty())
     throw std::runtime_error("TLS needs both --tls-cert FILE and --tls-key FILE");
   auto context = base_context(asio::ssl::context::tls_server);
-  // The fastest AEAD here first, and the server's order wins (TLS 1.3 and 1.2). On this
-  // project's 2-core EPYC (VAES) AES-128-GCM leads by about 5 % (docs/performance/stream.md);
-  // on a CPU without AES instructions ChaCha20-Poly1305 would.
-  const std::vector<AeadCost> costs = measure_aeads(std::size_t{1} << 20, 3);
-  if (!costs.empty()) {
-    std::string tls13, tls12, order;
-    for (const auto& c : costs) {
-      tls13 += (tls13.empty() ? "" : ":") + c.tls13_suite;
-      tls12 += (tls12.empty() ? "" : ":") + c.tls12_suites;
-      order += fmt::format("{}{} {:.2f} GB/s", order.empty() ? "" : ", ", c.tls13_suite, c.bytes_per_second() / 1e9);
-    }
-    if (SSL_CTX_set_ciphersuites(context->native_handle(), tls13.c_str()) != 1 ||
-        SSL_CTX_set_cipher_list(context->native_handle(), tls12.c_str()) != 1)
-      throw std::runtime_error("cannot set the TLS cipher order " + tls13 + ": " + openssl_reason({}));
-    SSL_CTX_set_options(context->native_handle(), SSL_OP_CIPHER_SERVER_PREFERENCE);
-    spdlog::info("TLS: the server prefers the fastest AEAD here: {}", order);
-  }
-  // Kernel TLS would let the kernel seal the records on its copy. The sessions seal them in user
-  // space, a frame per SSL_write (byte_stream.cpp); say which this machine could have.
-  std::ifstream ulp("/proc/sys/net/ipv4/tcp_available_ulp");
-  std::string ulps;
-  std::getline(ulp, ulps);
-  if (ulps.find("tls") == std::string::npos)
-    spdlog::info("TLS: records sealed in user space (no kernel TLS: tcp_available_ulp lists '{}', no tls module)", ulps);
-  else
-    spdlog::info("TLS: records sealed in user space (the kernel's tls module is there, but kernel TLS is not used)");
   use_certificate(*context, "--tls-cert", config.cert_file, "--tls-key", config.key_file);
   if (X509* cert = SSL_CTX_get0_certificate(context->native_handle()); cert != nullptr) {
     if (X509_cmp_current_time(X509_get0_notAfter(cert)) < 0)
@@ -190,6 +201,15 @@ std::shared_ptr<asio::ssl::context> make_server_context(const TlsServerConfig& c
       SSL_CTX_set_client_CA_list(context->native_handle(), names);
     context->set_verify_mode(asio::ssl::verify_peer | asio::ssl::verify_fail_if_no_peer_cert);
   }
+  const ServerCiphers& ciphers = server_ciphers();
+  if (!ciphers.tls13.empty()) {
+    if (SSL_CTX_set_ciphersuites(context->native_handle(), ciphers.tls13.c_str()) != 1 ||
+        SSL_CTX_set_cipher_list(context->native_handle(), ciphers.tls12.c_str()) != 1)
+      throw std::runtime_error("cannot set the TLS cipher order " + ciphers.tls13 + ": " + openssl_reason({}));
+    SSL_CTX_set_options(context->native_handle(), SSL_OP_CIPHER_SERVER_PREFERENCE);
+    spdlog::info("TLS: the server prefers the fastest AEAD here: {}", ciphers.order);
+  }
+  spdlog::info("TLS: {}", ciphers.sealing);
   return context;
 }
 

@@ -35,7 +35,7 @@ struct TlsClientConfig {
 };
 
 /// The server's context. It prefers, among the AEADs a client offers, the fastest on this machine
-/// (measure_aeads at start; the order is logged). Throws std::runtime_error naming the flag and
+/// (measure_aeads, once per process; the order is logged). Throws std::runtime_error naming the flag and
 /// file at fault (missing, not PEM, key not matching the certificate). A certificate past its
 /// end date is loaded with a warning: clients will refuse it, and saying so at start saves a
 /// search.

@@ -5,7 +5,6 @@
 
 
 #include <algorithm>
-#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -321,12 +320,8 @@ double DfsphStep::limit_next_step(const ParticleSet& particles, float dt) {
   // With the bouncing box as the walls, the positions it puts back compress the fluid beyond any
   // prediction; that is no remainder of the step's, and shorter steps do not lower it.
   if (!parameters_.step_error_control || boundary_ == nullptr) return 0.0;
-  // In particle order on one thread (the frame's own compression sum, Solver::advance_frame):
-  // the same limit for any thread count.
-  const double rho0 = parameters_.rest_density;
-  double compression = 0;
-  for (const float rho : particles.density) compression += std::max(0.0, rho / rho0 - 1.0);
-  const double e = particles.size() > 0 ? compression / static_cast<double>(particles.size()) : 0.0;
+  // The frame's own measure (Solver::advance_frame), the same for any thread count.
+  const double e = particles.mean_compression(parameters_.rest_density);
   // What the linear prediction missed: the kernel's curvature over the step, which grows as
   // dt^2. Past the target, the next step is the one that would have met it, with the usual safety
   // factor; otherwise the limit lifts by kErrorGrowth a step. (Shortening whenever the remainder
@@ -685,7 +680,6 @@ void DfsphStep::measure_remainder(const ParticleSet& particles, float dt) {
     const float now = wall_density_[b] - wall_self_density_[b];
     wall_remainder_[b] = std::max(next - now - dt * s, 0.0f);
   }
-
 }
 
 SolveResult DfsphStep::solve_density(ParticleSet& particles, float dt) {

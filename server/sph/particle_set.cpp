@@ -2,9 +2,16 @@
 
 #include "sph/parallel_thresholds.hpp"
 
+#include <algorithm>
 #include <cassert>
 
 namespace fluidcast::sph {
+
+double ParticleSet::mean_compression(double rest_density) const {
+  double compression = 0;
+  for (const float rho : density) compression += std::max(0.0, rho / rest_density - 1.0);
+  return density.empty() ? 0.0 : compression / static_cast<double>(density.size());
+}
 
 void ParticleSet::resize(std::size_t n, bool with_xsph) {
   for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &density, &pressure, &pressure_term, &ax, &ay, &az}) a->resize(n);

@@ -41,6 +41,9 @@ struct ParticleSet {
   void permute(std::span<const std::uint32_t> order);
   /// Bytes held, scratch included.
   [[nodiscard]] std::size_t bytes() const;
+  /// The mean over particles of max(density / rest_density - 1, 0), summed in particle order on
+  /// one thread: the same figure for any thread count (0 without particles).
+  [[nodiscard]] double mean_compression(double rest_density) const;
 
  private:
   std::vector<float> scratch_;

@@ -256,11 +256,7 @@ void Solver::advance_frame(const std::function<void(double dt)>& after_substep) 
       max_density = std::max(max_density, particles_.density[static_cast<std::size_t>(i)]);
     stats.max_density_ratio = max_density / step_.parameters().rest_density;
   });
-  // In particle order on one thread: the same sum for any thread count.
-  const double rho0 = step_.parameters().rest_density;
-  double compression = 0;
-  for (const float rho : particles_.density) compression += std::max(0.0, rho / rho0 - 1.0);
-  stats.mean_compression = particles_.size() > 0 ? compression / static_cast<double>(particles_.size()) : 0;
+  stats.mean_compression = particles_.mean_compression(step_.parameters().rest_density);
   if (stats.substeps > 0) {
     stats.density_error /= stats.substeps;
     stats.divergence_error /= stats.substeps;
